@@ -1,0 +1,28 @@
+# Warnings and sanitizers through one interface target that every ccert target links.
+add_library(ccert_options INTERFACE)
+add_library(ccert::options ALIAS ccert_options)
+target_include_directories(ccert_options INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_options(ccert_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+                       -Woverloaded-virtual -Wnull-dereference)
+if(CCERT_WERROR)
+  target_compile_options(ccert_options INTERFACE -Werror)
+endif()
+if(CCERT_SANITIZE)
+  target_compile_options(ccert_options INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(ccert_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ccert_add_library(NAME folder SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+# Builds ccert_<folder> with alias ccert::<folder>.
+function(ccert_add_library folder)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    return()  # a folder without sources yet has no library
+  endif()
+  add_library(ccert_${folder} ${ARG_SOURCES})
+  add_library(ccert::${folder} ALIAS ccert_${folder})
+  target_link_libraries(ccert_${folder} PUBLIC ccert::options ${ARG_PUBLIC_DEPS}
+                        PRIVATE ${ARG_PRIVATE_DEPS})
+endfunction()

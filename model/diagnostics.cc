@@ -1,0 +1,93 @@
+#include "model/diagnostics.h"
+
+#include <algorithm>
+
+namespace ccert::model {
+namespace {
+
+const char* SeverityName(Severity severity) {
+  switch (severity) {
+    case Severity::kError:
+      return "error";
+    case Severity::kWarning:
+      return "warning";
+    case Severity::kNote:
+      return "note";
+  }
+  return "error";
+}
+
+}  // namespace
+
+std::string FormatDiagnostic(const Diagnostic& diagnostic) {
+  std::string out = diagnostic.where.file.empty() ? std::string("<input>") : diagnostic.where.file;
+  if (diagnostic.where.line > 0) {
+    out += ":" + std::to_string(diagnostic.where.line);
+    if (diagnostic.where.column > 0) out += ":" + std::to_string(diagnostic.where.column);
+  }
+  out += ": ";
+  out += SeverityName(diagnostic.severity);
+  out += ": ";
+  out += diagnostic.message;
+  out += "\n";
+  if (!diagnostic.source_line.empty()) {
+    out += "    " + diagnostic.source_line + "\n";
+    if (diagnostic.where.column > 0) {
+      // Keep tabs so the caret lines up under the same character.
+      std::string pad;
+      const int n = std::min<int>(diagnostic.where.column - 1,
+                                  static_cast<int>(diagnostic.source_line.size()));
+      for (int i = 0; i < n; ++i) pad += diagnostic.source_line[i] == '\t' ? '\t' : ' ';
+      out += "    " + pad + "^\n";
+    }
+  }
+  return out;
+}
+
+void Diagnostics::Error(SourceLocation where, std::string message, std::string source_line) {
+  items_.push_back(
+      {Severity::kError, std::move(where), std::move(message), std::move(source_line)});
+}
+
+void Diagnostics::Warning(SourceLocation where, std::string message, std::string source_line) {
+  items_.push_back(
+      {Severity::kWarning, std::move(where), std::move(message), std::move(source_line)});
+}
+
+void Diagnostics::Note(SourceLocation where, std::string message, std::string source_line) {
+  items_.push_back({Severity::kNote, std::move(where), std::move(message), std::move(source_line)});
+}
+
+void Diagnostics::Append(const Diagnostics& other) {
+  items_.insert(items_.end(), other.items_.begin(), other.items_.end());
+}
+
+bool Diagnostics::has_errors() const { return error_count() > 0; }
+
+int Diagnostics::error_count() const {
+  return static_cast<int>(std::count_if(items_.begin(), items_.end(), [](const Diagnostic& d) {
+    return d.severity == Severity::kError;
+  }));
+}
+
+std::string Diagnostics::Format() const {
+  std::string out;
+  for (const Diagnostic& d : items_) out += FormatDiagnostic(d);
+  return out;
+}
+
+std::string LineOfText(const std::string& text, int line) {
+  if (line < 1) return {};
+  size_t begin = 0;
+  for (int i = 1; i < line; ++i) {
+    begin = text.find('\n', begin);
+    if (begin == std::string::npos) return {};
+    ++begin;
+  }
+  size_t end = text.find('\n', begin);
+  std::string out = text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+  if (!out.empty() && out.back() == '\r') out.pop_back();
+  return out;
+}
+
+}  // namespace ccert::model

@@ -1,0 +1,69 @@
+// Diagnostics for bad input: a source location and a message, printed like a compiler.
+// The lowest folder owns them so every loader (URDF, mesh, case file) reports the same way.
+// Depends on nothing but the standard library.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ccert::model {
+
+/// A place in an input file. line and column are 1-based; 0 means "unknown".
+struct SourceLocation {
+  std::string file;
+  int line = 0;
+  int column = 0;
+};
+
+enum class Severity { kError, kWarning, kNote };
+
+/// One finding about an input file. `source_line` is the text of the offending line
+/// (without newline) when known; it is printed under the message with a caret at `column`.
+struct Diagnostic {
+  Severity severity = Severity::kError;
+  SourceLocation where;
+  std::string message;
+  std::string source_line;
+};
+
+/// Formats one diagnostic as `FILE:LINE:COL: error: message`, followed by the source
+/// line and a caret when they are known. Ends with a newline.
+std::string FormatDiagnostic(const Diagnostic& diagnostic);
+
+/// A collection of diagnostics; loaders append to it instead of throwing.
+class Diagnostics {
+ public:
+  void Error(SourceLocation where, std::string message, std::string source_line = {});
+  void Warning(SourceLocation where, std::string message, std::string source_line = {});
+  void Note(SourceLocation where, std::string message, std::string source_line = {});
+  void Add(Diagnostic diagnostic) { items_.push_back(std::move(diagnostic)); }
+  void Append(const Diagnostics& other);
+
+  bool has_errors() const;
+  int error_count() const;
+  bool empty() const { return items_.empty(); }
+  const std::vector<Diagnostic>& items() const { return items_; }
+
+  /// Every diagnostic, in the order added, formatted by FormatDiagnostic.
+  std::string Format() const;
+
+ private:
+  std::vector<Diagnostic> items_;
+};
+
+/// The result of loading something from a file: the value when there were no errors,
+/// and every diagnostic found (warnings may accompany a value).
+template <typename T>
+struct LoadResult {
+  std::optional<T> value;
+  Diagnostics diagnostics;
+
+  bool ok() const { return value.has_value() && !diagnostics.has_errors(); }
+};
+
+/// Returns line `line` (1-based) of `text` without its newline, or "" when out of range.
+std::string LineOfText(const std::string& text, int line);
+
+}  // namespace ccert::model

@@ -1,0 +1,31 @@
+# Tests mirror the folders: every tests/<folder>/*_test.cc is one GoogleTest binary linked
+# against ccert::<folder> (and the extra libraries named below), registered with ctest as
+# <folder>.<file>. Tests find bundled files through CCERT_SOURCE_DIR.
+find_package(GTest CONFIG REQUIRED)
+
+function(ccert_add_folder_tests folder)
+  if(NOT TARGET ccert_${folder})
+    return()
+  endif()
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  foreach(source ${test_sources})
+    get_filename_component(stem ${source} NAME_WE)
+    set(target ${folder}_${stem})
+    add_executable(${target} ${source})
+    target_link_libraries(${target} PRIVATE ccert::${folder} ${ARGN} GTest::gtest_main
+                          GTest::gmock)
+    target_compile_definitions(${target} PRIVATE CCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                               CCERT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    add_test(NAME ${folder}.${stem} COMMAND ${target})
+  endforeach()
+endfunction()
+
+ccert_add_folder_tests(model)
+ccert_add_folder_tests(constraints)
+ccert_add_folder_tests(analyzer)
+
+# Include-layering lint: a folder may include only folders below it in DESIGN.md §5.
+add_executable(layering_test layering_test.cc)
+target_link_libraries(layering_test PRIVATE ccert::options GTest::gtest_main)
+target_compile_definitions(layering_test PRIVATE CCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME layering COMMAND layering_test)
