@@ -62,6 +62,9 @@ struct ActiveJointSelection {
   std::string tip_link;
   std::vector<std::string> active_joints;
   std::vector<std::pair<std::string, double>> locked_positions;
+  /// Where the selection was written (a case file), for diagnostics about it; when empty,
+  /// they cite the robot description.
+  SourceLocation where;
 };
 
 /// One joint of an inline chain (case files use this): a joint moving `link` relative to
