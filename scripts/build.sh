@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# Configures and builds ccert into build/ (or $CCERT_BUILD_DIR). Extra arguments go to cmake.
+# Configures and builds ccert into build/ (or $CCERT_BUILD_DIR).
+# Arguments go to `cmake --build` (e.g. --target ccert); extra configure options can be
+# given in $CCERT_CMAKE_ARGS. Warnings are errors when CI=true.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${CCERT_BUILD_DIR:-$root/build}
 werror=OFF
 [[ "${CI:-}" == true ]] && werror=ON
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCCERT_WERROR=$werror "$@" >/dev/null
-cmake --build "$build" -j"$(nproc)"
+# shellcheck disable=SC2086
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCCERT_WERROR=$werror ${CCERT_CMAKE_ARGS:-} >/dev/null
+cmake --build "$build" -j"$(nproc)" "$@"
