@@ -20,23 +20,6 @@ void CheckLink(const KinematicsWorkspace& workspace, int link) {
   }
 }
 
-// Motion of a joint at displacement `x` about/along its unit `axis` (child frame).
-Eigen::Isometry3d JointMotion(const Joint& joint, double x) {
-  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-  switch (joint.type) {
-    case JointType::kRevolute:
-    case JointType::kContinuous:
-      motion.linear() = Eigen::AngleAxisd(x, joint.axis).toRotationMatrix();
-      break;
-    case JointType::kPrismatic:
-      motion.translation() = x * joint.axis;
-      break;
-    case JointType::kFixed:
-      break;
-  }
-  return motion;
-}
-
 bool IsRevolute(JointType type) {
   return type == JointType::kRevolute || type == JointType::kContinuous;
 }
@@ -81,10 +64,30 @@ void ComputeLinkPoses(const RobotModel& model, const Eigen::VectorXd& q,
     if (j < 0) continue;
     const Joint& joint = joints[j];
     const double x = dof_of_joint[j] >= 0 ? q[dof_of_joint[j]] : locked[j];
-    const Eigen::Isometry3d joint_frame = workspace->link_poses_[joint.parent_link] * joint.origin;
-    workspace->joint_origins_[j] = joint_frame.translation();
-    workspace->joint_axes_[j] = joint_frame.linear() * joint.axis;
-    workspace->link_poses_[link] = joint_frame * JointMotion(joint, x);
+    const Eigen::Isometry3d& parent = workspace->link_poses_[joint.parent_link];
+    Eigen::Isometry3d& child = workspace->link_poses_[link];
+    // Joint frame = parent * origin, then the joint's own motion about/along its axis.
+    const Eigen::Matrix3d frame_rotation = parent.linear() * joint.origin.linear();
+    const Eigen::Vector3d frame_origin =
+        parent.linear() * joint.origin.translation() + parent.translation();
+    const Eigen::Vector3d axis_world = frame_rotation * joint.axis;
+    workspace->joint_origins_[j] = frame_origin;
+    workspace->joint_axes_[j] = axis_world;
+    switch (joint.type) {
+      case JointType::kRevolute:
+      case JointType::kContinuous:
+        child.linear() = frame_rotation * Eigen::AngleAxisd(x, joint.axis).toRotationMatrix();
+        child.translation() = frame_origin;
+        break;
+      case JointType::kPrismatic:
+        child.linear() = frame_rotation;
+        child.translation() = frame_origin + x * axis_world;
+        break;
+      case JointType::kFixed:
+        child.linear() = frame_rotation;
+        child.translation() = frame_origin;
+        break;
+    }
   }
 }
 
@@ -128,9 +131,9 @@ void LinearPointJacobian(const RobotModel& model, const KinematicsWorkspace& wor
   CheckWorkspace(model, workspace);
   CheckLink(workspace, link);
   if (jacobian.cols() != model.num_dofs()) {
-    throw std::invalid_argument(
-        "LinearPointJacobian: jacobian has " + std::to_string(jacobian.cols()) +
-        " columns, the model has " + std::to_string(model.num_dofs()) + " dofs");
+    throw std::invalid_argument("LinearPointJacobian: jacobian has " +
+                                std::to_string(jacobian.cols()) + " columns, the model has " +
+                                std::to_string(model.num_dofs()) + " dofs");
   }
   for (int dof = 0; dof < model.num_dofs(); ++dof) {
     if (!workspace.DofMovesLink(dof, link)) {

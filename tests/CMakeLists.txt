@@ -20,8 +20,11 @@ function(ccert_add_folder_tests folder)
   endforeach()
 endfunction()
 
-ccert_add_folder_tests(model)
+ccert_add_folder_tests(model fcl)  # geometry_test cross-checks closed forms against FCL
 ccert_add_folder_tests(constraints)
+# Interval tests check against exact rationals (GMP); scalar tests evaluate with ceres::Jet.
+find_package(Ceres REQUIRED)
+ccert_add_folder_tests(reachability gmpxx gmp Ceres::ceres)
 ccert_add_folder_tests(analyzer)
 
 # Include-layering lint: a folder may include only folders below it in DESIGN.md §5.
@@ -29,3 +32,12 @@ add_executable(layering_test layering_test.cc)
 target_link_libraries(layering_test PRIVATE ccert::options GTest::gtest_main)
 target_compile_definitions(layering_test PRIVATE CCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME layering COMMAND layering_test)
+
+if(CCERT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+# The lint test runs the built `ccert` binary.
+if(TARGET analyzer_lint_test AND TARGET ccert)
+  add_dependencies(analyzer_lint_test ccert)
+endif()
