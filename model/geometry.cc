@@ -46,6 +46,10 @@ struct CollisionScene::Impl {
   std::vector<LinkObstaclePair> pairs;
   std::vector<int> collision_links;
   std::vector<double> link_radius;
+  // Pairs whose link no active joint moves have a constant distance: computed exactly once
+  // at Create (static_pair[i] is then true and static_distance[i] holds the result).
+  std::vector<bool> static_pair;
+  std::vector<PairDistance> static_distance;
 };
 
 struct GeometryWorkspace::Impl {
@@ -278,7 +282,7 @@ LoadResult<CollisionScene> CollisionScene::Create(const RobotModel& robot,
                                                   const SceneOptions& options) {
   LoadResult<CollisionScene> result;
   Diagnostics& diagnostics = result.diagnostics;
-  auto impl = std::make_shared<Impl>(Impl{robot, {}, {}, {}, {}, {}, {}, {}});
+  auto impl = std::make_shared<Impl>(Impl{robot, {}, {}, {}, {}, {}, {}, {}, {}, {}});
   const std::vector<Link>& links = robot.links();
   impl->link_elements.resize(links.size());
   impl->link_radius.assign(links.size(), 0.0);
@@ -372,6 +376,32 @@ LoadResult<CollisionScene> CollisionScene::Create(const RobotModel& robot,
     }
   }
   impl->obstacles = std::move(obstacles);
+
+  // Distances of pairs on links that no active joint moves (the base, links behind locked
+  // joints) never change: compute them once, exactly, here.
+  impl->static_pair.assign(impl->pairs.size(), false);
+  impl->static_distance.assign(impl->pairs.size(), PairDistance{});
+  const KinematicsWorkspace rest_pose(impl->robot);  // poses at q = 0 (locked joints locked)
+  std::vector<bool> link_moves(links.size(), false);
+  for (size_t l = 0; l < links.size(); ++l)
+    for (int dof = 0; dof < impl->robot.num_dofs(); ++dof)
+      if (rest_pose.DofMovesLink(dof, static_cast<int>(l))) link_moves[l] = true;
+  {
+    GeometryWorkspace::Impl ws(impl->robot);
+    ws.scene = impl;
+    for (const ElementGeometry& element : impl->elements)
+      ws.element_objects.push_back(std::make_unique<fcl::CollisionObjectd>(element.fcl));
+    for (const ObstacleGeometry& obstacle : impl->obstacle_geometry)
+      ws.obstacle_objects.push_back(
+          std::make_unique<fcl::CollisionObjectd>(obstacle.fcl, ToFcl(obstacle.pose)));
+    ws.jacobian.setZero(3, impl->robot.num_dofs());
+    for (size_t i = 0; i < impl->pairs.size(); ++i) {
+      if (link_moves[static_cast<size_t>(impl->pairs[i].link)]) continue;
+      PairDistanceAt(*impl, rest_pose, &ws, impl->pairs[i], std::numeric_limits<double>::infinity(),
+                     &impl->static_distance[i]);
+      impl->static_pair[i] = true;
+    }
+  }
   result.value = CollisionScene(std::move(impl));
   return result;
 }
@@ -432,7 +462,11 @@ void ComputeDistances(const CollisionScene& scene, const KinematicsWorkspace& ki
   bool unusable = false;
   for (size_t i = 0; i < impl.pairs.size(); ++i) {
     PairDistance& pair = result->pairs[i];
-    PairDistanceAt(impl, kinematics, ws, impl.pairs[i], request.cull_distance, &pair);
+    if (impl.static_pair[i]) {
+      pair = impl.static_distance[i];
+    } else {
+      PairDistanceAt(impl, kinematics, ws, impl.pairs[i], request.cull_distance, &pair);
+    }
     if (unusable) continue;
     if (std::isnan(pair.distance)) {
       unusable = true;  // a NaN must not be hidden behind a finite minimum

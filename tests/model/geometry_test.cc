@@ -537,5 +537,38 @@ TEST(CollisionScene, ExcludesNamedPairs) {
   EXPECT_EQ(scene.collision_links(), (std::vector<int>{1, 2, 3}));
 }
 
+TEST(Distance, PairsOnLinksNoJointMovesAreExactAndConstant) {
+  // A base sphere (link "base", moved by no joint) and one sliding body.
+  ChainSpec chain;
+  chain.name = "based";
+  chain.base_collisions.push_back(Element(Sphere(0.1)));
+  ChainJointSpec joint;
+  joint.name = "slide";
+  joint.link = "body";
+  joint.type = JointType::kPrismatic;
+  joint.axis = Vector3d::UnitX();
+  joint.collisions.push_back(Element(Sphere(0.05)));
+  chain.joints.push_back(joint);
+  LoadResult<RobotModel> robot = RobotModel::FromChain(chain);
+  ASSERT_TRUE(robot.ok()) << robot.diagnostics.Format();
+  LoadResult<CollisionScene> scene =
+      CollisionScene::Create(*robot.value, {MakeObstacle("ball", Sphere(0.2), At(0, 1.0, 0))});
+  ASSERT_TRUE(scene.ok()) << scene.diagnostics.Format();
+  ASSERT_EQ(scene.value->num_pairs(), 2);
+  KinematicsWorkspace kinematics(*robot.value);
+  GeometryWorkspace workspace(*scene.value);
+  DistanceResult result(*scene.value);
+  for (const double q : {0.0, 0.3, -0.7}) {
+    ComputeLinkPoses(*robot.value, Eigen::VectorXd::Constant(1, q), &kinematics);
+    ComputeDistances(*scene.value, kinematics, {}, &workspace, &result);
+    const int base = robot.value->FindLink("base");
+    for (int p = 0; p < scene.value->num_pairs(); ++p) {
+      const double expected =
+          scene.value->pairs()[p].link == base ? 1.0 - 0.1 - 0.2 : std::hypot(q, 1.0) - 0.05 - 0.2;
+      EXPECT_NEAR(result.pairs[p].distance, expected, 1e-12) << "pair " << p << " q " << q;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ccert::model
