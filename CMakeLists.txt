@@ -23,6 +23,7 @@ include(cmake/ccert_options.cmake)
 # Every include starts at the repository root: #include "model/robot_model.h".
 add_subdirectory(model)
 add_subdirectory(constraints)
+add_subdirectory(reachability)
 add_subdirectory(analyzer)
 
 if(CCERT_BUILD_TESTS)

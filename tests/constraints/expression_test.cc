@@ -1,0 +1,383 @@
+// Bad input to the constraint DSL: every error is a diagnostic `FILE:LINE:COL: error: …`
+// with the caret under the offending sub-expression, and all errors are collected. Each
+// test compares the whole diagnostic text.
+#include "constraints/expression.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "constraints/constraint_set.h"
+
+namespace ccert::constraints {
+namespace {
+
+// Two joints (elbow without a position limit), one (link, obstacle) pair, one user parameter.
+EStateSchema Schema() {
+  EStateSchema s;
+  for (int i = 0; i < 2; ++i) {
+    s.joint_names.push_back(i == 0 ? "shoulder" : "elbow");
+    JointParameters p;
+    p.q_min = -1, p.q_max = 1, p.qd_min = -1.5, p.qd_max = 1.5, p.qdd_min = -2, p.qdd_max = 2;
+    p.has_position = i == 0;
+    p.has_velocity = p.has_acceleration = true;
+    if (i == 1) p.q_min = -JointParameters::kInf, p.q_max = JointParameters::kInf;
+    s.joint_limits.push_back(p);
+  }
+  s.dt = 0.01;
+  s.link_names = {"link6"};
+  s.obstacle_names = {"wheel"};
+  s.pairs = {{0, 0}};
+  s.params = {{"margin", 0.1, {}}};
+  return s;
+}
+
+// The expression as it sits in a case file line `    expr: "TEXT"`: its first character
+// is at column 12.
+ConstraintSpec UserSpec(const std::string& text) {
+  ConstraintSpec spec;
+  spec.name = "c";
+  spec.expression.text = text;
+  spec.expression.where = {"case.yaml", 12, 12};
+  spec.expression.source_line = "    expr: \"" + text + "\"";
+  spec.where = {"case.yaml", 11, 5};
+  return spec;
+}
+
+std::string ControlDiagnostics(const std::string& text) {
+  auto result = CompileConstraints(Schema(), {UserSpec(text)}, {});
+  EXPECT_FALSE(result.ok());
+  return result.diagnostics.Format();
+}
+
+std::string EStateDiagnostics(const std::string& text) {
+  auto result = CompileConstraints(Schema(), {}, {UserSpec(text)});
+  EXPECT_FALSE(result.ok());
+  return result.diagnostics.Format();
+}
+
+TEST(ExpressionDiagnostics, ProductOfTwoControlsIsNotAffine) {
+  EXPECT_EQ(ControlDiagnostics("u[0]*u[1] <= 1"),
+            "case.yaml:12:12: error: control constraint must be affine in u: `u[0]*u[1]` is a "
+            "product of two terms that depend on u\n"
+            "        expr: \"u[0]*u[1] <= 1\"\n"
+            "               ^\n");
+}
+
+TEST(ExpressionDiagnostics, SquareRootOfTheControlIsNotAffine) {
+  EXPECT_EQ(ControlDiagnostics("sqrt(u[0]) <= 1"),
+            "case.yaml:12:12: error: control constraint must be affine in u: `sqrt(u[0])` applies "
+            "`sqrt` to a term that depends on u\n"
+            "        expr: \"sqrt(u[0]) <= 1\"\n"
+            "               ^\n");
+}
+
+TEST(ExpressionDiagnostics, DivisionByTheControlIsNotAffine) {
+  EXPECT_EQ(ControlDiagnostics("q[0]/u[0] <= 1"),
+            "case.yaml:12:12: error: control constraint must be affine in u: `q[0]/u[0]` divides "
+            "by a term that depends on u\n"
+            "        expr: \"q[0]/u[0] <= 1\"\n"
+            "               ^\n");
+}
+
+TEST(ExpressionDiagnostics, PowerOfTheControlIsNotAffine) {
+  EXPECT_EQ(ControlDiagnostics("u[0] ^ 2 <= 1"),
+            "case.yaml:12:12: error: control constraint must be affine in u: `u[0] ^ 2` raises a "
+            "term that depends on u to the power 2\n"
+            "        expr: \"u[0] ^ 2 <= 1\"\n"
+            "               ^\n");
+}
+
+TEST(ExpressionDiagnostics, EStateConstraintMustNotReadTheControl) {
+  EXPECT_EQ(EStateDiagnostics("u[0] <= 1"),
+            "case.yaml:12:12: error: e-state constraint must not depend on the control: `u[0]`\n"
+            "        expr: \"u[0] <= 1\"\n"
+            "               ^\n");
+}
+
+TEST(ExpressionDiagnostics, UnknownNameIsReported) {
+  EXPECT_EQ(ControlDiagnostics("foo + u[0] <= 1"),
+            "case.yaml:12:12: error: unknown name `foo`; expected a parameter, a `let` name, dt, "
+            "or an indexed variable\n"
+            "        expr: \"foo + u[0] <= 1\"\n"
+            "               ^\n");
+}
+
+TEST(ExpressionDiagnostics, UnknownFunctionIsReported) {
+  EXPECT_EQ(ControlDiagnostics("bar(q[0]) + u[0] <= 1"),
+            "case.yaml:12:12: error: unknown function `bar`; expected one of sqrt, abs, min, max, "
+            "floor, ceil, min_over, distance, jab, jab_u\n"
+            "        expr: \"bar(q[0]) + u[0] <= 1\"\n"
+            "               ^\n");
+}
+
+TEST(ExpressionDiagnostics, UnknownJointIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[wrist] <= 1"),
+            "case.yaml:12:14: error: unknown joint `wrist`; expected one of shoulder, elbow, an "
+            "integer or `j`\n"
+            "        expr: \"u[wrist] <= 1\"\n"
+            "                 ^\n");
+}
+
+TEST(ExpressionDiagnostics, JointIndexOutOfRangeIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[7] <= 1"),
+            "case.yaml:12:14: error: joint index 7 is out of range; expected 0 to 1\n"
+            "        expr: \"u[7] <= 1\"\n"
+            "                 ^\n");
+}
+
+TEST(ExpressionDiagnostics, WrongArityIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= min(q[0])"),
+            "case.yaml:12:20: error: `min` expects 2 arguments, got 1\n"
+            "        expr: \"u[0] <= min(q[0])\"\n"
+            "                       ^\n");
+}
+
+TEST(ExpressionDiagnostics, DivisionByALiteralZeroIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= q[0] / 0"),
+            "case.yaml:12:27: error: division by zero; expected a non-zero denominator\n"
+            "        expr: \"u[0] <= q[0] / 0\"\n"
+            "                              ^\n");
+}
+
+TEST(ExpressionDiagnostics, UnclosedParenthesisIsASyntaxError) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= (q[0] + 1"),
+            "case.yaml:12:29: error: expected `)`, got end of expression\n"
+            "        expr: \"u[0] <= (q[0] + 1\"\n"
+            "                                ^\n");
+}
+
+TEST(ExpressionDiagnostics, NonFiniteNumberIsRejected) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= 1e999"),
+            "case.yaml:12:20: error: number `1e999` is not finite; expected a finite number\n"
+            "        expr: \"u[0] <= 1e999\"\n"
+            "                       ^\n");
+}
+
+TEST(ExpressionDiagnostics, UnknownLinkAndObstacleAreBothReported) {
+  EXPECT_EQ(ControlDiagnostics("jab_u(link9, wheel) <= distance(link6, moon)"),
+            "case.yaml:12:18: error: unknown link `link9`; expected one of link6\n"
+            "        expr: \"jab_u(link9, wheel) <= distance(link6, moon)\"\n"
+            "                     ^\n"
+            "case.yaml:12:51: error: unknown obstacle `moon`; expected one of wheel\n"
+            "        expr: \"jab_u(link9, wheel) <= distance(link6, moon)\"\n"
+            "                                                      ^\n");
+}
+
+TEST(ExpressionDiagnostics, EveryErrorOfAnExpressionIsCollected) {
+  EXPECT_EQ(ControlDiagnostics("foo + u[9] <= bar(1)"),
+            "case.yaml:12:12: error: unknown name `foo`; expected a parameter, a `let` name, dt, "
+            "or an indexed variable\n"
+            "        expr: \"foo + u[9] <= bar(1)\"\n"
+            "               ^\n"
+            "case.yaml:12:20: error: joint index 9 is out of range; expected 0 to 1\n"
+            "        expr: \"foo + u[9] <= bar(1)\"\n"
+            "                       ^\n"
+            "case.yaml:12:26: error: unknown function `bar`; expected one of sqrt, abs, min, max, "
+            "floor, ceil, min_over, distance, jab, jab_u\n"
+            "        expr: \"foo + u[9] <= bar(1)\"\n"
+            "                             ^\n");
+}
+
+TEST(ExpressionDiagnostics, LoopJointOutsideForEachIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[j] <= 1"),
+            "case.yaml:12:14: error: `j` is only defined inside `for_each: joint`; expected a "
+            "joint name or an integer\n"
+            "        expr: \"u[j] <= 1\"\n"
+            "                 ^\n");
+}
+
+TEST(ExpressionDiagnostics, MissingComparisonIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[0] + 1"),
+            "case.yaml:12:20: error: expected `<=` or `>=` after the left-hand side, got end of "
+            "expression\n"
+            "        expr: \"u[0] + 1\"\n"
+            "                       ^\n");
+}
+
+TEST(ExpressionDiagnostics, SecondComparisonIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= 1 <= 2"),
+            "case.yaml:12:22: error: expected end of expression (one comparison per constraint), "
+            "got `<=`\n"
+            "        expr: \"u[0] <= 1 <= 2\"\n"
+            "                         ^\n");
+}
+
+TEST(ExpressionDiagnostics, ControlConstraintWithoutControlIsReported) {
+  EXPECT_EQ(ControlDiagnostics("q[0] <= 1"),
+            "case.yaml:12:12: error: control constraint does not depend on u; expected an "
+            "inequality on the control u (or write it as an e-state constraint)\n"
+            "        expr: \"q[0] <= 1\"\n"
+            "               ^\n");
+}
+
+TEST(ExpressionDiagnostics, MissingLimitIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[1] <= q_max[elbow]"),
+            "case.yaml:12:20: error: `q_max[1]` is not given: joint `elbow` has no position limit; "
+            "expected a joint with one\n"
+            "        expr: \"u[1] <= q_max[elbow]\"\n"
+            "                       ^\n");
+}
+
+TEST(ExpressionDiagnostics, MinOverWithVariableWidthIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= min_over(n, q[0], q[0]*2, n)"),
+            "case.yaml:12:38: error: `min_over` upper bound must be the lower bound plus a "
+            "constant between 0 and 1000; expected e.g. `n0 + 1` for lower bound `n0`\n"
+            "        expr: \"u[0] <= min_over(n, q[0], q[0]*2, n)\"\n"
+            "                                         ^\n");
+}
+
+TEST(ExpressionDiagnostics, LetHidingANameIsReported) {
+  EXPECT_EQ(ControlDiagnostics("let x = 2; let x = 3; u[0] <= x"),
+            "case.yaml:12:27: error: `let x` would hide an existing name; expected a new name\n"
+            "        expr: \"let x = 2; let x = 3; u[0] <= x\"\n"
+            "                              ^\n");
+}
+
+TEST(ExpressionDiagnostics, DanglingOperatorIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= 2 *"),
+            "case.yaml:12:23: error: expected an expression, got end of expression\n"
+            "        expr: \"u[0] <= 2 *\"\n"
+            "                          ^\n");
+}
+
+TEST(ExpressionDiagnostics, UnexpectedCharacterIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= q[0] # hi"),
+            "case.yaml:12:25: error: unexpected character `#`; expected an expression\n"
+            "        expr: \"u[0] <= q[0] # hi\"\n"
+            "                            ^\n");
+}
+
+TEST(ExpressionDiagnostics, NonIntegerExponentIsReported) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= q[0]^1.5"),
+            "case.yaml:12:25: error: expected an integer exponent between -64 and 64 after `^`, "
+            "got `1.5`\n"
+            "        expr: \"u[0] <= q[0]^1.5\"\n"
+            "                            ^\n");
+}
+
+TEST(ExpressionDiagnostics, SyntaxErrorsOfSeveralStatementsAreAllReported) {
+  EXPECT_EQ(ControlDiagnostics("let a = ; let b = (1; u[0] <= 1"),
+            "case.yaml:12:20: error: expected an expression, got `;`\n"
+            "        expr: \"let a = ; let b = (1; u[0] <= 1\"\n"
+            "                       ^\n"
+            "case.yaml:12:32: error: expected `)`, got `;`\n"
+            "        expr: \"let a = ; let b = (1; u[0] <= 1\"\n"
+            "                                   ^\n");
+}
+
+TEST(ExpressionDiagnostics, DeepNestingIsAnErrorNotACrash) {
+  const std::string text = "u[0] <= " + std::string(200, '(') + "1" + std::string(200, ')');
+  const std::string message = ControlDiagnostics(text);
+  EXPECT_EQ(message.substr(0, message.find('\n')),
+            "case.yaml:12:68: error: expression nested too deeply; expected at most 48 levels");
+}
+
+TEST(ExpressionDiagnostics, LaterLinesOfAMultiLineExpressionGetTheirOwnLineAndColumn) {
+  ConstraintSpec spec = UserSpec("u[0] <=\n  foo");
+  spec.expression.source_line = "    expr: |";
+  auto result = CompileConstraints(Schema(), {spec}, {});
+  EXPECT_EQ(result.diagnostics.Format(),
+            "case.yaml:13:3: error: unknown name `foo`; expected a parameter, a `let` name, dt, or "
+            "an indexed variable\n"
+            "      foo\n"
+            "      ^\n");
+}
+
+TEST(ExpressionDiagnostics, LetsThatDoubleTheTreeAreBoundedNotExponential) {
+  std::string text;
+  for (int i = 0; i < 40; ++i)
+    text += "let a" + std::to_string(i + 1) + " = " + (i ? "a" + std::to_string(i) : "q[0]") +
+            " + " + (i ? "a" + std::to_string(i) : "q[0]") + "; ";
+  text += "u[0] <= a40";
+  const std::string message = ControlDiagnostics(text);
+  // Reported once, at `a14` (the first let over the limit); later lets using it are quiet.
+  EXPECT_EQ(message.find("error:"), message.rfind("error:"));
+  EXPECT_EQ(message.substr(0, message.find('\n')),
+            "case.yaml:12:264: error: expression too large once `let`s are expanded; expected at "
+            "most 20000 operations and 200 levels");
+}
+
+TEST(BuiltinDiagnostics, UnknownBuiltinListsTheKnownOnes) {
+  ConstraintSpec spec;
+  spec.builtin = "F_X";
+  spec.where = {"case.yaml", 20, 7};
+  auto result = CompileConstraints(Schema(), {spec}, {});
+  EXPECT_EQ(result.diagnostics.Format(),
+            "case.yaml:20:7: error: unknown built-in constraint `F_X`; expected one of F_P, F_V, "
+            "F_A, F_P', F_P*, F_O, F_C, F_J, f_P, f_V, f_A, f_J, f_O\n");
+}
+
+TEST(BuiltinDiagnostics, DamperWithoutParametersNamesEachMissingOne) {
+  ConstraintSpec spec;
+  spec.builtin = "F_C";
+  spec.params = {{"a", 0.5}, {"speed", 1.0}};
+  spec.where = {"case.yaml", 20, 7};
+  auto result = CompileConstraints(Schema(), {spec}, {});
+  EXPECT_EQ(result.diagnostics.Format(),
+            "case.yaml:20:7: error: `F_C` expects parameter `d_s`\n"
+            "case.yaml:20:7: error: `F_C` expects parameter `d_i`\n"
+            "case.yaml:20:7: error: unknown parameter `speed` for `F_C`; expected one of a, d_s, "
+            "d_i\n");
+}
+
+TEST(BuiltinDiagnostics, EStateBuiltinInTheControlListIsReported) {
+  ConstraintSpec spec;
+  spec.builtin = "f_P";
+  spec.where = {"case.yaml", 20, 7};
+  auto result = CompileConstraints(Schema(), {spec}, {});
+  EXPECT_EQ(result.diagnostics.Format(),
+            "case.yaml:20:7: error: `f_P` is an e-state constraint; expected a control constraint "
+            "here\n");
+}
+
+TEST(BuiltinDiagnostics, MissingLimitOfABuiltinIsReportedAtTheSpec) {
+  ConstraintSpec spec;
+  spec.builtin = "F_P";
+  spec.joints = {"elbow"};
+  spec.where = {"case.yaml", 20, 7};
+  auto result = CompileConstraints(Schema(), {spec}, {});
+  EXPECT_EQ(result.diagnostics.Format(),
+            "case.yaml:20:7: error: in built-in `F_P`: `q_max[1]` is not given: joint `elbow` has "
+            "no position limit; expected a joint with one\n"
+            "case.yaml:20:7: error: in built-in `F_P`: `q_min[1]` is not given: joint `elbow` has "
+            "no position limit; expected a joint with one\n");
+}
+
+TEST(BuiltinDiagnostics, UnknownJointInTheSubsetIsReported) {
+  ConstraintSpec spec;
+  spec.builtin = "F_V";
+  spec.joints = {"wrist"};
+  spec.where = {"case.yaml", 20, 7};
+  auto result = CompileConstraints(Schema(), {spec}, {});
+  EXPECT_EQ(result.diagnostics.Format(),
+            "case.yaml:20:7: error: unknown joint `wrist`; expected one of shoulder, elbow\n");
+}
+
+TEST(GuardDiagnostics, GuardMustNotReadTheControl) {
+  ConstraintSpec spec = UserSpec("u[0] <= 1");
+  spec.when.text = "u[1] <= 0";
+  spec.when.where = {"case.yaml", 13, 12};
+  spec.when.source_line = "    when: \"u[1] <= 0\"";
+  auto result = CompileConstraints(Schema(), {spec}, {});
+  EXPECT_EQ(result.diagnostics.Format(),
+            "case.yaml:13:12: error: `when` guard must not depend on the control: `u[1]`\n"
+            "        when: \"u[1] <= 0\"\n"
+            "               ^\n");
+}
+
+TEST(GuardDiagnostics, DistanceWithoutPairOutsideAPairLoopIsReported) {
+  EXPECT_EQ(ControlDiagnostics("jab_u() <= distance() / dt"),
+            "case.yaml:12:12: error: `jab_u()` without a pair is only defined inside `for_each: "
+            "pair`; expected `jab_u(LINK, OBSTACLE)`\n"
+            "        expr: \"jab_u() <= distance() / dt\"\n"
+            "               ^\n"
+            "case.yaml:12:23: error: `distance()` without a pair is only defined inside "
+            "`for_each: pair`; expected `distance(LINK, OBSTACLE)`\n"
+            "        expr: \"jab_u() <= distance() / dt\"\n"
+            "                          ^\n");
+}
+
+}  // namespace
+}  // namespace ccert::constraints
