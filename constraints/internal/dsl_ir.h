@@ -27,8 +27,8 @@ struct IrNode {
   std::vector<IrPtr> kids;
   int begin = -1, end = -1;  // source byte range (-1 when synthesised)
   std::string text;
-  int depth = 1;   // longest path to a leaf
-  long size = 1;   // nodes of the tree with shared sub-trees counted each time
+  int depth = 1;  // longest path to a leaf
+  long size = 1;  // nodes of the tree with shared sub-trees counted each time
 };
 
 /// Bounds that keep every recursive pass (fold, derivative, emit) cheap and shallow.
