@@ -25,6 +25,13 @@ add_subdirectory(model)
 add_subdirectory(constraints)
 add_subdirectory(reachability)
 add_subdirectory(analyzer)
+add_subdirectory(reports)
+
+# The command line composes every library; CLI11 only here (~7 s per including file).
+find_package(CLI11 REQUIRED)
+add_executable(ccert analyzer/main.cc)
+target_link_libraries(ccert PRIVATE ccert::reports CLI11::CLI11)
+set_target_properties(ccert PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 if(CCERT_BUILD_TESTS)
   enable_testing()

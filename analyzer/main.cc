@@ -1,5 +1,7 @@
 // The `ccert` command line. CLI11 is used here only (it costs ~7 s per including file).
-// Exit codes (DESIGN.md §6): 0 valid / certified, 2 bad input or usage, 4 internal error.
+// Exit codes (DESIGN.md §6): 0 valid / certified, 1 a finding, 2 bad input or usage,
+// 3 inconclusive, 4 internal error. It composes every library (the one file exempt from the
+// layering rule): `check` runs the analyzer and writes the report through reports/.
 // This is the one place that catches: an exception escaping a library is an internal error.
 #include <exception>
 #include <iostream>
@@ -11,7 +13,9 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
 
+#include "analyzer/check.h"
 #include "analyzer/lint.h"
+#include "reports/json_report.h"
 
 namespace {
 
@@ -29,6 +33,21 @@ int Run(int argc, char** argv) {
       "lint", "Load and validate a case file, then print the normalised problem");
   lint->add_option("CASE", lint_case, "case file (YAML, ccert: 1)")->required();
 
+  ccert::analyzer::CheckOptions check_options;
+  CLI::App* check = app.add_subcommand(
+      "check", "Run every analysis the case asks for and write the report (exit code: verdict)");
+  check->add_option("CASE", check_options.case_path, "case file (YAML, ccert: 1)")->required();
+  check->add_option("--report-dir", check_options.report_dir,
+                    "directory for report.json (created if missing)");
+  check
+      ->add_option("--time-budget", check_options.time_budget_s,
+                   "wall-clock budget [s]; when exhausted the verdict is inconclusive")
+      ->check(CLI::PositiveNumber);
+  check->add_option("--max-k", check_options.max_k, "largest k of the k-induction")
+      ->check(CLI::Range(1, 8));
+  check->add_option("--bmc-depth", check_options.bmc_depth, "longest witness searched [steps]")
+      ->check(CLI::Range(1, 1000000));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -37,6 +56,7 @@ int Run(int argc, char** argv) {
     return code == 0 ? 0 : kUsageError;
   }
   if (lint->parsed()) return ccert::analyzer::RunLint(lint_case, std::cout, std::cerr);
+  if (check->parsed()) return ccert::reports::RunCheckCommand(check_options, std::cout, std::cerr);
   return kUsageError;
 }
 

@@ -26,6 +26,8 @@ ccert_add_folder_tests(constraints)
 find_package(Ceres REQUIRED)
 ccert_add_folder_tests(reachability gmpxx gmp Ceres::ceres)
 ccert_add_folder_tests(analyzer)
+find_package(nlohmann_json REQUIRED)
+ccert_add_folder_tests(reports nlohmann_json::nlohmann_json)  # the test parses report.json
 
 # Include-layering lint: a folder may include only folders below it in DESIGN.md §5.
 add_executable(layering_test layering_test.cc)

@@ -1,0 +1,94 @@
+// Time to prove the decoupled joint compatibility of {F_P', F_V, F_A} by k-induction
+// (k = 1): the paper's case (±1 rad, ±1.5 rad/s, ±2 rad/s², 500 Hz) for one joint, and the
+// seven joints of a Franka Panda with its datasheet limits at 1 kHz.
+#include <benchmark/benchmark.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "constraints/constraint_set.h"
+#include "reachability/joint_induction.h"
+#include "reachability/joint_system.h"
+
+namespace {
+
+using ccert::constraints::ConstraintSpec;
+using ccert::constraints::EStateSchema;
+using ccert::constraints::JointParameters;
+using ccert::reachability::Interval;
+
+struct Limits {
+  double q_min, q_max, qd, qdd;
+};
+
+EStateSchema Schema(const std::vector<Limits>& joints, double dt) {
+  EStateSchema s;
+  for (size_t i = 0; i < joints.size(); ++i) {
+    s.joint_names.push_back("j" + std::to_string(i));
+    JointParameters p;
+    p.q_min = joints[i].q_min, p.q_max = joints[i].q_max;
+    p.qd_min = -joints[i].qd, p.qd_max = joints[i].qd;
+    p.qdd_min = -joints[i].qdd, p.qdd_max = joints[i].qdd;
+    p.has_position = p.has_velocity = p.has_acceleration = true;
+    s.joint_limits.push_back(p);
+  }
+  s.dt = dt;
+  return s;
+}
+
+ccert::constraints::ConstraintSet Compile(const EStateSchema& schema) {
+  std::vector<ConstraintSpec> specs;
+  for (const char* name : {"F_P'", "F_V", "F_A"}) {
+    ConstraintSpec c;
+    c.name = c.builtin = name;
+    c.for_each = ccert::constraints::ForEach::kJoint;
+    specs.push_back(c);
+  }
+  auto r = ccert::constraints::CompileConstraints(schema, specs, {});
+  if (!r.ok()) throw std::runtime_error(r.diagnostics.Format());
+  return std::move(*r.value);
+}
+
+void ProveAll(benchmark::State& state, const std::vector<Limits>& joints, double dt,
+              const std::vector<double>& q0) {
+  const EStateSchema schema = Schema(joints, dt);
+  const auto set = Compile(schema);
+  const auto ex = ccert::reachability::ExtractJointSystems(set, schema);
+  ccert::reachability::InductionOptions options;
+  options.max_k = 1;
+  options.keep_tree = false;
+  for (auto _ : state) {
+    for (size_t j = 0; j < ex.joints.size(); ++j) {
+      ccert::reachability::JointInitialBox init;
+      init.box = {Interval(q0[j]), Interval(0.0), Interval(0.0)};
+      const auto r = ccert::reachability::ProveJointCompatibility(set, ex.joints[j], init, options);
+      if (r.status != ccert::reachability::InductionStatus::kProved)
+        state.SkipWithError(("joint " + std::to_string(j) + " not proved: " + r.reason).c_str());
+      benchmark::DoNotOptimize(r.total_boxes);
+    }
+  }
+}
+
+void BM_PaperCaseOneJoint(benchmark::State& state) {
+  ProveAll(state, {{-1.0, 1.0, 1.5, 2.0}}, 0.002, {0.0});
+}
+BENCHMARK(BM_PaperCaseOneJoint)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Franka Panda datasheet limits (position [rad], velocity [rad/s], acceleration [rad/s²]).
+void BM_PandaSevenJoints(benchmark::State& state) {
+  ProveAll(state,
+           {{-2.8973, 2.8973, 2.1750, 15.0},
+            {-1.7628, 1.7628, 2.1750, 7.5},
+            {-2.8973, 2.8973, 2.1750, 10.0},
+            {-3.0718, -0.0698, 2.1750, 12.5},
+            {-2.8973, 2.8973, 2.6100, 15.0},
+            {-0.0175, 3.7525, 2.6100, 20.0},
+            {-2.8973, 2.8973, 2.6100, 20.0}},
+           0.001, {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785});
+}
+BENCHMARK(BM_PandaSevenJoints)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

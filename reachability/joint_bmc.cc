@@ -1,0 +1,263 @@
+#include "reachability/joint_bmc.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace ccert::reachability {
+namespace {
+
+using constraints::Truth;
+
+// A control strictly inside [L, U] by a relative hair, so that interval replay can confirm it.
+double Inside(double u, const AdmissibleInterval& ai) {
+  const double eta = 1e-12 * std::max({1.0, std::fabs(ai.lower), std::fabs(ai.upper)});
+  if (ai.upper - ai.lower <= 2.0 * eta) return 0.5 * (ai.lower + ai.upper);
+  return std::clamp(u, ai.lower + eta, ai.upper - eta);
+}
+
+struct Strategy {
+  enum Kind { kUpper, kLower, kBangBang, kRandom } kind = kUpper;
+  int a = 0, m = 0;
+  bool mirror = false;
+  std::uint64_t seed = 0;
+  std::string Name() const {
+    switch (kind) {
+      case kUpper:
+        return "always the upper bound";
+      case kLower:
+        return "always the lower bound";
+      case kBangBang:
+        return std::string(mirror ? "lower" : "upper") + " bound, then " + std::to_string(m) +
+               " steps at the " + (mirror ? "upper" : "lower") + " bound from step " +
+               std::to_string(a) + ", then back";
+      case kRandom:
+        return "random admissible controls (seed " + std::to_string(seed) + ")";
+    }
+    return "?";
+  }
+};
+
+}  // namespace
+
+bool ReplayWitness(const constraints::ConstraintSet& set, const JointSystem& system,
+                   JointWitness* w) {
+  w->confirmed = false;
+  if (w->states.empty()) return false;
+  JointRowEvaluator<double> rows(set, system);
+  JointRowEvaluator<Interval> irows(set, system);
+  const JointState s0 = w->states[0];
+  w->states.assign(1, s0);
+  w->intervals.clear();
+  JointState s = s0;
+  std::array<Interval, kNumStateDims> is{Interval(s0[0]), Interval(s0[1]), Interval(s0[2])};
+  bool ok = true;
+  for (double u : w->controls) {
+    const AdmissibleInterval ai = PointAdmissibleInterval(system, rows.Evaluate(s));
+    w->intervals.push_back(ai);
+    if (ai.empty() || u < ai.lower || u > ai.upper) ok = false;
+    for (const JointRowValue<Interval>& v : irows.Evaluate(is)) {
+      if (v.active == Truth::kFalse) continue;
+      if (!((v.a * Interval(u) - v.b).upper() <= 0.0)) ok = false;
+    }
+    s = Step(s, u, system.dt);
+    is = Step(is, Interval(u), system.dt);
+    w->states.push_back(s);
+  }
+  const AdmissibleInterval last = PointAdmissibleInterval(system, rows.Evaluate(s));
+  w->intervals.push_back(last);
+  if (!last.empty()) ok = false;
+  w->lower_row = last.lower_row;
+  w->upper_row = last.upper_row;
+  w->crossing = last.lower - last.upper;
+  // Certain emptiness at the final state (interval arithmetic).
+  bool empty = false;
+  std::vector<Interval> lowers, uppers;
+  for (const JointRowValue<Interval>& v : irows.Evaluate(is)) {
+    if (v.active != Truth::kTrue) continue;
+    if (v.a.lower() == 0.0 && v.a.upper() == 0.0) {
+      if (v.b.upper() < 0.0) empty = true;
+      continue;
+    }
+    if (v.a.lower() > 0.0) uppers.push_back(v.b / v.a);
+    if (v.a.upper() < 0.0) lowers.push_back(v.b / v.a);
+  }
+  for (const Interval& l : lowers)
+    for (const Interval& h : uppers)
+      if (l.lower() > h.upper()) empty = true;
+  w->confirmed = ok && empty;
+  return w->confirmed;
+}
+
+void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem& system,
+                       JointWitness* w) {
+  if (w->states.empty()) return;
+  std::vector<bool> physical;
+  for (int r : system.rows) physical.push_back((RowReadDims(set, r) & 1) == 0);
+  JointRowEvaluator<double> rows(set, system);
+  JointState s = w->states.back();
+  const double q_lo = system.limit_lower[0], q_hi = system.limit_upper[0];
+  double worst = 0.0;
+  auto violation = [&](double q) {
+    double v = 0.0;
+    if (std::isfinite(q_hi)) v = std::max(v, q - q_hi);
+    if (std::isfinite(q_lo)) v = std::max(v, q_lo - q);
+    return v;
+  };
+  worst = violation(s[0]);
+  int steps = 0;
+  for (; steps < 1000000; ++steps) {
+    const auto& values = rows.Evaluate(s);
+    double lo = -AdmissibleInterval::kInf, hi = AdmissibleInterval::kInf;
+    for (size_t k = 0; k < values.size(); ++k) {
+      if (!physical[k] || values[k].active == Truth::kFalse || values[k].a == 0.0) continue;
+      const double bound = values[k].b / values[k].a;
+      if (values[k].a > 0.0) hi = std::min(hi, bound);
+      if (values[k].a < 0.0) lo = std::max(lo, bound);
+    }
+    double u = lo > hi ? 0.5 * (lo + hi) : std::clamp(0.0, lo, hi);
+    if (!std::isfinite(u)) u = 0.0;
+    if (u == 0.0 && s[1] == 0.0) break;
+    s = Step(s, u, system.dt);
+    worst = std::max(worst, violation(s[0]));
+    if (u == 0.0) {
+      ++steps;
+      break;
+    }
+  }
+  w->overshoot = worst;
+  w->best_effort_steps = steps;
+  w->best_effort_final = s;
+}
+
+BmcResult SearchJointWitness(const constraints::ConstraintSet& set, const JointSystem& system,
+                             const JointInitialBox& initial, const BmcOptions& options) {
+  BmcResult result;
+  result.max_depth = options.max_depth;
+  // Initial points: every corner of the initial box over the tracked dimensions, and its
+  // centre.
+  std::vector<JointState> starts;
+  {
+    std::vector<int> dims;
+    for (int d = 0; d < kNumStateDims; ++d)
+      if (system.tracked[static_cast<size_t>(d)] && !initial.box[static_cast<size_t>(d)].IsPoint())
+        dims.push_back(d);
+    JointState centre;
+    for (int d = 0; d < kNumStateDims; ++d)
+      centre[static_cast<size_t>(d)] = initial.box[static_cast<size_t>(d)].mid();
+    starts.push_back(centre);
+    for (int mask = 0; mask < (1 << dims.size()) && dims.size() <= 3; ++mask) {
+      JointState c = centre;
+      for (size_t i = 0; i < dims.size(); ++i) {
+        const Interval& x = initial.box[static_cast<size_t>(dims[i])];
+        c[static_cast<size_t>(dims[i])] = (mask >> i) & 1 ? x.upper() : x.lower();
+      }
+      starts.push_back(c);
+    }
+  }
+  JointRowEvaluator<double> rows(set, system);
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+
+  // Runs one strategy; returns the number of steps to an empty set, or -1.
+  auto run = [&](const JointState& s0, const Strategy& st, std::vector<double>* controls) {
+    controls->clear();
+    JointState s = s0;
+    std::mt19937_64 local(st.seed);
+    int still = 0;
+    for (int k = 0; k <= options.max_depth; ++k) {
+      const AdmissibleInterval ai = PointAdmissibleInterval(system, rows.Evaluate(s));
+      if (ai.empty()) return k;
+      if (k == options.max_depth) break;
+      bool at_upper = true;
+      double u = 0.0;
+      switch (st.kind) {
+        case Strategy::kUpper:
+          u = ai.upper;
+          break;
+        case Strategy::kLower:
+          at_upper = false;
+          u = ai.lower;
+          break;
+        case Strategy::kBangBang:
+          at_upper = (k >= st.a && k < st.a + st.m) ? st.mirror : !st.mirror;
+          u = at_upper ? ai.upper : ai.lower;
+          break;
+        case Strategy::kRandom: {
+          const double r = uniform(local);
+          u = r < 0.35 ? ai.lower : r < 0.7 ? ai.upper : ai.lower + uniform(local) * ai.width();
+          break;
+        }
+      }
+      (void)at_upper;
+      if (!std::isfinite(u)) return -1;
+      u = Inside(u, ai);
+      controls->push_back(u);
+      const JointState next = Step(s, u, system.dt);
+      still = (next == s) ? still + 1 : 0;
+      if (still >= 3) return -1;  // stationary: nothing more happens on this path
+      s = next;
+    }
+    return -1;
+  };
+
+  auto consider = [&](const JointState& s0, const Strategy& st,
+                      const std::vector<double>& controls) {
+    JointWitness w;
+    w.states = {s0};
+    w.controls = controls;
+    w.strategy = st.Name();
+    if (!ReplayWitness(set, system, &w)) return;
+    ComputeBestEffort(set, system, &w);
+    const bool better = !result.found || w.overshoot > result.witness.overshoot ||
+                        (w.overshoot == result.witness.overshoot &&
+                         w.controls.size() < result.witness.controls.size());
+    if (better) {
+      result.found = true;
+      result.witness = std::move(w);
+    }
+  };
+
+  std::vector<double> controls;
+  for (const JointState& s0 : starts) {
+    for (Strategy::Kind kind : {Strategy::kUpper, Strategy::kLower}) {
+      Strategy st;
+      st.kind = kind;
+      ++result.runs;
+      const int n = run(s0, st, &controls);
+      if (n >= 0) consider(s0, st, controls);
+      // Bang-bang variations around this extremal run (phase adjustments of the approach).
+      const int length = n >= 0 ? n : std::min(options.max_depth, 2000);
+      for (int part = 0; part < 8; ++part) {
+        for (int m = 1; m <= 40; ++m) {
+          if (std::chrono::steady_clock::now() > options.deadline) break;
+          Strategy bb;
+          bb.kind = Strategy::kBangBang;
+          bb.mirror = kind == Strategy::kLower;
+          bb.a = length * part / 8;
+          bb.m = m;
+          ++result.runs;
+          const int nb = run(s0, bb, &controls);
+          if (nb >= 0) consider(s0, bb, controls);
+        }
+      }
+    }
+    for (int r = 0; r < options.random_runs; ++r) {
+      if (std::chrono::steady_clock::now() > options.deadline) break;
+      Strategy st;
+      st.kind = Strategy::kRandom;
+      st.seed = rng();
+      ++result.runs;
+      const int n = run(s0, st, &controls);
+      if (n >= 0) consider(s0, st, controls);
+    }
+  }
+  result.description = std::to_string(result.runs) +
+                       " control sequences (extremal, bang-bang with two switches, seeded "
+                       "random) of up to " +
+                       std::to_string(options.max_depth) + " steps from " +
+                       std::to_string(starts.size()) + " initial points";
+  return result;
+}
+
+}  // namespace ccert::reachability

@@ -1,0 +1,76 @@
+// Bounded search for a witness of incompatibility of one joint (DESIGN.md §3.2): an admissible
+// control sequence from the initial set to a state whose admissible interval is empty, each
+// witness replayed in plain double precision and confirmed in interval arithmetic before it
+// is reported, plus the violation it leads to if the robot then does its best.
+// Depends on constraints/ and reachability/ only.
+//
+// Search: extremal strategies (always the upper bound U, always the lower bound L), bang-bang
+// sequences with two switches (U^a L^m U^∞ and the mirror, a on a grid, m = 1 … 40) and
+// seeded random sequences (bounds or uniform in [L, U]) from every corner and the centre of
+// the initial box. This is evidence-driven and NOT complete: "no witness" proves nothing
+// (completeness is the k-induction's business). A reported witness is real: every control
+// is certainly inside the admissible interval of the state reached (interval replay from the
+// exact initial state), and the final emptiness is certain in interval arithmetic.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "constraints/constraint_set.h"
+#include "reachability/joint_induction.h"
+#include "reachability/joint_system.h"
+
+namespace ccert::reachability {
+
+using JointState = std::array<double, kNumStateDims>;  // q [rad], q̇ [rad/s], q̈ [rad/s²]
+
+struct JointWitness {
+  std::vector<double> controls;               // u_0 … u_{N−1} [rad/s]
+  std::vector<JointState> states;             // σ_0 … σ_N (double replay)
+  std::vector<AdmissibleInterval> intervals;  // [L, U] at σ_0 … σ_N (the last is empty)
+  int lower_row = -1, upper_row = -1;         // the rows whose bounds cross at σ_N
+  double crossing = 0.0;                      // L − U at σ_N [rad/s], > 0
+  bool confirmed = false;                     // interval replay confirmed every step
+  std::string strategy;
+  /// Best effort from σ_N: brake towards q̇ = 0 within the rows that do not read q (velocity,
+  /// acceleration, jerk limits), until the joint stops. Position violation past the e-state
+  /// limit [rad] (0 when none), steps taken, and the stopping state.
+  double overshoot = 0.0;
+  int best_effort_steps = 0;
+  JointState best_effort_final{};
+};
+
+struct BmcOptions {
+  int max_depth = 4000;
+  int random_runs = 16;
+  std::uint64_t seed = 0x5eed;
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+};
+
+struct BmcResult {
+  bool found = false;
+  JointWitness witness;  // the confirmed witness with the largest overshoot
+  int runs = 0;          // control sequences simulated
+  int max_depth = 0;
+  std::string description;  // what was searched, for reports
+};
+
+/// Searches witnesses from the initial box. Sound: `found` only with a confirmed witness.
+BmcResult SearchJointWitness(const constraints::ConstraintSet& set, const JointSystem& system,
+                             const JointInitialBox& initial, const BmcOptions& options);
+
+/// Replays `w` from w.states[0] with w.controls: recomputes every state in double, fills
+/// the intervals, the crossing rows and amount, and sets `confirmed` when interval arithmetic
+/// (outward rounding, from the exact initial state) shows every control admissible and the
+/// final admissible set empty. Returns `confirmed`.
+bool ReplayWitness(const constraints::ConstraintSet& set, const JointSystem& system,
+                   JointWitness* w);
+
+/// Fills the best-effort fields of a replayed witness.
+void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem& system,
+                       JointWitness* w);
+
+}  // namespace ccert::reachability

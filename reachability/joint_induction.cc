@@ -1,0 +1,950 @@
+#include "reachability/joint_induction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <type_traits>
+
+#include "reachability/interval_jet.h"
+
+namespace ccert::reachability {
+namespace {
+
+using constraints::Truth;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+template <typename T>
+struct Conclusion {
+  ConclusionId id;
+  T value;
+};
+
+// Forced binding rows per step (joint-local row index, −1: free), for case splits.
+struct Cases {
+  std::array<std::int8_t, kMaxJetDims> lower, upper;
+  Cases() {
+    lower.fill(-1);
+    upper.fill(-1);
+  }
+  bool operator==(const Cases&) const = default;
+};
+
+// Side of each joint row when it is static (constant coefficient, no guard): +1 an upper
+// bound, −1 a lower bound, 0 a row with a = 0; 2 when not static. Case splits are used only
+// when every row is static.
+std::vector<int> StaticSides(const constraints::ConstraintSet& set, const JointSystem& system) {
+  std::vector<int> sides;
+  for (int r : system.rows) {
+    const constraints::RowProgram& p = set.row_programs()[static_cast<size_t>(r)];
+    int side = 0;
+    bool is_static = p.guard.size == 0;
+    for (int c = p.coefficient_begin; c < p.coefficient_end; ++c) {
+      const constraints::RowCoefficient& co = set.coefficients()[static_cast<size_t>(c)];
+      if (co.joint != system.joint) continue;
+      if (!co.is_constant) is_static = false;
+      side = co.value > 0.0 ? 1 : co.value < 0.0 ? -1 : 0;
+    }
+    sides.push_back(is_static ? side : 2);
+  }
+  return sides;
+}
+
+// The composite functions of one obligation at a box (T = IntervalJet) or a point
+// (T = Interval): hypotheses along the path (as gaps g ≤ 0) and the conclusions at σ_m.
+template <typename T>
+class PathEvaluator {
+ public:
+  PathEvaluator(const constraints::ConstraintSet& set, const JointSystem& system, int m)
+      : system_(&system), rows_(set, system), m_(m), sides_(StaticSides(set, system)) {
+    for (int d = 0; d < kNumStateDims; ++d)
+      if (system.tracked[static_cast<size_t>(d)]) dims_.push_back(d);
+    splittable_ = std::all_of(sides_.begin(), sides_.end(), [](int s) { return s != 2; });
+    conclusions_.reserve(64);
+    bounds_.resize(system.rows.size());
+  }
+
+  int num_state_vars() const { return static_cast<int>(dims_.size()); }
+  const std::vector<int>& dims() const { return dims_; }
+  bool splittable() const { return splittable_; }
+  const std::vector<int>& sides() const { return sides_; }
+
+  bool pruned = false;         // some hypothesis certainly fails
+  bool certain = true;         // every hypothesis certainly holds (meaningful at points)
+  bool indeterminate = false;  // the control map could not be formed
+  /// First step whose lower (side −1) or upper (+1) binding row is undecided and free.
+  int undecided_step = -1, undecided_side = 0;
+  bool has_width = false;
+  T width;
+  const std::vector<Conclusion<T>>& conclusions() const { return conclusions_; }
+  /// Hypotheses g ≤ 0: L(σ_i) − U(σ_i), and for forced cases L_t − L_s, U_r − U_t.
+  const std::vector<T>& gaps() const { return gaps_; }
+
+  /// Free-control mode: the last control is replaced by a fresh variable over its range
+  /// (seed dimension n + m − 1), or by `fixed_last_u` at a point; the conclusions are then
+  /// functions of (σ0, θ_<m−1, u_{m−1}) evaluated over a superset of the real ones.
+  bool free_last = false;
+  double fixed_last_u = std::numeric_limits<double>::quiet_NaN();
+  Interval last_u_range;
+
+  void Run(const T* vars, const Cases& cases) {
+    pruned = false;
+    certain = true;
+    indeterminate = false;
+    undecided_step = -1;
+    undecided_side = 0;
+    has_width = false;
+    conclusions_.clear();
+    gaps_.clear();
+    std::array<T, kNumStateDims> s{T(0.0), T(0.0), T(0.0)};
+    for (size_t i = 0; i < dims_.size(); ++i) s[static_cast<size_t>(dims_[i])] = vars[i];
+    for (int i = 0; i < m_; ++i) {
+      if (i > 0) ClampToDomain(&s);
+      T lo, hi;
+      if (!ControlRange(s, i, cases, &lo, &hi)) {
+        indeterminate = true;
+        certain = false;
+        return;
+      }
+      const T& theta = vars[dims_.size() + static_cast<size_t>(i)];
+      // u = L + θ W. Wherever the hypothesis L ≤ U holds this is L + θ (U − L). For steps
+      // before the last, W = max(U − L, 0) keeps u at L where the hypothesis fails, so
+      // ∂u/∂θ_i ≥ 0 everywhere (monotonicity in θ_i follows the sign of ∂/∂u_i). For the last
+      // step W = U − L: along a change of θ_{m−1} alone, W is constant and ≥ 0 on every point
+      // where the hypotheses hold, which is all the monotonicity test needs there; keeping W
+      // smooth lets the Lagrangian relaxation with g = L − U handle the rest linearly.
+      const T w = i + 1 < m_ ? fmax(hi - lo, T(0.0)) : hi - lo;
+      T u = lo + theta * w;
+      if constexpr (std::is_same_v<T, IntervalJet>) {
+        // Extra seed: ∂/∂u_i with the path before it fixed (dimension n + i), whose sign is
+        // that of ∂/∂θ_i (θ_i enters only through u_i, with factor max(U − L, 0) ≥ 0).
+        const int seed = static_cast<int>(dims_.size()) + m_ + i;
+        if (seed < kMaxJetDims) u.SetGradient(seed, Interval(1.0));
+        if (free_last && i + 1 == m_) {
+          last_u_range = u.value();
+          u = seed < kMaxJetDims ? IntervalJet::Variable(u.value(), seed)
+                                 : IntervalJet::Constant(u.value());
+        }
+      } else {
+        if (i + 1 == m_ && !std::isnan(fixed_last_u)) u = T(fixed_last_u);
+      }
+      s = Step(s, u, system_->dt);
+    }
+    for (const T& g : gaps_) {
+      if (g.lower() > 0.0) pruned = true;
+      if (!(g.upper() <= 0.0)) certain = false;
+    }
+    Conclude(s);
+  }
+
+ private:
+  void ClampToDomain(std::array<T, kNumStateDims>* s) {
+    for (int d : dims_) {
+      const Interval& D = system_->domain[static_cast<size_t>(d)];
+      T& x = (*s)[static_cast<size_t>(d)];
+      if (x.lower() > D.upper() || x.upper() < D.lower()) pruned = true;
+      if (!(x.lower() >= D.lower() && x.upper() <= D.upper())) {
+        certain = false;
+        x = fmin(fmax(x, T(D.lower())), T(D.upper()));
+      }
+    }
+  }
+
+  // [L, U] at step i; adds the hypotheses to gaps_. False when it cannot be formed (a
+  // coefficient of undecided sign, or a side unbounded).
+  bool ControlRange(const std::array<T, kNumStateDims>& s, int step, const Cases& cases, T* lo,
+                    T* hi) {
+    const auto& values = rows_.Evaluate(s);
+    const int forced_lo = cases.lower[static_cast<size_t>(step)];
+    const int forced_hi = cases.upper[static_cast<size_t>(step)];
+    bool have_lo = false, have_hi = false, ok = true;
+    bool lo_undecided = false, hi_undecided = false;
+    bool any_unknown_lo = false, any_unknown_hi = false;
+    double hi_unknown_lower = kInf, lo_unknown_upper = -kInf;
+    for (size_t k = 0; k < values.size(); ++k) {
+      const JointRowValue<T>& v = values[k];
+      bounds_[k].valid = false;
+      if (v.active == Truth::kFalse) continue;
+      if (v.active == Truth::kUnknown) certain = false;
+      const double al = v.a.lower(), au = v.a.upper();
+      if (al == 0.0 && au == 0.0) {
+        if (v.b.upper() < 0.0 && v.active == Truth::kTrue) pruned = true;
+        if (!(v.b.lower() >= 0.0)) certain = false;
+        continue;
+      }
+      if (!(al > 0.0) && !(au < 0.0)) {
+        ok = false;
+        continue;
+      }
+      const T bound = v.b / v.a;
+      bounds_[k] = {true, al > 0.0, bound};
+      if (al > 0.0) {
+        if (v.active == Truth::kTrue) {
+          if (have_hi && !(bound.upper() <= hi->lower() || hi->upper() <= bound.lower()))
+            hi_undecided = true;
+          if (forced_hi < 0) *hi = have_hi ? fmin(*hi, bound) : bound;
+          have_hi = true;
+        } else {
+          any_unknown_hi = true;
+          hi_unknown_lower = std::min(hi_unknown_lower, bound.lower());
+        }
+      } else {
+        if (v.active == Truth::kTrue) {
+          if (have_lo && !(bound.lower() >= lo->upper() || lo->lower() >= bound.upper()))
+            lo_undecided = true;
+          if (forced_lo < 0) *lo = have_lo ? fmax(*lo, bound) : bound;
+          have_lo = true;
+        } else {
+          any_unknown_lo = true;
+          lo_unknown_upper = std::max(lo_unknown_upper, bound.upper());
+        }
+      }
+    }
+    // Forced cases: the bound is the forced row's; the others lie beyond it (hypotheses).
+    if (forced_lo >= 0) {
+      const auto& f = bounds_[static_cast<size_t>(forced_lo)];
+      if (!f.valid || f.upper) return false;
+      *lo = f.value;
+      for (const auto& b : bounds_)
+        if (b.valid && !b.upper && &b != &f) gaps_.push_back(b.value - *lo);
+    }
+    if (forced_hi >= 0) {
+      const auto& f = bounds_[static_cast<size_t>(forced_hi)];
+      if (!f.valid || !f.upper) return false;
+      *hi = f.value;
+      for (const auto& b : bounds_)
+        if (b.valid && b.upper && &b != &f) gaps_.push_back(*hi - b.value);
+    }
+    if (any_unknown_hi && have_hi) *hi = T(std::min(hi->lower(), hi_unknown_lower), hi->upper());
+    if (any_unknown_lo && have_lo) *lo = T(lo->lower(), std::max(lo->upper(), lo_unknown_upper));
+    if (!ok || !have_lo || !have_hi) return false;
+    if (!std::isfinite(lo->lower()) || !std::isfinite(hi->upper())) return false;
+    if (undecided_step < 0 && splittable_) {
+      if (lo_undecided && forced_lo < 0) {
+        undecided_step = step;
+        undecided_side = -1;
+      } else if (hi_undecided && forced_hi < 0) {
+        undecided_step = step;
+        undecided_side = 1;
+      }
+    }
+    gaps_.push_back(*lo - *hi);
+    return true;
+  }
+
+  void Conclude(const std::array<T, kNumStateDims>& s) {
+    for (int d : dims_) {
+      const Interval& D = system_->domain[static_cast<size_t>(d)];
+      const T& x = s[static_cast<size_t>(d)];
+      conclusions_.push_back({{ConclusionId::kDomainUpper, d, -1}, T(D.upper()) - x});
+      conclusions_.push_back({{ConclusionId::kDomainLower, d, -1}, x - T(D.lower())});
+    }
+    const auto& values = rows_.Evaluate(s);
+    uppers_.clear();
+    lowers_.clear();
+    for (size_t k = 0; k < values.size(); ++k) {
+      const JointRowValue<T>& v = values[k];
+      const int row = system_->rows[k];
+      if (v.active == Truth::kFalse) continue;
+      const double al = v.a.lower(), au = v.a.upper();
+      if (al == 0.0 && au == 0.0) {
+        conclusions_.push_back({{ConclusionId::kConstantRow, row, -1}, v.b});
+        continue;
+      }
+      if (!(al > 0.0) && !(au < 0.0)) {
+        conclusions_.push_back({{ConclusionId::kIndeterminate, row, -1}, T(-kInf, kInf)});
+        continue;
+      }
+      const T bound = v.b / v.a;
+      if (al > 0.0) {
+        uppers_.push_back({row, bound});
+      } else {
+        lowers_.push_back({row, bound});
+      }
+    }
+    for (const auto& [r, ub] : uppers_)
+      for (const auto& [l, lb] : lowers_)
+        conclusions_.push_back({{ConclusionId::kPair, r, l}, ub - lb});
+    if (!uppers_.empty() && !lowers_.empty()) {
+      T u = uppers_[0].second, l = lowers_[0].second;
+      for (size_t k = 1; k < uppers_.size(); ++k) u = fmin(u, uppers_[k].second);
+      for (size_t k = 1; k < lowers_.size(); ++k) l = fmax(l, lowers_[k].second);
+      width = u - l;
+      has_width = true;
+    }
+  }
+
+  struct Bound {
+    bool valid = false;
+    bool upper = false;
+    T value;
+  };
+  const JointSystem* system_;
+  JointRowEvaluator<T> rows_;
+  int m_;
+  std::vector<int> sides_;
+  bool splittable_ = false;
+  std::vector<int> dims_;
+  std::vector<Conclusion<T>> conclusions_;
+  std::vector<T> gaps_;
+  std::vector<Bound> bounds_;
+  std::vector<std::pair<int, T>> uppers_, lowers_;
+};
+
+struct Box {
+  std::array<Interval, kMaxJetDims> x;
+  Cases cases;
+  int depth = 0;
+};
+
+struct Engine {
+  Engine(const constraints::ConstraintSet& set, const JointSystem& system, int m)
+      : jet(set, system, m), point(set, system, m) {
+    n = jet.num_state_vars() + m;
+  }
+  PathEvaluator<IntervalJet> jet;
+  PathEvaluator<Interval> point;
+  int n = 0;
+
+  void RunJet(const Box& box) {
+    IntervalJet vars[kMaxJetDims];
+    for (int i = 0; i < n; ++i) {
+      const Interval& x = box.x[static_cast<size_t>(i)];
+      vars[i] = x.IsPoint() ? IntervalJet::Constant(x) : IntervalJet::Variable(x, i);
+    }
+    jet.Run(vars, box.cases);
+  }
+  void RunPoint(const std::array<double, kMaxJetDims>& p, const Cases& cases,
+                double last_u = std::numeric_limits<double>::quiet_NaN()) {
+    Interval vars[kMaxJetDims];
+    for (int i = 0; i < n; ++i) vars[i] = Interval(p[static_cast<size_t>(i)]);
+    point.fixed_last_u = last_u;
+    point.Run(vars, cases);
+    point.fixed_last_u = std::numeric_limits<double>::quiet_NaN();
+  }
+  void RunJetFree(const Box& box) {
+    jet.free_last = true;
+    RunJet(box);
+    jet.free_last = false;
+  }
+};
+
+using Coords = std::array<Interval, kMaxJetDims>;
+using Point = std::array<double, kMaxJetDims>;
+
+double MeanValueLower(const IntervalJet& f, const Interval& at_centre, const Coords& box,
+                      const Point& centre, int n) {
+  Interval acc = at_centre;
+  for (int i = 0; i < f.dims() && i < n; ++i) {
+    const Interval& x = box[static_cast<size_t>(i)];
+    if (x.IsPoint()) continue;
+    acc = acc + f.grad(i) * (x - Interval(centre[static_cast<size_t>(i)]));
+  }
+  return acc.lower();
+}
+
+// Lower bound of c + λ g over the box by the mean-value form, for the Lagrangian relaxation
+// of a conclusion c ≥ 0 under a hypothesis g ≤ 0 (λ ≥ 0: where g ≤ 0, c ≥ c + λ g).
+double RelaxedMeanValueLower(const IntervalJet& c, const Interval& c_centre, const IntervalJet& g,
+                             const Interval& g_centre, double lambda, const Coords& box,
+                             const Point& centre, int n) {
+  const Interval l(lambda);
+  Interval acc = c_centre + l * g_centre;
+  const int dims = std::max(c.dims(), g.dims());
+  for (int i = 0; i < dims && i < n; ++i) {
+    const Interval& x = box[static_cast<size_t>(i)];
+    if (x.IsPoint()) continue;
+    const Interval gc = i < c.dims() ? c.grad(i) : Interval(0.0);
+    const Interval gg = i < g.dims() ? g.grad(i) : Interval(0.0);
+    acc = acc + (gc + l * gg) * (x - Interval(centre[static_cast<size_t>(i)]));
+  }
+  return acc.lower();
+}
+
+}  // namespace
+
+std::string DescribeConclusion(const constraints::ConstraintSet& set, const ConclusionId& id) {
+  auto label = [&](int row) {
+    return row >= 0 && row < set.num_rows() ? set.rows()[static_cast<size_t>(row)].label
+                                            : std::string("?");
+  };
+  switch (id.kind) {
+    case ConclusionId::kDomainLower:
+      return std::string(StateDimName(id.a)) + " >= its lower limit";
+    case ConclusionId::kDomainUpper:
+      return std::string(StateDimName(id.a)) + " <= its upper limit";
+    case ConclusionId::kPair:
+      return label(id.a) + " (upper bound) >= " + label(id.b) + " (lower bound)";
+    case ConclusionId::kConstantRow:
+      return label(id.a) + " holds (it does not depend on u)";
+    case ConclusionId::kIndeterminate:
+      return label(id.a) + " has a coefficient of u of undecided sign";
+  }
+  return "?";
+}
+
+const char* BnbStatusName(BnbStatus status) {
+  switch (status) {
+    case BnbStatus::kProved:
+      return "proved";
+    case BnbStatus::kCounterexample:
+      return "counterexample";
+    case BnbStatus::kTight:
+      return "tight";
+    case BnbStatus::kUndecided:
+      return "undecided";
+    case BnbStatus::kBudget:
+      return "budget";
+  }
+  return "?";
+}
+
+const char* InductionStatusName(InductionStatus status) {
+  switch (status) {
+    case InductionStatus::kProved:
+      return "proved";
+    case InductionStatus::kBaseViolation:
+      return "base_violation";
+    case InductionStatus::kNotInductive:
+      return "not_inductive";
+    case InductionStatus::kTight:
+      return "tight";
+    case InductionStatus::kInconclusive:
+      return "inconclusive";
+  }
+  return "?";
+}
+
+BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSystem& system,
+                           const std::array<Interval, kNumStateDims>& x0, int m,
+                           const InductionOptions& options) {
+  BnbOutcome out;
+  out.steps = m;
+  out.min_margin_proved = kInf;
+  out.min_width_sampled = kInf;
+  Engine engine(set, system, m);
+  const int n = engine.n;
+  if (n > kMaxJetDims) {
+    out.status = BnbStatus::kUndecided;
+    return out;
+  }
+  Box root;
+  for (int i = 0; i < engine.jet.num_state_vars(); ++i)
+    root.x[static_cast<size_t>(i)] =
+        x0[static_cast<size_t>(engine.jet.dims()[static_cast<size_t>(i)])];
+  for (int i = engine.jet.num_state_vars(); i < n; ++i)
+    root.x[static_cast<size_t>(i)] = Interval(0.0, 1.0);
+  Point min_width{};
+  for (int i = 0; i < n; ++i) {
+    const Interval& x = root.x[static_cast<size_t>(i)];
+    min_width[static_cast<size_t>(i)] =
+        std::max(x.width() * std::ldexp(1.0, -42), 1e-15 * std::max(1.0, std::fabs(x.mid())));
+  }
+  auto to_vector = [n](const Point& p) { return std::vector<double>(p.begin(), p.begin() + n); };
+  auto centre_of = [n](const Box& box) {
+    Point c{};
+    for (int i = 0; i < n; ++i) c[static_cast<size_t>(i)] = box.x[static_cast<size_t>(i)].mid();
+    return c;
+  };
+  const int num_state = engine.jet.num_state_vars();
+  // The derivative whose sign decides monotonicity in box dimension i: for θ_i, that of
+  // ∂/∂u_i when the jet carries it (same sign, tighter enclosure).
+  auto monotone_grad = [n, num_state](const IntervalJet& h, int i) -> const Interval& {
+    const int seed = i >= num_state ? n + (i - num_state) : -1;
+    if (seed >= 0 && seed < h.dims()) return h.grad(seed);
+    return h.grad(i);
+  };
+  auto find_conclusion = [](const std::vector<Conclusion<IntervalJet>>& cs,
+                            const ConclusionId& id) -> const IntervalJet* {
+    for (const auto& c : cs)
+      if (c.id == id) return &c.value;
+    return nullptr;
+  };
+  // Lower bound over `box` of h = c_id + λ g_gap (λ = 0: the conclusion alone; λ > 0: its
+  // Lagrangian relaxation with the hypothesis g ≤ 0, valid where the hypotheses hold), by the
+  // natural extension, the mean-value form, and the monotonicity test: where ∂h/∂x_i has a
+  // fixed sign on the box, the minimum over the box lies on a face, bounded recursively.
+  std::function<double(const Box&, const ConclusionId&, double, size_t, int)> bound_on =
+      [&](const Box& box, const ConclusionId& id, double lambda, size_t gap, int depth) -> double {
+    engine.RunJet(box);
+    if (engine.jet.indeterminate) return -kInf;
+    const IntervalJet* c = find_conclusion(engine.jet.conclusions(), id);
+    if (c == nullptr) return -kInf;
+    IntervalJet h = *c;
+    const double requested = lambda;
+    if (lambda < 0.0) {
+      // Automatic multiplier: the λ ≥ 0 that best cancels the first-order variation of c
+      // along g over the box (least squares on gradient midpoints, weighted by widths).
+      if (gap >= engine.jet.gaps().size()) return -kInf;
+      const IntervalJet& g = engine.jet.gaps()[gap];
+      double num = 0.0, den = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double w =
+            box.x[static_cast<size_t>(i)].upper() - box.x[static_cast<size_t>(i)].lower();
+        const double gc = i < c->dims() ? c->grad(i).mid() : 0.0;
+        const double gg = i < g.dims() ? g.grad(i).mid() : 0.0;
+        num += gc * gg * w * w;
+        den += gg * gg * w * w;
+      }
+      lambda = den > 0.0 && std::isfinite(num) ? std::max(0.0, -num / den) : 0.0;
+    }
+    if (lambda > 0.0) {
+      if (gap >= engine.jet.gaps().size()) return -kInf;
+      h = h + IntervalJet(lambda) * engine.jet.gaps()[gap];
+    }
+    double lower = h.lower();
+    if (lower >= 0.0 || !h.smooth()) return lower;
+    const Point centre = centre_of(box);
+    engine.RunPoint(centre, box.cases);
+    const Conclusion<Interval>* pc = nullptr;
+    for (const auto& x : engine.point.conclusions())
+      if (x.id == id) pc = &x;
+    if (pc == nullptr) return lower;
+    Interval hc = pc->value;
+    if (lambda > 0.0) {
+      if (gap >= engine.point.gaps().size()) return lower;
+      hc = hc + Interval(lambda) * engine.point.gaps()[gap];
+    }
+    lower = std::max(lower, MeanValueLower(h, hc, box.x, centre, n));
+    if (lower >= 0.0 || depth >= 3) return lower;
+    Box face = box;
+    bool reduced = false;
+    for (int i = 0; i < n && i < h.dims(); ++i) {
+      const Interval& x = box.x[static_cast<size_t>(i)];
+      if (x.IsPoint()) continue;
+      const Interval& g = monotone_grad(h, i);
+      if (g.lower() >= 0.0) {
+        face.x[static_cast<size_t>(i)] = Interval(x.lower());
+        reduced = true;
+      } else if (g.upper() <= 0.0) {
+        face.x[static_cast<size_t>(i)] = Interval(x.upper());
+        reduced = true;
+      }
+    }
+    if (reduced) lower = std::max(lower, bound_on(face, id, requested, gap, depth + 1));
+    return lower;
+  };
+
+  // Lower bound with the last control as a free variable over its range (mean-value form in
+  // (σ0, θ_<m−1, u_{m−1})): loses the link between u and σ but cancels u where the conclusion
+  // depends on it only through a difference (e.g. F_A's two sides).
+  auto free_bound = [&](const Box& box, const ConclusionId& id) -> double {
+    engine.RunJetFree(box);
+    if (engine.jet.indeterminate) return -kInf;
+    const IntervalJet* c = find_conclusion(engine.jet.conclusions(), id);
+    if (c == nullptr) return -kInf;
+    const IntervalJet h = *c;
+    const Interval range = engine.jet.last_u_range;
+    double lower = h.lower();
+    if (lower >= 0.0 || !h.smooth() || !std::isfinite(range.lower()) ||
+        !std::isfinite(range.upper()))
+      return lower;
+    const Point centre = centre_of(box);
+    const double u_mid = range.mid();
+    engine.RunPoint(centre, box.cases, u_mid);
+    const Conclusion<Interval>* pc = nullptr;
+    for (const auto& x : engine.point.conclusions())
+      if (x.id == id) pc = &x;
+    if (pc == nullptr) return lower;
+    Interval acc = pc->value;
+    for (int i = 0; i < n && i < h.dims(); ++i) {
+      const Interval& x = box.x[static_cast<size_t>(i)];
+      if (i >= num_state + m - 1 || x.IsPoint()) continue;  // θ_{m−1} is replaced by u
+      acc = acc + h.grad(i) * (x - Interval(centre[static_cast<size_t>(i)]));
+    }
+    const int seed = n + m - 1;
+    if (seed < h.dims()) acc = acc + h.grad(seed) * (range - Interval(u_mid));
+    return std::max(lower, acc.lower());
+  };
+
+  struct Analysis {
+    bool pruned = false, proved = false;
+    double worst = kInf, margin = kInf;
+    int worst_index = -1;
+    int undecided_step = -1, undecided_side = 0;
+  };
+  std::vector<Conclusion<IntervalJet>> cs;
+  std::vector<IntervalJet> gaps;
+  std::vector<Conclusion<Interval>> pcs;
+  std::vector<Interval> pgaps;
+  auto analyse = [&](const Box& box, bool thorough) {
+    Analysis a;
+    engine.RunJet(box);
+    if (engine.jet.pruned) {
+      a.pruned = true;
+      return a;
+    }
+    a.undecided_step = engine.jet.undecided_step;
+    a.undecided_side = engine.jet.undecided_side;
+    const bool indeterminate = engine.jet.indeterminate;
+    cs = engine.jet.conclusions();
+    gaps = engine.jet.gaps();
+    const Point centre = centre_of(box);
+    bool centre_done = false;
+    auto ensure_centre = [&] {
+      if (centre_done) return;
+      engine.RunPoint(centre, box.cases);
+      pcs = engine.point.conclusions();
+      pgaps = engine.point.gaps();
+      centre_done = true;
+    };
+    // Hypotheses by mean-value form: prune where some g > 0 on the whole box.
+    for (size_t i = 0; i < gaps.size(); ++i) {
+      const IntervalJet& g = gaps[i];
+      if (g.upper() < 0.0 || !g.smooth()) continue;
+      ensure_centre();
+      if (pgaps.size() != gaps.size()) break;
+      if (MeanValueLower(g, pgaps[i], box.x, centre, n) > 0.0) {
+        a.pruned = true;
+        return a;
+      }
+    }
+    if (indeterminate) return a;
+    // Pass 1: natural, mean-value and cheap relaxations for every conclusion.
+    std::vector<double> lowers(cs.size());
+    for (size_t k = 0; k < cs.size(); ++k) {
+      const IntervalJet& c = cs[k].value;
+      double lower = c.lower();
+      if (lower < 0.0 && c.smooth() && cs[k].id.kind != ConclusionId::kIndeterminate) {
+        ensure_centre();
+        if (pcs.size() == cs.size() && pcs[k].id == cs[k].id && pgaps.size() == gaps.size()) {
+          lower = std::max(lower, MeanValueLower(c, pcs[k].value, box.x, centre, n));
+          for (size_t i = 0; lower < 0.0 && i < gaps.size(); ++i) {
+            if (!gaps[i].smooth()) continue;
+            for (double lambda = 0.25; lambda <= 4096.0 && lower < 0.0; lambda *= 2.0)
+              lower = std::max(lower, RelaxedMeanValueLower(c, pcs[k].value, gaps[i], pgaps[i],
+                                                            lambda, box.x, centre, n));
+          }
+        }
+      }
+      lowers[k] = lower;
+    }
+    // Pass 2: the expensive bounds (monotonicity test, automatic relaxation, free control)
+    // on the failing conclusions, worst first, while the box may still be proved.
+    std::vector<size_t> order(cs.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(),
+              [&](size_t x, size_t y) { return lowers[x] < lowers[y]; });
+    a.proved = true;
+    for (size_t k : order) {
+      double lower = lowers[k];
+      if (lower < 0.0 && thorough && a.proved && cs[k].id.kind != ConclusionId::kIndeterminate) {
+        const ConclusionId id = cs[k].id;
+        if (cs[k].value.smooth()) {
+          lower = std::max(lower, bound_on(box, id, 0.0, 0, 0));
+          for (size_t i = 0; lower < 0.0 && i < gaps.size(); ++i)
+            if (gaps[i].upper() >= 0.0) lower = std::max(lower, bound_on(box, id, -1.0, i, 0));
+        }
+        if (lower < 0.0 && m > 0) lower = std::max(lower, free_bound(box, id));
+        lowers[k] = lower;
+      }
+      if (lower < 0.0) a.proved = false;
+    }
+    for (size_t k = 0; k < cs.size(); ++k) {
+      if (cs[k].id.kind == ConclusionId::kPair) a.margin = std::min(a.margin, lowers[k]);
+      if (lowers[k] < a.worst) {
+        a.worst = lowers[k];
+        a.worst_index = static_cast<int>(k);
+      }
+    }
+    return a;
+  };
+  // Checks a point: a counterexample or a tight spot ends the search.
+  auto check_point = [&](const Point& p, const Cases& cases) -> bool {
+    engine.RunPoint(p, cases);
+    const PathEvaluator<Interval>& pt = engine.point;
+    if (!pt.certain || pt.pruned || pt.indeterminate) return false;
+    if (pt.has_width && pt.width.mid() < out.min_width_sampled) {
+      out.min_width_sampled = pt.width.mid();
+      out.min_width_point = to_vector(p);
+    }
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const Conclusion<Interval>& c : pt.conclusions()) {
+        if (c.id.kind == ConclusionId::kIndeterminate) continue;
+        const bool fails = pass == 0 ? c.value.upper() < 0.0 : c.value.lower() < 0.0;
+        if (!fails) continue;
+        // pass 0: certainly negative; pass 1: encloses 0 (zero within rounding).
+        out.status = pass == 0 ? BnbStatus::kCounterexample : BnbStatus::kTight;
+        out.point = to_vector(p);
+        out.failing = c.id;
+        out.failing_value = c.value.mid();
+        return true;
+      }
+    }
+    return false;
+  };
+  auto splittable = [&](const Box& box, int i) {
+    const Interval& x = box.x[static_cast<size_t>(i)];
+    return x.upper() - x.lower() > min_width[static_cast<size_t>(i)];
+  };
+  auto halves = [](const Box& box, int i) {
+    const Interval& x = box.x[static_cast<size_t>(i)];
+    const double mid = x.mid();
+    std::pair<Box, Box> h{box, box};
+    h.first.x[static_cast<size_t>(i)] = Interval(x.lower(), mid);
+    h.second.x[static_cast<size_t>(i)] = Interval(mid, x.upper());
+    h.first.depth = h.second.depth = box.depth + 1;
+    return h;
+  };
+  auto emit = [&](ProofNode node) {
+    if (options.keep_tree && static_cast<long>(out.tree.size()) < options.max_kept_nodes)
+      out.tree.push_back(std::move(node));
+  };
+  const std::vector<int>& sides = engine.jet.sides();
+
+  std::vector<Box> stack;
+  stack.push_back(root);
+  while (!stack.empty()) {
+    const Box box = stack.back();
+    stack.pop_back();
+    ++out.boxes;
+    if ((out.boxes & 1023) == 0) {
+      if (std::chrono::steady_clock::now() > options.deadline || out.boxes > options.max_boxes) {
+        out.status = BnbStatus::kBudget;
+        out.tree.clear();
+        return out;
+      }
+      if (options.progress && out.boxes % 20480 == 0) options.progress(0, m, out.boxes);
+    }
+    const Analysis a = analyse(box, true);
+    if (a.pruned || a.proved) {
+      ++out.leaves;
+      ProofNode leaf;
+      leaf.kind = a.pruned ? ProofNode::kPruned : ProofNode::kProved;
+      if (a.proved) {
+        leaf.margin = a.margin;
+        out.min_margin_proved = std::min(out.min_margin_proved, a.margin);
+      }
+      emit(std::move(leaf));
+      continue;
+    }
+    const bool have_failing = a.worst_index >= 0;
+    IntervalJet failing;
+    ConclusionId failing_id{ConclusionId::kIndeterminate};
+    if (have_failing) {
+      failing = cs[static_cast<size_t>(a.worst_index)].value;
+      failing_id = cs[static_cast<size_t>(a.worst_index)].id;
+    }
+    const bool smooth = have_failing && failing.smooth();
+    // Look for a counterexample or a tight spot: the centre, and the corner where the
+    // failing conclusion's linearisation is smallest (every corner when not smooth).
+    const Point centre = centre_of(box);
+    if (check_point(centre, box.cases)) return out;
+    if (smooth) {
+      Point corner = centre;
+      for (int i = 0; i < n && i < failing.dims(); ++i) {
+        const Interval& g = monotone_grad(failing, i);
+        if (g.lower() >= 0.0)
+          corner[static_cast<size_t>(i)] = box.x[static_cast<size_t>(i)].lower();
+        if (g.upper() <= 0.0)
+          corner[static_cast<size_t>(i)] = box.x[static_cast<size_t>(i)].upper();
+      }
+      if (corner != centre && check_point(corner, box.cases)) return out;
+    } else if (n <= 4) {
+      for (int mask = 0; mask < (1 << n); ++mask) {
+        Point corner = centre;
+        for (int i = 0; i < n; ++i)
+          corner[static_cast<size_t>(i)] = (mask >> i) & 1 ? box.x[static_cast<size_t>(i)].upper()
+                                                           : box.x[static_cast<size_t>(i)].lower();
+        if (check_point(corner, box.cases)) return out;
+      }
+    }
+    // Case split on the binding row where the bound of the admissible interval is a kink.
+    if (a.undecided_step >= 0) {
+      ProofNode node;
+      node.kind = ProofNode::kCases;
+      node.step = a.undecided_step;
+      node.side = a.undecided_side;
+      std::vector<Box> children;
+      for (size_t k = 0; k < sides.size(); ++k) {
+        if (sides[k] != node.side) continue;
+        node.rows.push_back(system.rows[k]);
+        Box child = box;
+        child.depth = box.depth + 1;
+        auto& slot = node.side < 0 ? child.cases.lower : child.cases.upper;
+        slot[static_cast<size_t>(node.step)] = static_cast<std::int8_t>(k);
+        children.push_back(child);
+      }
+      emit(std::move(node));
+      for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back(*it);
+      continue;
+    }
+    // Bisect: where the failing conclusion varies most (smear); when it is not smooth, the
+    // dimension whose halving improves its worst lower bound most.
+    int split = -1;
+    double best = -kInf;
+    if (smooth) {
+      for (int i = 0; i < n; ++i) {
+        if (!splittable(box, i)) continue;
+        const Interval& x = box.x[static_cast<size_t>(i)];
+        const Interval g = i < failing.dims() ? failing.grad(i) : Interval(0.0);
+        if (i >= num_state) {
+          // Never cut a θ in which the failing conclusion is monotone: the monotonicity test
+          // reduces it to a face (u = L or u = U) exactly.
+          const Interval& gm = monotone_grad(failing, i);
+          if (gm.lower() >= 0.0 || gm.upper() <= 0.0) continue;
+        }
+        const double score =
+            std::max(std::fabs(g.lower()), std::fabs(g.upper())) * (x.upper() - x.lower());
+        if (score > best) {
+          best = score;
+          split = i;
+        }
+      }
+      if (best <= 0.0) split = -1;
+    }
+    if (split < 0) {
+      best = -kInf;
+      double state_rel = 0.0;  // largest relative width of a splittable state dimension
+      for (int i = 0; i < num_state; ++i)
+        if (splittable(box, i))
+          state_rel = std::max(state_rel, box.x[static_cast<size_t>(i)].width() /
+                                              root.x[static_cast<size_t>(i)].width());
+      for (int i = 0; i < n; ++i) {
+        if (!splittable(box, i)) continue;
+        // Without gradient information, cut the state first: the controls θ are reduced to
+        // faces by the monotonicity test wherever the conclusions are monotone in u.
+        if (i >= num_state && state_rel * 1024.0 >= box.x[static_cast<size_t>(i)].width()) continue;
+        const auto [lo_half, hi_half] = halves(box, i);
+        const Analysis al = analyse(lo_half, false);
+        const Analysis ah = analyse(hi_half, false);
+        const double sl = al.pruned || al.proved ? kInf : al.worst;
+        const double sh = ah.pruned || ah.proved ? kInf : ah.worst;
+        const double w0 = root.x[static_cast<size_t>(i)].width();
+        const double score = std::min(sl, sh) + 1e-3 * std::min(std::max(sl, sh), 1e300) +
+                             1e-12 * (box.x[static_cast<size_t>(i)].width() / w0);
+        if (score > best) {
+          best = score;
+          split = i;
+        }
+      }
+    }
+    if (split < 0) {
+      // At the resolution limit: zero within resolution is tight, anything else undecided.
+      out.point = to_vector(centre);
+      out.failing = failing_id;
+      out.failing_value = a.worst;
+      out.status = a.worst >= -1e-9 ? BnbStatus::kTight : BnbStatus::kUndecided;
+      out.tree.clear();
+      return out;
+    }
+    auto [lo_half, hi_half] = halves(box, split);
+    ProofNode node;
+    node.kind = ProofNode::kSplit;
+    node.dim = split;
+    node.at = lo_half.x[static_cast<size_t>(split)].upper();
+    emit(std::move(node));
+    stack.push_back(hi_half);
+    stack.push_back(lo_half);
+  }
+  out.status = BnbStatus::kProved;
+  if (!std::isfinite(out.min_width_sampled)) out.min_width_sampled = out.min_margin_proved;
+  return out;
+}
+
+InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
+                                        const JointSystem& system, const JointInitialBox& initial,
+                                        const InductionOptions& options) {
+  InductionResult result;
+  if (!system.HasFiniteDomain()) {
+    result.status = InductionStatus::kInconclusive;
+    result.reason = "a tracked state dimension of joint " + system.joint_name +
+                    " has no finite limit, so the domain D is unbounded";
+    return result;
+  }
+  const int max_k = std::min(options.max_k, kMaxJetDims - system.num_tracked());
+  for (int k = 1; k <= max_k; ++k) {
+    result.k = k;
+    // Base: Q on every state reachable in fewer than k steps from the initial set.
+    const int m_base = k - 1;
+    InductionOptions base_options = options;
+    base_options.keep_tree = false;
+    base_options.progress = options.progress
+                                ? std::function<void(int, int, long)>(
+                                      [&](int, int m, long b) { options.progress(k, m, b); })
+                                : nullptr;
+    BnbOutcome base = ProveObligation(set, system, initial.box, m_base, base_options);
+    result.total_boxes += base.boxes;
+    if (base.status != BnbStatus::kProved) {
+      result.last_failure = base;
+      result.failure_in_base = true;
+      if (base.status == BnbStatus::kCounterexample &&
+          base.failing.kind != ConclusionId::kDomainLower &&
+          base.failing.kind != ConclusionId::kDomainUpper) {
+        result.status = InductionStatus::kBaseViolation;
+        result.reason = "a state reachable in " + std::to_string(m_base) +
+                        " steps from the initial set has an empty admissible set";
+      } else if (base.status == BnbStatus::kCounterexample) {
+        result.status = InductionStatus::kInconclusive;
+        result.reason = "a state reachable in " + std::to_string(m_base) +
+                        " steps from the initial set leaves the e-state limits (" +
+                        DescribeConclusion(set, base.failing) + " fails)";
+      } else if (base.status == BnbStatus::kTight) {
+        result.status = InductionStatus::kTight;
+        result.reason = "tight: margin 0 within rounding (" +
+                        DescribeConclusion(set, base.failing) +
+                        ") on a state reachable from the initial set";
+      } else {
+        result.status = InductionStatus::kInconclusive;
+        result.reason = std::string("base case ") + BnbStatusName(base.status);
+      }
+      return result;
+    }
+    InductionOptions step_options = options;
+    step_options.progress = base_options.progress;
+    BnbOutcome step = ProveObligation(set, system, system.domain, k, step_options);
+    result.total_boxes += step.boxes;
+    if (step.status == BnbStatus::kProved) {
+      result.status = InductionStatus::kProved;
+      result.step = std::move(step);
+      return result;
+    }
+    result.last_failure = step;
+    result.failure_in_base = false;
+    if (step.status == BnbStatus::kCounterexample) {
+      result.status = InductionStatus::kNotInductive;
+      result.reason = "counterexample to induction at k = " + std::to_string(k) + " (" +
+                      DescribeConclusion(set, step.failing) + " fails)";
+      continue;
+    }
+    if (step.status == BnbStatus::kTight) {
+      result.status = InductionStatus::kTight;
+      result.reason = "tight: margin 0 within rounding (" + DescribeConclusion(set, step.failing) +
+                      " is 0 at a state of the induction step)";
+    } else if (step.status == BnbStatus::kBudget) {
+      result.status = InductionStatus::kInconclusive;
+      result.reason =
+          "time or box budget exhausted in the induction step at k = " + std::to_string(k);
+    } else {
+      result.status = InductionStatus::kInconclusive;
+      result.reason = "undecided box at the resolution limit in the induction step at k = " +
+                      std::to_string(k) + " (" + DescribeConclusion(set, step.failing) + ")";
+    }
+    return result;
+  }
+  return result;
+}
+
+PointPath PathOfPoint(const constraints::ConstraintSet& set, const JointSystem& system, int m,
+                      const std::vector<double>& point) {
+  PointPath path;
+  JointRowEvaluator<double> rows(set, system);
+  std::array<double, kNumStateDims> s{0.0, 0.0, 0.0};
+  size_t v = 0;
+  for (int d = 0; d < kNumStateDims; ++d)
+    if (system.tracked[static_cast<size_t>(d)]) s[static_cast<size_t>(d)] = point[v++];
+  path.states.push_back(s);
+  for (int i = 0; i < m; ++i) {
+    const AdmissibleInterval ai = PointAdmissibleInterval(system, rows.Evaluate(s));
+    const double theta = point[v + static_cast<size_t>(i)];
+    const double w = ai.upper - ai.lower;
+    const double u = ai.lower + theta * (i + 1 < m ? std::fmax(w, 0.0) : w);
+    path.controls.push_back(u);
+    s = Step(s, u, system.dt);
+    path.states.push_back(s);
+  }
+  return path;
+}
+
+}  // namespace ccert::reachability

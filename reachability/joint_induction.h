@@ -1,0 +1,154 @@
+// k-induction for the decoupled joint problem (DESIGN.md §3.2): proves that the admissible
+// interval of a joint is non-empty on every reachable state, by branch-and-bound with
+// interval arithmetic and mean-value forms over boxes of (σ0, θ_0 … θ_{k−1}).
+// Depends on constraints/ and reachability/ only.
+//
+// Soundness argument.
+// * Property. Q(σ) := σ ∈ D ∧ L(σ) ≤ U(σ), with D the box of the e-state limits (slightly
+//   widened, JointSystem::domain) over the tracked dimensions, and [L, U] the admissible
+//   interval of the joint's rows (inactive rows ignored). D is part of Q, so its invariance
+//   is proved, never assumed.
+// * Controls. Every admissible u at σ is u = L(σ) + θ (U(σ) − L(σ)) for some θ ∈ [0, 1].
+//   This map is one fixed function of (σ, θ) (the exact row semantics, guards included), so
+//   covering θ ∈ [0, 1]^k covers every admissible control sequence, and the hypothesis
+//   "u_i admissible" holds by construction wherever L ≤ U.
+// * Obligation. For m steps from a box X0: for all σ0 ∈ X0, θ ∈ [0, 1]^m, if Q(σ_i) for all
+//   i < m then Q(σ_m). Base: X0 = initial set, m = 0 … k−1. Step: X0 = D, m = k. Base and
+//   step together give Q on every reachable state (strong induction on the step count).
+// * Boxes. A box is pruned when a hypothesis certainly fails on all of it (L(σ_i) > U(σ_i) or
+//   σ_i ∉ D for some i < m); proved when every conclusion (D bounds of σ_m, and
+//   U_r(σ_m) − L_s(σ_m) ≥ 0 for every upper row r and lower row s, a = 0 rows b ≥ 0) has a
+//   non-negative lower bound, from the natural interval extension intersected with the
+//   mean-value form (IntervalJet gradients; used only when the jet is smooth). Intermediate
+//   states are clamped into D, which changes nothing where the hypothesis σ_i ∈ D holds.
+//   Rows whose guard is undecided on a box count as possibly active in the conclusion and
+//   give a non-smooth hull in the control map. A row whose coefficient sign is undecided
+//   makes the box undecided (never proved).
+// * Failure is never a verdict: a point where every hypothesis certainly holds and a
+//   conclusion certainly fails is a counterexample to induction (the caller tries k + 1;
+//   in the base case it is a real reachable violation); a point whose conclusion encloses 0
+//   is "tight" (margin zero within rounding); boxes below the resolution are "undecided".
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "constraints/constraint_set.h"
+#include "reachability/interval.h"
+#include "reachability/joint_system.h"
+
+namespace ccert::reachability {
+
+/// What a conclusion of the obligation is about.
+struct ConclusionId {
+  enum Kind { kDomainLower, kDomainUpper, kPair, kConstantRow, kIndeterminate } kind;
+  int a = -1;  // state dimension (domain), upper row (pair), row (constant / indeterminate)
+  int b = -1;  // lower row (pair)
+  bool operator==(const ConclusionId&) const = default;
+};
+
+/// Human-readable: "q(k) <= D.upper", "F_P'(j0, upper) vs F_A(j0, lower)".
+std::string DescribeConclusion(const constraints::ConstraintSet& set, const ConclusionId& id);
+
+/// A node of a branch-and-bound proof tree, in preorder. The root box is the obligation's
+/// (tracked state dims of σ0 in the order q, q̇, q̈, then θ_0 … θ_{m−1} ∈ [0, 1]).
+/// * kSplit: the box is cut at `at` along `dim`; two children (lower part first).
+/// * kCases: the binding row of the lower (side −1) or upper (side +1) bound of the
+///   admissible interval at step `step` is fixed, one child per row in `rows` (ConstraintSet
+///   row indices, every row of that side); each child adds the hypothesis that its row binds.
+/// * kProved / kPruned: a leaf; `margin` is, for a proved leaf, a sound lower bound of the
+///   admissible-interval width at σ_m over the leaf [rad/s] (+∞ when no pair bounds it).
+struct ProofNode {
+  enum Kind { kSplit, kCases, kProved, kPruned } kind = kProved;
+  int dim = -1;
+  double at = 0.0;
+  int step = -1;
+  int side = 0;
+  std::vector<int> rows;
+  double margin = 0.0;
+};
+
+enum class BnbStatus {
+  kProved,          // every box proved or pruned
+  kCounterexample,  // a point: hypotheses hold, a conclusion fails
+  kTight,           // a point: hypotheses hold, a conclusion is 0 within rounding
+  kUndecided,       // a box at the resolution limit is neither
+  kBudget,          // time or box budget exhausted
+};
+const char* BnbStatusName(BnbStatus status);
+
+struct BnbOutcome {
+  BnbStatus status = BnbStatus::kUndecided;
+  int steps = 0;              // m
+  std::vector<double> point;  // counterexample / tight / undecided point (box coords)
+  ConclusionId failing{ConclusionId::kIndeterminate};
+  double failing_value = 0.0;   // the conclusion's value at the point (midpoint)
+  std::vector<ProofNode> tree;  // when proved (and kept), preorder
+  long leaves = 0;              // proved + pruned leaves
+  long boxes = 0;
+  double min_margin_proved = 0.0;  // min over proved leaves of their margin [rad/s]
+  /// Smallest admissible-interval width at σ_m seen at a concrete point where every
+  /// hypothesis holds (an upper bound of the true minimum) [rad/s], and the point.
+  double min_width_sampled = 0.0;
+  std::vector<double> min_width_point;
+};
+
+struct InductionOptions {
+  int max_k = 3;
+  long max_boxes = 4'000'000;  // per obligation
+  bool keep_tree = true;
+  long max_kept_nodes = 4'000'000;
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Called every ~20000 boxes with (k, m, boxes so far).
+  std::function<void(int, int, long)> progress;
+};
+
+/// The initial set of one joint as a box per state dimension.
+struct JointInitialBox {
+  std::array<Interval, kNumStateDims> box;
+};
+
+/// One obligation: for all σ0 ∈ x0 (tracked dims) and θ ∈ [0, 1]^m, Q along the path ⇒
+/// Q(σ_m). Exposed for tests and the certificate.
+BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSystem& system,
+                           const std::array<Interval, kNumStateDims>& x0, int m,
+                           const InductionOptions& options);
+
+enum class InductionStatus {
+  kProved,         // base (from the initial set) and step at k
+  kBaseViolation,  // the base case found a reachable state with an empty set
+  kNotInductive,   // counterexamples to induction up to max_k (no verdict)
+  kTight,          // margin zero within rounding somewhere: cannot decide with intervals
+  kInconclusive,   // undecided box, budget, unsupported problem
+};
+const char* InductionStatusName(InductionStatus status);
+
+struct InductionResult {
+  InductionStatus status = InductionStatus::kInconclusive;
+  std::string reason;
+  int k = 0;                // the k proved (or the last tried)
+  BnbOutcome step;          // the step obligation at k (leaves when proved)
+  BnbOutcome last_failure;  // the obligation that stopped the search (CTI, tight, …)
+  bool failure_in_base = false;
+  long total_boxes = 0;
+};
+
+/// k-induction for k = 1 … options.max_k. Sound: kProved only when every obligation was
+/// proved. Precondition: system.HasFiniteDomain().
+InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
+                                        const JointSystem& system, const JointInitialBox& initial,
+                                        const InductionOptions& options);
+
+/// The path of a point of an obligation's box in double precision: the states σ_0 … σ_m
+/// and the controls u_0 … u_{m−1} the θ map gives. For turning counterexamples into
+/// witnesses and for reports.
+struct PointPath {
+  std::vector<std::array<double, kNumStateDims>> states;
+  std::vector<double> controls;
+};
+PointPath PathOfPoint(const constraints::ConstraintSet& set, const JointSystem& system, int m,
+                      const std::vector<double>& point);
+
+}  // namespace ccert::reachability

@@ -1,0 +1,124 @@
+#include "reports/json_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace ccert::reports {
+namespace {
+
+using ordered_json = nlohmann::ordered_json;
+
+// %.9g as a JSON number (non-finite values become strings, which JSON cannot hold as numbers).
+ordered_json Number(double x) {
+  if (!std::isfinite(x)) return x > 0 ? "inf" : x < 0 ? "-inf" : "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return ordered_json::parse(buf);
+}
+
+ordered_json State(const std::array<double, 3>& s) {
+  ordered_json j = ordered_json::object();
+  j["q_rad"] = Number(s[0]);
+  j["qd_rad_per_s"] = Number(s[1]);
+  j["qdd_rad_per_s2"] = Number(s[2]);
+  return j;
+}
+
+ordered_json Witness(const analyzer::WitnessReport& w) {
+  ordered_json j = ordered_json::object();
+  j["joint"] = w.joint;
+  j["initial_state"] = State(w.states.front());
+  j["initial_state_is_ivs"] = w.initial_state_empty;
+  ordered_json controls = ordered_json::array();
+  for (double u : w.controls) controls.push_back(Number(u));
+  j["controls_rad_per_s"] = controls;
+  ordered_json states = ordered_json::array();
+  for (size_t k = 0; k < w.states.size(); ++k) {
+    ordered_json s = State(w.states[k]);
+    s["admissible_lower_rad_per_s"] = Number(w.intervals[k].first);
+    s["admissible_upper_rad_per_s"] = Number(w.intervals[k].second);
+    states.push_back(s);
+  }
+  j["states"] = states;
+  j["final_state"] = State(w.states.back());
+  ordered_json crossing = ordered_json::object();
+  crossing["lower_bound_constraint"] = w.lower_constraint;
+  crossing["lower_bound_where"] = w.lower_where;
+  crossing["upper_bound_constraint"] = w.upper_constraint;
+  crossing["upper_bound_where"] = w.upper_where;
+  crossing["crossing_rad_per_s"] = Number(w.crossing);
+  j["crossing"] = crossing;
+  j["strategy"] = w.strategy;
+  ordered_json best = ordered_json::object();
+  best["description"] = "brake at full rate within the velocity, acceleration and jerk limits";
+  best["max_overshoot_rad"] = Number(w.overshoot);
+  best["steps"] = w.best_effort_steps;
+  j["best_effort"] = best;
+  j["replayed"] = true;
+  return j;
+}
+
+}  // namespace
+
+std::string FormatJsonReport(const analyzer::CheckReport& report) {
+  ordered_json j = ordered_json::object();
+  j["ccert_report"] = 1;
+  j["case"] = report.case_name;
+  j["case_file"] = report.case_file;
+  j["case_hash"] = report.case_hash;
+  j["verdict"] = analyzer::VerdictName(report.verdict);
+  j["reason"] = report.reason;
+  ordered_json analyses = ordered_json::array();
+  for (const analyzer::AnalysisReport& a : report.analyses) {
+    ordered_json x = ordered_json::object();
+    x["name"] = a.name;
+    x["verdict"] = analyzer::VerdictName(a.verdict);
+    x["evidence"] = analyzer::EvidenceName(a.evidence);
+    x["reason"] = a.reason;
+    x["constraints"] = a.constraints;
+    ordered_json metrics = ordered_json::object();
+    for (const analyzer::Metric& m : a.metrics) metrics[m.key] = Number(m.value);
+    x["metrics"] = metrics;
+    if (a.witness) x["witness"] = Witness(*a.witness);
+    x["warnings"] = a.warnings;
+    x["recommendations"] = a.recommendations;
+    analyses.push_back(x);
+  }
+  j["analyses"] = analyses;
+  j["not_analysed"] = report.not_analysed;
+  return j.dump(2) + "\n";
+}
+
+bool WriteJsonReport(const analyzer::CheckReport& report, const std::string& dir,
+                     std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    *error = dir + ": " + ec.message();
+    return false;
+  }
+  const std::string path = (std::filesystem::path(dir) / "report.json").string();
+  std::ofstream f(path);
+  if (!f) {
+    *error = path + ": cannot open for writing";
+    return false;
+  }
+  f << FormatJsonReport(report);
+  if (!f) {
+    *error = path + ": write failed";
+    return false;
+  }
+  return true;
+}
+
+int RunCheckCommand(analyzer::CheckOptions options, std::ostream& out, std::ostream& err) {
+  options.write_report = WriteJsonReport;
+  return analyzer::RunCheck(options, out, err);
+}
+
+}  // namespace ccert::reports

@@ -1,0 +1,25 @@
+// The canonical report of `ccert check`: DIR/report.json (DESIGN.md §6). Deterministic:
+// fixed key order, numbers with %.9g. nlohmann-json stays private to reports/.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "analyzer/check.h"
+#include "analyzer/verdict.h"
+
+namespace ccert::reports {
+
+/// The report as JSON text ("ccert_report": 1, "case", "verdict", "analyses", …).
+std::string FormatJsonReport(const analyzer::CheckReport& report);
+
+/// Writes FormatJsonReport to `dir`/report.json, creating `dir` when needed. Returns false
+/// with `error` set when the file cannot be written.
+bool WriteJsonReport(const analyzer::CheckReport& report, const std::string& dir,
+                     std::string* error);
+
+/// `ccert check` with the JSON writer wired in: analyzer::RunCheck with
+/// options.write_report = WriteJsonReport. Returns the exit code (DESIGN.md §6).
+int RunCheckCommand(analyzer::CheckOptions options, std::ostream& out, std::ostream& err);
+
+}  // namespace ccert::reports

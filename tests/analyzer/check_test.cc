@@ -1,0 +1,136 @@
+// `ccert check` on one-joint cases of the paper's case study 2 (±1 rad, ±1.5 rad/s,
+// ±2 rad/s², 500 Hz): F_P is incompatible with a replayed witness from rest and the F_P'
+// recommendation; F_P' is certified with evidence "proved"; F_P* is inconclusive (tight),
+// never incompatible; a bad case file exits 2.
+#include "analyzer/check.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include "constraints/case_file.h"
+
+namespace ccert::analyzer {
+namespace {
+
+std::string OneJointCase(const std::string& position_constraint, const std::string& initial) {
+  return R"yaml(ccert: 1
+name: one_joint
+robot:
+  chain:
+    name: one_link
+    joints:
+      - name: j0
+        link: l0
+        type: revolute
+        axis: [0, 0, 1]
+control:
+  level: velocity
+  dt: 0.002
+  execution: exact
+limits:
+  position: {min: -1, max: 1}
+  velocity: 1.5
+  acceleration: 2
+estate_constraints:
+  - builtin: f_P
+control_constraints:
+  - builtin: ")yaml" +
+         position_constraint + R"yaml("
+  - builtin: F_V
+  - builtin: F_A
+initial:
+)yaml" + initial +
+         "asb: none\n";
+}
+
+CheckReport Analyze(const std::string& text) {
+  auto loaded = constraints::LoadCaseString(text, "one_joint.yaml");
+  if (!loaded.ok()) throw std::runtime_error(loaded.diagnostics.Format());
+  CheckOptions options;
+  options.progress = false;
+  std::ostringstream err;
+  return AnalyzeCase(*loaded.value, options, err);
+}
+
+const Metric* Find(const AnalysisReport& a, const std::string& key) {
+  for (const Metric& m : a.metrics)
+    if (m.key == key) return &m;
+  return nullptr;
+}
+
+TEST(Check, NaivePositionLimitIsIncompatibleWithAWitnessFromRest) {
+  const CheckReport r = Analyze(OneJointCase("F_P", "  q: [0]\n"));
+  EXPECT_EQ(r.verdict, Verdict::kIncompatible);
+  EXPECT_EQ(ExitCodeOf(r.verdict), kExitFinding);
+  ASSERT_EQ(r.analyses.size(), 1u);
+  const AnalysisReport& a = r.analyses[0];
+  EXPECT_EQ(a.evidence, Evidence::kFalsified);
+  ASSERT_TRUE(a.witness.has_value());
+  EXPECT_EQ(a.witness->states.front()[0], 0.0);
+  EXPECT_EQ(a.witness->states.front()[1], 0.0);
+  EXPECT_EQ(a.witness->upper_constraint, "F_P(j0, upper)");
+  EXPECT_EQ(a.witness->lower_constraint, "F_A(j0, lower)");
+  const Metric* overshoot = Find(a, "max_overshoot_rad");
+  ASSERT_NE(overshoot, nullptr);
+  EXPECT_GE(overshoot->value, 0.560);
+  EXPECT_LE(overshoot->value, 0.5625);
+  const Metric* range = Find(a, "range_lost_rad");
+  ASSERT_NE(range, nullptr);
+  EXPECT_NEAR(range->value, 1e-6, 1e-15);
+  const Metric* reformulated = Find(a, "reformulated_F_P'_proved");
+  ASSERT_NE(reformulated, nullptr);
+  EXPECT_EQ(reformulated->value, 1.0);
+  ASSERT_FALSE(a.recommendations.empty());
+  EXPECT_EQ(a.recommendations[0].rfind("replace F_P by F_P'", 0), 0u) << a.recommendations[0];
+}
+
+TEST(Check, BrakingAwarePositionLimitIsCertifiedByProof) {
+  const CheckReport r = Analyze(OneJointCase("F_P'", "  q: [0]\n"));
+  EXPECT_EQ(r.verdict, Verdict::kCertified) << r.reason << " / " << r.analyses[0].reason;
+  ASSERT_EQ(r.analyses.size(), 1u);
+  EXPECT_EQ(r.analyses[0].evidence, Evidence::kProved);
+  const Metric* k = Find(r.analyses[0], "k");
+  ASSERT_NE(k, nullptr);
+  EXPECT_EQ(k->value, 1.0);
+  const Metric* margin = Find(r.analyses[0], "min_margin_rad_per_s");
+  ASSERT_NE(margin, nullptr);
+  EXPECT_NEAR(margin->value, 1.07e-5, 0.02e-5);
+  const Metric* range = Find(r.analyses[0], "range_lost_rad");
+  ASSERT_NE(range, nullptr);
+  EXPECT_NEAR(range->value, 1e-6, 1e-15);
+}
+
+TEST(Check, ExactBrakingBoundIsInconclusiveAsTightNeverIncompatible) {
+  const CheckReport r = Analyze(OneJointCase("F_P*", "  q: [0]\n"));
+  EXPECT_EQ(r.verdict, Verdict::kInconclusive);
+  ASSERT_EQ(r.analyses.size(), 1u);
+  EXPECT_NE(r.analyses[0].reason.find("tight: margin 0 within rounding"), std::string::npos)
+      << r.analyses[0].reason;
+  ASSERT_FALSE(r.analyses[0].warnings.empty());
+  EXPECT_NE(r.analyses[0].warnings[0].find("double-precision controller"), std::string::npos);
+}
+
+TEST(Check, InitialStateAlreadyInevitablyViolatingIsReportedAsSuch) {
+  const CheckReport r = Analyze(OneJointCase("F_P'", "  q: [0.9]\n  qd: [1.5]\n"));
+  EXPECT_EQ(r.verdict, Verdict::kAsbRequired);
+  ASSERT_TRUE(r.analyses[0].witness.has_value());
+  EXPECT_TRUE(r.analyses[0].witness->initial_state_empty);
+  EXPECT_EQ(
+      r.analyses[0].reason.rfind("the initial state is already an inevitable-violation state", 0),
+      0u)
+      << r.analyses[0].reason;
+}
+
+TEST(Check, BadCaseFileExitsWithTwo) {
+  CheckOptions options;
+  options.case_path = "/nonexistent/case.yaml";
+  options.progress = false;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunCheck(options, out, err), kExitBadInput);
+  EXPECT_FALSE(err.str().empty());
+}
+
+}  // namespace
+}  // namespace ccert::analyzer

@@ -1,0 +1,85 @@
+// report.json: the fields of DESIGN.md §6 in a fixed order with fixed number formatting.
+#include "reports/json_report.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace ccert::reports {
+namespace {
+
+analyzer::CheckReport Sample() {
+  analyzer::CheckReport r;
+  r.case_name = "one_joint";
+  r.case_file = "one_joint.yaml";
+  r.case_hash = "0123456789abcdef";
+  r.verdict = analyzer::Verdict::kIncompatible;
+  r.reason = "a joint's constraints admit a reachable state with an empty admissible set";
+  analyzer::AnalysisReport a;
+  a.name = "joint_compatibility(j0)";
+  a.verdict = analyzer::Verdict::kIncompatible;
+  a.evidence = analyzer::Evidence::kFalsified;
+  a.constraints = {"F_P(j0, upper)", "F_A(j0, lower)"};
+  a.metrics = {{"max_overshoot_rad", 0.56}, {"range_lost_rad", 1e-6}};
+  analyzer::WitnessReport w;
+  w.joint = "j0";
+  w.states = {{0.0, 0.0, 0.0}, {0.999, 1.5, 0.0}};
+  w.controls = {1.5};
+  w.intervals = {{-0.004, 0.004}, {1.496, 0.5}};
+  w.lower_constraint = "F_A(j0, lower)";
+  w.upper_constraint = "F_P(j0, upper)";
+  w.crossing = 0.996;
+  w.overshoot = 0.56;
+  a.witness = w;
+  a.recommendations = {"replace F_P by F_P'"};
+  r.analyses.push_back(a);
+  return r;
+}
+
+TEST(JsonReport, HoldsTheContractFieldsInOrder) {
+  const std::string text = FormatJsonReport(Sample());
+  const auto j = nlohmann::ordered_json::parse(text);
+  EXPECT_EQ(j["ccert_report"], 1);
+  EXPECT_EQ(j["case"], "one_joint");
+  EXPECT_EQ(j["verdict"], "incompatible");
+  ASSERT_EQ(j["analyses"].size(), 1u);
+  const auto& a = j["analyses"][0];
+  EXPECT_EQ(a["name"], "joint_compatibility(j0)");
+  EXPECT_EQ(a["evidence"], "falsified");
+  EXPECT_EQ(a["metrics"]["max_overshoot_rad"], 0.56);
+  EXPECT_EQ(a["witness"]["crossing"]["crossing_rad_per_s"], 0.996);
+  EXPECT_EQ(a["witness"]["controls_rad_per_s"].size(), 1u);
+  EXPECT_EQ(a["witness"]["final_state"]["q_rad"], 0.999);
+  EXPECT_EQ(a["recommendations"][0], "replace F_P by F_P'");
+  std::vector<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"ccert_report", "case", "case_file", "case_hash",
+                                            "verdict", "reason", "analyses", "not_analysed"}));
+}
+
+TEST(JsonReport, IsDeterministicAndWritesReportJson) {
+  EXPECT_EQ(FormatJsonReport(Sample()), FormatJsonReport(Sample()));
+  const std::string dir = std::string(CCERT_BINARY_DIR) + "/json_report_test_out";
+  std::string error;
+  ASSERT_TRUE(WriteJsonReport(Sample(), dir, &error)) << error;
+  std::ifstream f(dir + "/report.json");
+  std::stringstream text;
+  text << f.rdbuf();
+  EXPECT_EQ(text.str(), FormatJsonReport(Sample()));
+}
+
+TEST(JsonReport, CheckCommandOnBadInputExitsWithTwo) {
+  analyzer::CheckOptions options;
+  options.case_path = "/nonexistent/case.yaml";
+  options.report_dir = std::string(CCERT_BINARY_DIR) + "/json_report_test_bad";
+  options.progress = false;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunCheckCommand(options, out, err), analyzer::kExitBadInput);
+}
+
+}  // namespace
+}  // namespace ccert::reports
