@@ -21,11 +21,19 @@ ordered_json Number(double x) {
   return ordered_json::parse(buf);
 }
 
+// The shortest text that reads back to the same double (nlohmann's dump), for the values a
+// user replays: witness states and controls must replay from the file exactly, not from a
+// 9-digit rounding that can push a saturated control outside its bound.
+ordered_json ExactNumber(double x) {
+  if (!std::isfinite(x)) return x > 0 ? "inf" : x < 0 ? "-inf" : "nan";
+  return ordered_json(x);
+}
+
 ordered_json State(const std::array<double, 3>& s) {
   ordered_json j = ordered_json::object();
-  j["q_rad"] = Number(s[0]);
-  j["qd_rad_per_s"] = Number(s[1]);
-  j["qdd_rad_per_s2"] = Number(s[2]);
+  j["q_rad"] = ExactNumber(s[0]);
+  j["qd_rad_per_s"] = ExactNumber(s[1]);
+  j["qdd_rad_per_s2"] = ExactNumber(s[2]);
   return j;
 }
 
@@ -35,13 +43,13 @@ ordered_json Witness(const analyzer::WitnessReport& w) {
   j["initial_state"] = State(w.states.front());
   j["initial_state_is_ivs"] = w.initial_state_empty;
   ordered_json controls = ordered_json::array();
-  for (double u : w.controls) controls.push_back(Number(u));
+  for (double u : w.controls) controls.push_back(ExactNumber(u));
   j["controls_rad_per_s"] = controls;
   ordered_json states = ordered_json::array();
   for (size_t k = 0; k < w.states.size(); ++k) {
     ordered_json s = State(w.states[k]);
-    s["admissible_lower_rad_per_s"] = Number(w.intervals[k].first);
-    s["admissible_upper_rad_per_s"] = Number(w.intervals[k].second);
+    s["admissible_lower_rad_per_s"] = ExactNumber(w.intervals[k].first);
+    s["admissible_upper_rad_per_s"] = ExactNumber(w.intervals[k].second);
     states.push_back(s);
   }
   j["states"] = states;

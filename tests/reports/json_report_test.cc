@@ -61,6 +61,21 @@ TEST(JsonReport, HoldsTheContractFieldsInOrder) {
                                             "verdict", "reason", "analyses", "not_analysed"}));
 }
 
+TEST(JsonReport, WitnessStatesAndControlsReadBackBitForBit) {
+  analyzer::CheckReport r = Sample();
+  // A control nudged 1e-12 inside its bound, as the witness search does: 9 digits would
+  // round it onto (or past) the bound.
+  const double nudged = 1.5 - 1e-12;
+  const double state = 0.1 + 0.2;  // 0.30000000000000004
+  r.analyses[0].witness->controls = {nudged};
+  r.analyses[0].witness->states[1][0] = state;
+  const auto j = nlohmann::ordered_json::parse(FormatJsonReport(r));
+  const auto& w = j["analyses"][0]["witness"];
+  EXPECT_EQ(w["controls_rad_per_s"][0].get<double>(), nudged);
+  EXPECT_EQ(w["final_state"]["q_rad"].get<double>(), state);
+  EXPECT_EQ(w["states"][1]["q_rad"].get<double>(), state);
+}
+
 TEST(JsonReport, IsDeterministicAndWritesReportJson) {
   EXPECT_EQ(FormatJsonReport(Sample()), FormatJsonReport(Sample()));
   const std::string dir = std::string(CCERT_BINARY_DIR) + "/json_report_test_out";
