@@ -191,8 +191,8 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
         rep.metrics.push_back({"range_lost_rad", range_lost});
         if (proved) {
           rep.metrics.push_back({"reformulated_F_P'_k", static_cast<double>(p1.induction.k)});
-          rep.metrics.push_back(
-              {"reformulated_F_P'_min_margin_rad_per_s", p1.induction.step.min_width_sampled});
+          rep.metrics.push_back({"reformulated_F_P'_min_margin_sampled_rad_per_s",
+                                 p1.induction.step.min_width_sampled});
         }
         // Speed lost near the limit: F_P* (exact) minus F_P' at the distance where the joint
         // can still stop from full speed.
@@ -253,7 +253,9 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
     rep.verdict = Verdict::kCertified;
     rep.evidence = Evidence::kProved;
     rep.metrics.push_back({"k", static_cast<double>(ind.k)});
-    rep.metrics.push_back({"min_margin_rad_per_s", ind.step.min_width_sampled});
+    // The smallest admissible-interval width met while proving (sampled at box points: the
+    // proved bound is the next metric).
+    rep.metrics.push_back({"min_margin_sampled_rad_per_s", ind.step.min_width_sampled});
     rep.metrics.push_back({"min_margin_proved_lower_bound_rad_per_s", ind.step.min_margin_proved});
     rep.metrics.push_back({"proof_leaves", static_cast<double>(ind.step.leaves)});
     if (UsesBuiltin(set, system, "F_P'")) {

@@ -94,7 +94,7 @@ TEST(Check, BrakingAwarePositionLimitIsCertifiedByProof) {
   const Metric* k = Find(r.analyses[0], "k");
   ASSERT_NE(k, nullptr);
   EXPECT_EQ(k->value, 1.0);
-  const Metric* margin = Find(r.analyses[0], "min_margin_rad_per_s");
+  const Metric* margin = Find(r.analyses[0], "min_margin_sampled_rad_per_s");
   ASSERT_NE(margin, nullptr);
   EXPECT_NEAR(margin->value, 1.07e-5, 0.02e-5);
   const Metric* range = Find(r.analyses[0], "range_lost_rad");
