@@ -58,16 +58,19 @@ void ProveAll(benchmark::State& state, const std::vector<Limits>& joints, double
   ccert::reachability::InductionOptions options;
   options.max_k = 1;
   options.keep_tree = false;
+  long boxes = 0;
   for (auto _ : state) {
+    boxes = 0;
     for (size_t j = 0; j < ex.joints.size(); ++j) {
       ccert::reachability::JointInitialBox init;
       init.box = {Interval(q0[j]), Interval(0.0), Interval(0.0)};
       const auto r = ccert::reachability::ProveJointCompatibility(set, ex.joints[j], init, options);
       if (r.status != ccert::reachability::InductionStatus::kProved)
         state.SkipWithError(("joint " + std::to_string(j) + " not proved: " + r.reason).c_str());
-      benchmark::DoNotOptimize(r.total_boxes);
+      boxes += r.total_boxes;
     }
   }
+  state.counters["boxes"] = static_cast<double>(boxes);
 }
 
 void BM_PaperCaseOneJoint(benchmark::State& state) {

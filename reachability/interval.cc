@@ -11,13 +11,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // One ulp outward of a round-to-nearest result: the exact value lies within half an ulp,
 // so the neighbour encloses it (and ±∞ stays put, or steps back to ±max on overflow).
-double Down(double x) { return std::nextafter(x, -kInf); }
-double Up(double x) { return std::nextafter(x, kInf); }
+double Down(double x) { return internal::NextDown(x); }
+double Up(double x) { return internal::NextUp(x); }
 
-Interval FromRaw(double lower, double upper) {
-  if (std::isnan(lower) || std::isnan(upper)) return Interval::Entire();
-  return Interval(lower, upper);
-}
+Interval FromRaw(double lower, double upper) { return internal::FromBounds(lower, upper); }
 
 // Positive power of a non-negative bound with directed rounding.
 double PowDown(double x, int n) {
@@ -33,15 +30,9 @@ double PowUp(double x, int n) {
 
 }  // namespace
 
-Interval::Interval(double x) : lower_(x), upper_(x) {
-  if (std::isnan(x)) throw std::invalid_argument("Interval: NaN");
-}
-
-Interval::Interval(double lower, double upper) : lower_(lower), upper_(upper) {
-  if (std::isnan(lower) || std::isnan(upper) || lower > upper) {
-    throw std::invalid_argument("Interval: invalid bounds [" + std::to_string(lower) + ", " +
-                                std::to_string(upper) + "]");
-  }
+void Interval::ThrowInvalid(double lower, double upper) {
+  throw std::invalid_argument("Interval: invalid bounds [" + std::to_string(lower) + ", " +
+                              std::to_string(upper) + "]");
 }
 
 Interval Interval::Entire() { return Interval(-kInf, kInf); }
@@ -69,33 +60,6 @@ Interval& Interval::operator+=(const Interval& b) { return *this = *this + b; }
 Interval& Interval::operator-=(const Interval& b) { return *this = *this - b; }
 Interval& Interval::operator*=(const Interval& b) { return *this = *this * b; }
 Interval& Interval::operator/=(const Interval& b) { return *this = *this / b; }
-
-Interval operator+(const Interval& a, const Interval& b) {
-  return FromRaw(Down(a.lower() + b.lower()), Up(a.upper() + b.upper()));
-}
-
-Interval operator-(const Interval& a, const Interval& b) {
-  return FromRaw(Down(a.lower() - b.upper()), Up(a.upper() - b.lower()));
-}
-
-Interval operator-(const Interval& a) { return Interval(-a.upper(), -a.lower()); }
-
-Interval operator*(const Interval& a, const Interval& b) {
-  double lo = kInf, hi = -kInf;
-  for (double x : {a.lower(), a.upper()}) {
-    for (double y : {b.lower(), b.upper()}) {
-      if (x == 0.0 || y == 0.0) {  // exact: a real factor 0
-        lo = std::min(lo, 0.0);
-        hi = std::max(hi, 0.0);
-      } else {
-        const double p = x * y;
-        lo = std::min(lo, Down(p));
-        hi = std::max(hi, Up(p));
-      }
-    }
-  }
-  return FromRaw(lo, hi);
-}
 
 Interval operator/(const Interval& a, const Interval& b) {
   if (b.ContainsZero()) return Interval::Entire();

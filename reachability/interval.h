@@ -1,11 +1,16 @@
 // Closed real intervals [lower, upper] with outward rounding: every operation returns an
 // interval that contains the exact real result for every point of its operands (each
-// computed bound is moved one ulp outward with std::nextafter, except where the operation is
-// exact: abs, min, max, floor, ceil, negation). Never NaN. Standard library only; usable as
-// the scalar T of constraints/expression.h (it models constraints::SetScalar).
+// computed bound is moved one ulp outward, as std::nextafter would, except where the
+// operation is exact: abs, min, max, floor, ceil, negation, a product with a zero factor).
+// Never NaN. Standard library only; usable as the scalar T of constraints/expression.h (it
+// models constraints::SetScalar). The four arithmetic operations are inline: they are the
+// inner loop of the branch-and-bound (reachability/joint_induction.cc).
 #pragma once
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -17,10 +22,14 @@ class Interval {
   Interval() = default;
   /// The point [x, x] (±∞ allowed: an inactive row's b is [+∞, +∞]). Throws
   /// std::invalid_argument when x is NaN.
-  Interval(double x);  // NOLINT(runtime/explicit): a number is a point interval
+  Interval(double x) : lower_(x), upper_(x) {  // NOLINT(runtime/explicit): a point interval
+    if (std::isnan(x)) ThrowInvalid(x, x);
+  }
   /// [lower, upper] of the extended reals. Throws std::invalid_argument when a bound is NaN
   /// or lower > upper.
-  Interval(double lower, double upper);
+  Interval(double lower, double upper) : lower_(lower), upper_(upper) {
+    if (!(lower <= upper)) ThrowInvalid(lower, upper);
+  }
 
   /// (−∞, +∞).
   static Interval Entire();
@@ -45,16 +54,66 @@ class Interval {
   Interval& operator/=(const Interval& b);
 
  private:
+  [[noreturn]] static void ThrowInvalid(double lower, double upper);
+
   double lower_ = 0.0;
   double upper_ = 0.0;
 };
 
-Interval operator+(const Interval& a, const Interval& b);
-Interval operator-(const Interval& a, const Interval& b);
-Interval operator*(const Interval& a, const Interval& b);
+namespace internal {
+
+/// std::nextafter(x, −∞) and std::nextafter(x, +∞) without the library call: the
+/// neighbouring double in the binary encoding (±∞ and NaN map as nextafter maps them).
+inline double NextDown(double x) {
+  if (!(x > -std::numeric_limits<double>::infinity())) return x;  // −∞ or NaN
+  if (x == 0.0) return -std::numeric_limits<double>::denorm_min();
+  const auto bits = std::bit_cast<std::int64_t>(x);
+  return std::bit_cast<double>(x > 0.0 ? bits - 1 : bits + 1);
+}
+inline double NextUp(double x) {
+  if (!(x < std::numeric_limits<double>::infinity())) return x;  // +∞ or NaN
+  if (x == 0.0) return std::numeric_limits<double>::denorm_min();
+  const auto bits = std::bit_cast<std::int64_t>(x);
+  return std::bit_cast<double>(x > 0.0 ? bits + 1 : bits - 1);
+}
+/// An interval from computed bounds: Entire() when a bound is NaN (∞ − ∞, 0 · ∞).
+inline Interval FromBounds(double lower, double upper) {
+  if (std::isnan(lower) || std::isnan(upper)) return Interval::Entire();
+  return Interval(lower, upper);
+}
+
+}  // namespace internal
+
+inline Interval operator+(const Interval& a, const Interval& b) {
+  return internal::FromBounds(internal::NextDown(a.lower() + b.lower()),
+                              internal::NextUp(a.upper() + b.upper()));
+}
+inline Interval operator-(const Interval& a, const Interval& b) {
+  return internal::FromBounds(internal::NextDown(a.lower() - b.upper()),
+                              internal::NextUp(a.upper() - b.lower()));
+}
+inline Interval operator-(const Interval& a) { return Interval(-a.upper(), -a.lower()); }
+inline Interval operator*(const Interval& a, const Interval& b) {
+  // A zero factor gives an exact 0 (also against ±∞: the factor is a real 0); every other
+  // product is rounded outward.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  const double xs[2] = {a.lower(), a.upper()}, ys[2] = {b.lower(), b.upper()};
+  for (double x : xs) {
+    for (double y : ys) {
+      if (x == 0.0 || y == 0.0) {
+        lo = std::min(lo, 0.0);
+        hi = std::max(hi, 0.0);
+      } else {
+        const double p = x * y;
+        lo = std::min(lo, internal::NextDown(p));
+        hi = std::max(hi, internal::NextUp(p));
+      }
+    }
+  }
+  return internal::FromBounds(lo, hi);
+}
 /// Division by an interval containing 0 gives Entire().
 Interval operator/(const Interval& a, const Interval& b);
-Interval operator-(const Interval& a);
 
 /// Square root over the clamped domain: sqrt([l, u]) = [√max(l, 0), √max(u, 0)]; an
 /// interval entirely below 0 gives [0, 0] (the DSL's sqrt treats negatives as 0).

@@ -4,13 +4,16 @@
 // Standard library and reachability/interval.h only.
 //
 // Soundness: `smooth` says the gradient enclosure is valid for the mean-value theorem on the
-// box. Sums, products, quotients, integer powers and sqrt away from 0 are C¹; min, max and
-// abs at a kink are Lipschitz and get the hull of both one-sided gradients (an enclosure of
-// Clarke's generalised gradient, for which Lebourg's mean-value theorem holds). floor and
-// ceil stay smooth (gradient 0) only where they are constant over the box; sqrt whose
-// argument reaches 0, a division by an interval holding 0, and a value built from bounds
-// (T(lower, upper) with lower < upper, e.g. a min_over hull) are not smooth: only the value
-// enclosure may be used then.
+// box; `smooth_in(i)` says it for the partial derivative along box variable i alone (the
+// value depends on x_i through C¹ or Lipschitz operations only), which is what a
+// monotonicity test along x_i needs. Sums, products, quotients, integer powers and sqrt away
+// from 0 are C¹; min, max and abs at a kink are Lipschitz and get the hull of both one-sided
+// gradients (an enclosure of Clarke's generalised gradient, for which Lebourg's mean-value
+// theorem holds). floor and ceil stay smooth (gradient 0) only where they are constant over
+// the box; sqrt whose argument reaches 0, a division by an interval holding 0 and a value
+// built from bounds (T(lower, upper) with lower < upper, e.g. a min_over hull) are not smooth
+// in the variables their arguments vary with (in all variables, for a value from bounds):
+// only the value enclosure may be used along those.
 #pragma once
 
 #include <algorithm>
@@ -31,7 +34,8 @@ class IntervalJet {
   IntervalJet(double x) : value_(x) {}  // NOLINT(runtime/explicit): numbers are constants
   /// A constant known by its bounds: smooth with zero gradient when lower == upper (a point
   /// is a constant), otherwise not smooth (nothing is known of its gradient).
-  IntervalJet(double lower, double upper) : value_(lower, upper), smooth_(lower == upper) {}
+  IntervalJet(double lower, double upper)
+      : value_(lower, upper), rough_(lower == upper ? 0 : kAllDims) {}
   /// A constant interval (zero gradient): used for quantities that do not vary over the box.
   static IntervalJet Constant(const Interval& v) {
     IntervalJet r;
@@ -48,12 +52,14 @@ class IntervalJet {
   }
 
   /// Adds the seed of an extra variable: ∂/∂x_dim of this value is g (used to differentiate
-  /// by an intermediate quantity as if it were free).
+  /// by an intermediate quantity as if it were free; nothing computed before depends on it,
+  /// so the partial derivative is exactly g).
   void SetGradient(int dim, const Interval& g) {
     if (dim >= kMaxJetDims) return;
     for (int i = n_; i < dim; ++i) grad_[i] = Interval(0.0);
     if (dim >= n_) n_ = static_cast<std::uint8_t>(dim + 1);
     grad_[dim] = g;
+    rough_ = static_cast<std::uint16_t>(rough_ & ~(1u << dim));
   }
 
   double lower() const { return value_.lower(); }
@@ -62,7 +68,8 @@ class IntervalJet {
   /// Enclosure of ∂f/∂x_dim over the box; meaningful only when smooth().
   const Interval& grad(int dim) const { return grad_[dim]; }
   int dims() const { return n_; }
-  bool smooth() const { return smooth_; }
+  bool smooth() const { return rough_ == 0; }
+  bool smooth_in(int dim) const { return ((rough_ >> dim) & 1u) == 0; }
 
   friend IntervalJet operator+(const IntervalJet& a, const IntervalJet& b) {
     IntervalJet r = Combine(a, b, a.value_ + b.value_);
@@ -93,7 +100,7 @@ class IntervalJet {
   friend IntervalJet operator/(const IntervalJet& a, const IntervalJet& b) {
     IntervalJet r = Combine(a, b, a.value_ / b.value_);
     if (b.value_.ContainsZero()) {
-      r.smooth_ = false;
+      r.rough_ |= a.Varying() | b.Varying();
       return r;
     }
     for (int i = 0; i < r.n_; ++i) r.grad_[i] = (a.grad_[i] - r.value_ * b.grad_[i]) / b.value_;
@@ -116,7 +123,7 @@ class IntervalJet {
     if (!(a.value_.lower() > 0.0)) {
       // Constant 0 when the argument is certainly ≤ 0 (clamped); else not Lipschitz at 0.
       if (a.value_.upper() <= 0.0) return IntervalJet(0.0);
-      r.smooth_ = false;
+      r.rough_ |= a.Varying();
       return r;
     }
     const Interval twice = Interval(2.0) * r.value_;
@@ -152,7 +159,7 @@ class IntervalJet {
     r.value_ = pow(a.value_, n);
     if (n == 0) return IntervalJet(1.0);
     if (n < 0 && a.value_.ContainsZero()) {
-      r.smooth_ = false;
+      r.rough_ |= a.Varying();
       return r;
     }
     const Interval factor = Interval(static_cast<double>(n)) * pow(a.value_, n - 1);
@@ -165,20 +172,29 @@ class IntervalJet {
     IntervalJet r;
     r.value_ = v;
     r.n_ = std::max(a.n_, b.n_);
-    r.smooth_ = a.smooth_ && b.smooth_;
+    r.rough_ = a.rough_ | b.rough_;
     return r;
   }
   static IntervalJet Step(const IntervalJet& a, const Interval& v) {
     if (v.IsPoint()) return Constant(v);  // constant over the box
     IntervalJet r = a;
     r.value_ = v;
-    r.smooth_ = false;
+    r.rough_ |= a.Varying();
     return r;
   }
+  // The variables this value may depend on: a gradient not exactly 0, or an invalid one.
+  std::uint16_t Varying() const {
+    std::uint16_t mask = rough_;
+    for (int i = 0; i < n_; ++i)
+      if (!(grad_[i].IsPoint() && grad_[i].lower() == 0.0))
+        mask = static_cast<std::uint16_t>(mask | (1u << i));
+    return mask;
+  }
+  static constexpr std::uint16_t kAllDims = 0xFFFF;
 
   Interval value_;
   std::uint8_t n_ = 0;
-  bool smooth_ = true;
+  std::uint16_t rough_ = 0;  // bit i: the gradient enclosure along x_i is not valid
   Interval grad_[kMaxJetDims];
 };
 

@@ -51,6 +51,11 @@ std::vector<int> StaticSides(const constraints::ConstraintSet& set, const JointS
   return sides;
 }
 
+template <typename T>
+bool IsPointValue(const T& x, double v) {
+  return x.lower() == v && x.upper() == v;
+}
+
 // The composite functions of one obligation at a box (T = IntervalJet) or a point
 // (T = Interval): hypotheses along the path (as gaps g ≤ 0) and the conclusions at σ_m.
 template <typename T>
@@ -115,7 +120,11 @@ class PathEvaluator {
       // where the hypotheses hold, which is all the monotonicity test needs there; keeping W
       // smooth lets the Lagrangian relaxation with g = L − U handle the rest linearly.
       const T w = i + 1 < m_ ? fmax(hi - lo, T(0.0)) : hi - lo;
-      T u = lo + theta * w;
+      // On the faces θ = 0 and θ = 1 the same map is written without L − L: the value is
+      // the same real function, and the enclosure does not carry the width of L twice.
+      T u = IsPointValue(theta, 0.0)   ? lo
+            : IsPointValue(theta, 1.0) ? (i + 1 < m_ ? fmax(lo, hi) : hi)
+                                       : lo + theta * w;
       if constexpr (std::is_same_v<T, IntervalJet>) {
         // Extra seed: ∂/∂u_i with the path before it fixed (dimension n + i), whose sign is
         // that of ∂/∂θ_i (θ_i enters only through u_i, with factor max(U − L, 0) ≥ 0).
@@ -450,10 +459,21 @@ BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSys
   const int num_state = engine.jet.num_state_vars();
   // The derivative whose sign decides monotonicity in box dimension i: for θ_i, that of
   // ∂/∂u_i when the jet carries it (same sign, tighter enclosure).
-  auto monotone_grad = [n, num_state](const IntervalJet& h, int i) -> const Interval& {
+  auto monotone_dim = [n, num_state](const IntervalJet& h, int i) {
     const int seed = i >= num_state ? n + (i - num_state) : -1;
-    if (seed >= 0 && seed < h.dims()) return h.grad(seed);
-    return h.grad(i);
+    return seed >= 0 && seed < h.dims() ? seed : i;
+  };
+  auto monotone_grad = [&](const IntervalJet& h, int i) -> const Interval& {
+    return h.grad(monotone_dim(h, i));
+  };
+  // The sign of ∂h/∂x_i over the box: +1 non-decreasing, −1 non-increasing, 0 unknown. Needs
+  // only the partial derivative along x_i to be valid, not h smooth in every variable.
+  auto monotone_sign = [&](const IntervalJet& h, int i) {
+    const int d = monotone_dim(h, i);
+    if (d >= h.dims()) return 0;
+    if (!h.smooth_in(d)) return 0;
+    const Interval& g = h.grad(d);
+    return g.lower() >= 0.0 ? 1 : g.upper() <= 0.0 ? -1 : 0;
   };
   auto find_conclusion = [](const std::vector<Conclusion<IntervalJet>>& cs,
                             const ConclusionId& id) -> const IntervalJet* {
@@ -494,30 +514,32 @@ BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSys
       h = h + IntervalJet(lambda) * engine.jet.gaps()[gap];
     }
     double lower = h.lower();
-    if (lower >= 0.0 || !h.smooth()) return lower;
-    const Point centre = centre_of(box);
-    engine.RunPoint(centre, box.cases);
-    const Conclusion<Interval>* pc = nullptr;
-    for (const auto& x : engine.point.conclusions())
-      if (x.id == id) pc = &x;
-    if (pc == nullptr) return lower;
-    Interval hc = pc->value;
-    if (lambda > 0.0) {
-      if (gap >= engine.point.gaps().size()) return lower;
-      hc = hc + Interval(lambda) * engine.point.gaps()[gap];
+    if (lower >= 0.0) return lower;
+    if (h.smooth()) {
+      const Point centre = centre_of(box);
+      engine.RunPoint(centre, box.cases);
+      const Conclusion<Interval>* pc = nullptr;
+      for (const auto& x : engine.point.conclusions())
+        if (x.id == id) pc = &x;
+      if (pc == nullptr) return lower;
+      Interval hc = pc->value;
+      if (lambda > 0.0) {
+        if (gap >= engine.point.gaps().size()) return lower;
+        hc = hc + Interval(lambda) * engine.point.gaps()[gap];
+      }
+      lower = std::max(lower, MeanValueLower(h, hc, box.x, centre, n));
     }
-    lower = std::max(lower, MeanValueLower(h, hc, box.x, centre, n));
     if (lower >= 0.0 || depth >= 3) return lower;
     Box face = box;
     bool reduced = false;
-    for (int i = 0; i < n && i < h.dims(); ++i) {
+    for (int i = 0; i < n; ++i) {
       const Interval& x = box.x[static_cast<size_t>(i)];
       if (x.IsPoint()) continue;
-      const Interval& g = monotone_grad(h, i);
-      if (g.lower() >= 0.0) {
+      const int sign = monotone_sign(h, i);
+      if (sign > 0) {
         face.x[static_cast<size_t>(i)] = Interval(x.lower());
         reduced = true;
-      } else if (g.upper() <= 0.0) {
+      } else if (sign < 0) {
         face.x[static_cast<size_t>(i)] = Interval(x.upper());
         reduced = true;
       }
@@ -631,8 +653,8 @@ BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSys
       double lower = lowers[k];
       if (lower < 0.0 && thorough && a.proved && cs[k].id.kind != ConclusionId::kIndeterminate) {
         const ConclusionId id = cs[k].id;
+        lower = std::max(lower, bound_on(box, id, 0.0, 0, 0));
         if (cs[k].value.smooth()) {
-          lower = std::max(lower, bound_on(box, id, 0.0, 0, 0));
           for (size_t i = 0; lower < 0.0 && i < gaps.size(); ++i)
             if (gaps[i].upper() >= 0.0) lower = std::max(lower, bound_on(box, id, -1.0, i, 0));
         }

@@ -154,6 +154,30 @@ TEST(IntervalComparisons, DistinguishCertainlyFromPossibly) {
   EXPECT_TRUE(PossiblyLessEqual(c, a));
 }
 
+TEST(IntervalRounding, NeighboursMatchNextafter) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double samples[] = {0.0,
+                            -0.0,
+                            1.0,
+                            -1.0,
+                            0.1,
+                            -3.5e-300,
+                            std::numeric_limits<double>::denorm_min(),
+                            -std::numeric_limits<double>::denorm_min(),
+                            std::numeric_limits<double>::min(),
+                            std::numeric_limits<double>::max(),
+                            -std::numeric_limits<double>::max(),
+                            inf,
+                            -inf,
+                            12345.678};
+  for (double x : samples) {
+    EXPECT_EQ(internal::NextDown(x), std::nextafter(x, -inf)) << x;
+    EXPECT_EQ(internal::NextUp(x), std::nextafter(x, inf)) << x;
+  }
+  EXPECT_TRUE(std::isnan(internal::NextDown(std::nan(""))));
+  EXPECT_TRUE(std::isnan(internal::NextUp(std::nan(""))));
+}
+
 TEST(IntervalConstruction, RejectsNaNAndReversedBounds) {
   EXPECT_THROW(Interval(std::nan("")), std::invalid_argument);
   EXPECT_THROW(Interval(2.0, 1.0), std::invalid_argument);
