@@ -425,9 +425,17 @@ const char* InductionStatusName(InductionStatus status) {
   return "?";
 }
 
-BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSystem& system,
-                           const std::array<Interval, kNumStateDims>& x0, int m,
-                           const InductionOptions& options) {
+namespace {
+
+// The branch-and-bound of one obligation. With `replay`, it searches nothing: it follows the
+// given proof tree from the root box it builds itself, checks that every split cuts inside
+// its box and every case split lists every row of its side, and re-analyses every leaf
+// (status kProved only when every leaf is re-proved or re-pruned and the tree is consumed
+// exactly; otherwise kUndecided with `replay_error`).
+BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSystem& system,
+                         const std::array<Interval, kNumStateDims>& x0, int m,
+                         const InductionOptions& options, const std::vector<ProofNode>* replay,
+                         std::string* replay_error) {
   BnbOutcome out;
   out.steps = m;
   out.min_margin_proved = kInf;
@@ -710,17 +718,83 @@ BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSys
     return h;
   };
   auto emit = [&](ProofNode node) {
-    if (options.keep_tree && static_cast<long>(out.tree.size()) < options.max_kept_nodes)
-      out.tree.push_back(std::move(node));
+    if (!options.keep_tree) return;
+    if (static_cast<long>(out.tree.size()) >= options.max_kept_nodes) {
+      out.tree_complete = false;
+      return;
+    }
+    out.tree.push_back(std::move(node));
   };
+  out.tree_complete = options.keep_tree;
   const std::vector<int>& sides = engine.jet.sides();
 
   std::vector<Box> stack;
   stack.push_back(root);
+  size_t next_node = 0;
+  auto replay_fail = [&](const std::string& why) {
+    *replay_error = "node " + std::to_string(next_node) + ": " + why;
+    out.status = BnbStatus::kUndecided;
+    return out;
+  };
   while (!stack.empty()) {
     const Box box = stack.back();
     stack.pop_back();
     ++out.boxes;
+    if (replay != nullptr) {
+      if (next_node >= replay->size()) return replay_fail("the tree ends before the box does");
+      const ProofNode& node = (*replay)[next_node];
+      switch (node.kind) {
+        case ProofNode::kSplit: {
+          if (node.dim < 0 || node.dim >= n) return replay_fail("split dimension out of range");
+          const Interval& x = box.x[static_cast<size_t>(node.dim)];
+          if (!(x.lower() < node.at && node.at < x.upper()))
+            return replay_fail("split point outside its box");
+          Box lo_half = box, hi_half = box;
+          lo_half.x[static_cast<size_t>(node.dim)] = Interval(x.lower(), node.at);
+          hi_half.x[static_cast<size_t>(node.dim)] = Interval(node.at, x.upper());
+          stack.push_back(hi_half);
+          stack.push_back(lo_half);
+          break;
+        }
+        case ProofNode::kCases: {
+          if (!engine.jet.splittable()) return replay_fail("case split on non-static rows");
+          if (node.step < 0 || node.step >= m || (node.side != 1 && node.side != -1))
+            return replay_fail("case split step or side out of range");
+          const auto& slot = node.side < 0 ? box.cases.lower : box.cases.upper;
+          if (slot[static_cast<size_t>(node.step)] >= 0)
+            return replay_fail("case split on a bound already fixed");
+          std::vector<int> expected;
+          for (size_t k = 0; k < sides.size(); ++k)
+            if (sides[k] == node.side) expected.push_back(system.rows[k]);
+          if (node.rows != expected)
+            return replay_fail("case split does not list every row of its side");
+          std::vector<Box> children;
+          for (size_t k = 0; k < sides.size(); ++k) {
+            if (sides[k] != node.side) continue;
+            Box child = box;
+            auto& child_slot = node.side < 0 ? child.cases.lower : child.cases.upper;
+            child_slot[static_cast<size_t>(node.step)] = static_cast<std::int8_t>(k);
+            children.push_back(child);
+          }
+          for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back(*it);
+          break;
+        }
+        case ProofNode::kProved:
+        case ProofNode::kPruned: {
+          const Analysis a = analyse(box, true);
+          if (node.kind == ProofNode::kPruned && !a.pruned)
+            return replay_fail("a pruned leaf is not pruned on re-analysis");
+          if (node.kind == ProofNode::kProved && !a.pruned) {
+            if (!a.proved) return replay_fail("a proved leaf is not proved on re-analysis");
+            out.min_margin_proved = std::min(out.min_margin_proved, a.margin);
+          }
+          ++out.leaves;
+          break;
+        }
+      }
+      ++next_node;
+      continue;
+    }
     if ((out.boxes & 1023) == 0) {
       if (std::chrono::steady_clock::now() > options.deadline || out.boxes > options.max_boxes) {
         out.status = BnbStatus::kBudget;
@@ -860,9 +934,33 @@ BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSys
     stack.push_back(hi_half);
     stack.push_back(lo_half);
   }
+  if (replay != nullptr && next_node != replay->size())
+    return replay_fail("the tree has nodes beyond the box");
   out.status = BnbStatus::kProved;
   if (!std::isfinite(out.min_width_sampled)) out.min_width_sampled = out.min_margin_proved;
   return out;
+}
+
+}  // namespace
+
+BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSystem& system,
+                           const std::array<Interval, kNumStateDims>& x0, int m,
+                           const InductionOptions& options) {
+  return RunObligation(set, system, x0, m, options, nullptr, nullptr);
+}
+
+TreeCheck CheckProofTree(const constraints::ConstraintSet& set, const JointSystem& system,
+                         const std::array<Interval, kNumStateDims>& x0, int m,
+                         const std::vector<ProofNode>& tree) {
+  TreeCheck check;
+  InductionOptions options;
+  options.keep_tree = false;
+  const BnbOutcome out = RunObligation(set, system, x0, m, options, &tree, &check.error);
+  check.ok = out.status == BnbStatus::kProved;
+  if (!check.ok && check.error.empty()) check.error = BnbStatusName(out.status);
+  check.leaves = out.leaves;
+  check.min_margin = out.min_margin_proved;
+  return check;
 }
 
 InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
@@ -876,12 +974,14 @@ InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
     return result;
   }
   const int max_k = std::min(options.max_k, kMaxJetDims - system.num_tracked());
+  // Proved base obligations m = 0, 1, …: the one of iteration k is m = k − 1; the earlier
+  // ones were proved by the earlier iterations.
+  std::vector<BnbOutcome> bases;
   for (int k = 1; k <= max_k; ++k) {
     result.k = k;
     // Base: Q on every state reachable in fewer than k steps from the initial set.
     const int m_base = k - 1;
     InductionOptions base_options = options;
-    base_options.keep_tree = false;
     base_options.progress = options.progress
                                 ? std::function<void(int, int, long)>(
                                       [&](int, int m, long b) { options.progress(k, m, b); })
@@ -913,6 +1013,7 @@ InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
       }
       return result;
     }
+    bases.push_back(std::move(base));
     InductionOptions step_options = options;
     step_options.progress = base_options.progress;
     BnbOutcome step = ProveObligation(set, system, system.domain, k, step_options);
@@ -920,6 +1021,7 @@ InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
     if (step.status == BnbStatus::kProved) {
       result.status = InductionStatus::kProved;
       result.step = std::move(step);
+      result.base = std::move(bases);
       return result;
     }
     result.last_failure = step;

@@ -86,6 +86,7 @@ struct BnbOutcome {
   ConclusionId failing{ConclusionId::kIndeterminate};
   double failing_value = 0.0;   // the conclusion's value at the point (midpoint)
   std::vector<ProofNode> tree;  // when proved (and kept), preorder
+  bool tree_complete = false;   // every node was kept (options.max_kept_nodes not reached)
   long leaves = 0;              // proved + pruned leaves
   long boxes = 0;
   double min_margin_proved = 0.0;  // min over proved leaves of their margin [rad/s]
@@ -116,6 +117,25 @@ BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSys
                            const std::array<Interval, kNumStateDims>& x0, int m,
                            const InductionOptions& options);
 
+/// The re-check of a proof tree by CheckProofTree.
+struct TreeCheck {
+  bool ok = false;
+  std::string error;  // why not, with the preorder index of the node
+  long leaves = 0;
+  double min_margin = 0.0;  // re-computed lower bound of the admissible-interval width [rad/s]
+};
+
+/// Re-checks `tree` as a proof of the obligation (set, system, x0, m) without searching: it
+/// builds the root box from x0 itself, follows the tree's splits (each must cut inside its
+/// box) and case splits (each must list every row of its side, so the children cover the
+/// box), and re-analyses every leaf from scratch (a proved leaf must be proved again, a pruned
+/// one pruned again). Nothing the search computed (margins, bounds, statuses) is trusted; the
+/// trusted base is the row semantics (constraints/), the interval arithmetic and the leaf
+/// analysis (natural extension, mean-value forms, monotonicity faces, relaxations).
+TreeCheck CheckProofTree(const constraints::ConstraintSet& set, const JointSystem& system,
+                         const std::array<Interval, kNumStateDims>& x0, int m,
+                         const std::vector<ProofNode>& tree);
+
 enum class InductionStatus {
   kProved,         // base (from the initial set) and step at k
   kBaseViolation,  // the base case found a reachable state with an empty set
@@ -128,9 +148,10 @@ const char* InductionStatusName(InductionStatus status);
 struct InductionResult {
   InductionStatus status = InductionStatus::kInconclusive;
   std::string reason;
-  int k = 0;                // the k proved (or the last tried)
-  BnbOutcome step;          // the step obligation at k (leaves when proved)
-  BnbOutcome last_failure;  // the obligation that stopped the search (CTI, tight, …)
+  int k = 0;                     // the k proved (or the last tried)
+  BnbOutcome step;               // the step obligation at k (leaves when proved)
+  std::vector<BnbOutcome> base;  // when proved: the base obligations m = 0 … k − 1
+  BnbOutcome last_failure;       // the obligation that stopped the search (CTI, tight, …)
   bool failure_in_base = false;
   long total_boxes = 0;
 };

@@ -1,0 +1,257 @@
+#include "reachability/certificate.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+
+#include "reachability/interval_jet.h"
+
+namespace ccert::reachability {
+namespace {
+
+constexpr const char* kMagic = "ccert-certificate 1";
+
+// Exact text of a double: C99 hex float ("0x1.8p+0"), read back by strtod.
+std::string Hex(double x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", x);
+  return buf;
+}
+
+// Whitespace-separated words of a line with the column (1-based) where each starts.
+struct Word {
+  std::string text;
+  int column = 0;
+};
+std::vector<Word> Split(const std::string& line) {
+  std::vector<Word> words;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    if (i >= line.size()) break;
+    const size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    words.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
+  }
+  return words;
+}
+
+bool ParseInt(const std::string& s, int* out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (*end != '\0' || v < -1000000000L || v > 1000000000L) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
+bool ParseDouble(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (*end != '\0' || std::isnan(v)) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+std::optional<JointCertificate> CertificateOf(const JointSystem& system,
+                                              const InductionResult& result) {
+  if (result.status != InductionStatus::kProved) return std::nullopt;
+  if (static_cast<int>(result.base.size()) != result.k) return std::nullopt;
+  JointCertificate c;
+  c.joint = system.joint;
+  c.joint_name = system.joint_name;
+  c.k = result.k;
+  for (const BnbOutcome& b : result.base) {
+    if (!b.tree_complete) return std::nullopt;
+    c.obligations.push_back(b.tree);
+  }
+  if (!result.step.tree_complete) return std::nullopt;
+  c.obligations.push_back(result.step.tree);
+  return c;
+}
+
+std::string FormatCertificate(const Certificate& certificate) {
+  std::ostringstream o;
+  o << kMagic << "\n";
+  o << "# Proof of the decoupled joint compatibility by k-induction; re-check it with\n"
+       "# `ccert verify-cert CASE CERTIFICATE`. Obligation m < k: from the initial set;\n"
+       "# m = k: the induction step over the e-state limits. Nodes in preorder: S dim at\n"
+       "# (split), C step side rows… (binding-row cases), P margin (proved), X (pruned).\n";
+  o << "case_hash " << certificate.case_hash << "\n";
+  for (const JointCertificate& j : certificate.joints) {
+    o << "joint " << j.joint << " " << j.joint_name << "\n";
+    o << "k " << j.k << "\n";
+    for (size_t m = 0; m < j.obligations.size(); ++m) {
+      o << "obligation " << m << " " << j.obligations[m].size() << "\n";
+      for (const ProofNode& n : j.obligations[m]) {
+        switch (n.kind) {
+          case ProofNode::kSplit:
+            o << "S " << n.dim << " " << Hex(n.at) << "\n";
+            break;
+          case ProofNode::kCases:
+            o << "C " << n.step << " " << n.side;
+            for (int r : n.rows) o << " " << r;
+            o << "\n";
+            break;
+          case ProofNode::kProved:
+            o << "P " << Hex(n.margin) << "\n";
+            break;
+          case ProofNode::kPruned:
+            o << "X\n";
+            break;
+        }
+      }
+    }
+    o << "end\n";
+  }
+  return o.str();
+}
+
+model::LoadResult<Certificate> ParseCertificate(const std::string& text, const std::string& file) {
+  model::LoadResult<Certificate> result;
+  Certificate cert;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  auto fail = [&](int column, const std::string& message) {
+    result.diagnostics.Error({file, line_no, column}, message, line);
+    return result;
+  };
+  bool have_magic = false, have_hash = false;
+  JointCertificate* joint = nullptr;
+  long nodes_left = 0;
+  std::vector<ProofNode>* tree = nullptr;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::vector<Word> w = Split(line);
+    if (w.empty() || w[0].text[0] == '#') continue;
+    if (!have_magic) {
+      if (line != kMagic) return fail(1, std::string("expected `") + kMagic + "`");
+      have_magic = true;
+      continue;
+    }
+    const std::string& key = w[0].text;
+    if (nodes_left > 0) {
+      ProofNode n;
+      if (key == "S" && w.size() == 3) {
+        n.kind = ProofNode::kSplit;
+        if (!ParseInt(w[1].text, &n.dim)) return fail(w[1].column, "expected a dimension");
+        if (!ParseDouble(w[2].text, &n.at) || !std::isfinite(n.at))
+          return fail(w[2].column, "expected a finite split point");
+      } else if (key == "C" && w.size() >= 3) {
+        n.kind = ProofNode::kCases;
+        if (!ParseInt(w[1].text, &n.step)) return fail(w[1].column, "expected a step");
+        if (!ParseInt(w[2].text, &n.side)) return fail(w[2].column, "expected a side (-1 or 1)");
+        for (size_t i = 3; i < w.size(); ++i) {
+          int r = 0;
+          if (!ParseInt(w[i].text, &r)) return fail(w[i].column, "expected a row index");
+          n.rows.push_back(r);
+        }
+      } else if (key == "P" && w.size() == 2) {
+        n.kind = ProofNode::kProved;
+        if (!ParseDouble(w[1].text, &n.margin)) return fail(w[1].column, "expected a margin");
+      } else if (key == "X" && w.size() == 1) {
+        n.kind = ProofNode::kPruned;
+      } else {
+        return fail(w[0].column,
+                    "expected a proof node (S dim at, C step side rows…, P margin, "
+                    "X) with its fields");
+      }
+      tree->push_back(std::move(n));
+      --nodes_left;
+      continue;
+    }
+    if (key == "case_hash" && w.size() == 2 && !have_hash) {
+      cert.case_hash = w[1].text;
+      have_hash = true;
+    } else if (key == "joint" && w.size() == 3 && have_hash && joint == nullptr) {
+      cert.joints.emplace_back();
+      joint = &cert.joints.back();
+      if (!ParseInt(w[1].text, &joint->joint) || joint->joint < 0)
+        return fail(w[1].column, "expected a joint index");
+      joint->joint_name = w[2].text;
+    } else if (key == "k" && w.size() == 2 && joint != nullptr && joint->k == 0) {
+      if (!ParseInt(w[1].text, &joint->k) || joint->k < 1 || joint->k > kMaxJetDims)
+        return fail(w[1].column, "expected k between 1 and " + std::to_string(kMaxJetDims));
+    } else if (key == "obligation" && w.size() == 3 && joint != nullptr && joint->k > 0) {
+      int m = 0, count = 0;
+      if (!ParseInt(w[1].text, &m) || m != static_cast<int>(joint->obligations.size()) ||
+          m > joint->k)
+        return fail(w[1].column,
+                    "expected obligation " + std::to_string(joint->obligations.size()));
+      if (!ParseInt(w[2].text, &count) || count < 1)
+        return fail(w[2].column, "expected the number of nodes (at least 1)");
+      joint->obligations.emplace_back();
+      tree = &joint->obligations.back();
+      nodes_left = count;
+    } else if (key == "end" && w.size() == 1 && joint != nullptr) {
+      if (static_cast<int>(joint->obligations.size()) != joint->k + 1)
+        return fail(1, "joint " + joint->joint_name + " needs obligations 0 to " +
+                           std::to_string(joint->k));
+      joint = nullptr;
+    } else {
+      return fail(w[0].column, "unexpected `" + key + "` here");
+    }
+  }
+  if (!have_magic) return fail(1, std::string("empty file: expected `") + kMagic + "`");
+  if (nodes_left > 0 || joint != nullptr)
+    return fail(1, "the file ends inside a proof (truncated certificate)");
+  if (!have_hash) return fail(1, "no case_hash line");
+  result.value = std::move(cert);
+  return result;
+}
+
+std::vector<JointCertificateCheck> CheckCertificate(
+    const Certificate& certificate, const constraints::ConstraintSet& set,
+    const constraints::EStateSchema& schema,
+    const std::function<JointInitialBox(int joint)>& initial) {
+  std::vector<JointCertificateCheck> checks;
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  for (const JointCertificate& j : certificate.joints) {
+    JointCertificateCheck c;
+    c.joint_name = j.joint_name;
+    c.k = j.k;
+    c.min_margin = std::numeric_limits<double>::infinity();
+    if (j.joint < 0 || j.joint >= static_cast<int>(ex.joints.size()) ||
+        ex.joints[static_cast<size_t>(j.joint)].joint_name != j.joint_name) {
+      c.error = "the case has no joint " + std::to_string(j.joint) + " named " + j.joint_name;
+      checks.push_back(c);
+      continue;
+    }
+    const JointSystem& system = ex.joints[static_cast<size_t>(j.joint)];
+    if (!system.HasFiniteDomain()) {
+      c.error = "the joint's domain is unbounded: no induction over it can hold";
+      checks.push_back(c);
+      continue;
+    }
+    if (static_cast<int>(j.obligations.size()) != j.k + 1) {
+      c.error = "expected one proof per obligation m = 0 … k";
+      checks.push_back(c);
+      continue;
+    }
+    const JointInitialBox init = initial(j.joint);
+    c.ok = true;
+    for (int m = 0; m <= j.k && c.ok; ++m) {
+      const auto& x0 = m < j.k ? init.box : system.domain;
+      const TreeCheck t = CheckProofTree(set, system, x0, m, j.obligations[static_cast<size_t>(m)]);
+      c.leaves += t.leaves;
+      if (!t.ok) {
+        c.ok = false;
+        c.error =
+            "obligation " + std::to_string(m) + (m < j.k ? " (base)" : " (step)") + ", " + t.error;
+      } else if (m == j.k) {
+        c.min_margin = t.min_margin;
+      }
+    }
+    checks.push_back(c);
+  }
+  return checks;
+}
+
+}  // namespace ccert::reachability

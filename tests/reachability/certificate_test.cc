@@ -1,0 +1,154 @@
+// Certificates: a proof's trees survive the text format exactly and re-check; a tampered
+// certificate (a leaf, a split point, a case split, a missing node, another joint) does not.
+#include "reachability/certificate.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "tests/reachability/joint_test_cases.h"
+
+namespace ccert::reachability {
+namespace {
+
+using testing::Builtin;
+using testing::Compile;
+using testing::JointLimits;
+using testing::OneJointSchema;
+
+JointInitialBox Rest(int) {
+  JointInitialBox b;
+  b.box = {Interval(0.0), Interval(0.0), Interval(0.0)};
+  return b;
+}
+
+// {F_P', F_V, F_A} at 100 Hz: proved with splits, case splits and pruned boxes.
+struct Proof {
+  constraints::EStateSchema schema;
+  constraints::ConstraintSet set;
+  Certificate certificate;
+};
+Proof Prove() {
+  JointLimits limits;
+  limits.dt = 0.01;
+  Proof p{OneJointSchema(limits), {}, {}};
+  p.set = Compile(p.schema, {Builtin("F_P'"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(p.set, p.schema);
+  InductionOptions options;
+  options.max_k = 2;
+  const InductionResult r = ProveJointCompatibility(p.set, ex.joints[0], Rest(0), options);
+  EXPECT_EQ(r.status, InductionStatus::kProved) << r.reason;
+  auto joint = CertificateOf(ex.joints[0], r);
+  EXPECT_TRUE(joint.has_value());
+  p.certificate.case_hash = "0123456789abcdef";
+  if (joint) p.certificate.joints.push_back(*joint);
+  return p;
+}
+
+// Proved once for every test (about 10 s).
+const Proof& MakeProof() {
+  static const Proof proof = Prove();
+  return proof;
+}
+
+std::vector<JointCertificateCheck> Check(const Proof& p, const std::string& text) {
+  const auto parsed = ParseCertificate(text, "cert.txt");
+  EXPECT_TRUE(parsed.ok()) << parsed.diagnostics.Format();
+  if (!parsed.ok()) return {};
+  return CheckCertificate(*parsed.value, p.set, p.schema, Rest);
+}
+
+// Replaces the `nth` line (0-based among lines starting with `prefix`) by `replacement`.
+std::string ReplaceLine(const std::string& text, const std::string& prefix, int nth,
+                        const std::string& replacement) {
+  size_t pos = 0;
+  int seen = 0;
+  while (pos < text.size()) {
+    const size_t end = text.find('\n', pos);
+    if (text.compare(pos, prefix.size(), prefix) == 0 && seen++ == nth)
+      return text.substr(0, pos) + replacement + text.substr(end);
+    pos = end + 1;
+  }
+  ADD_FAILURE() << "no line " << nth << " starting with " << prefix;
+  return text;
+}
+
+TEST(Certificate, RoundTripsAndReChecks) {
+  const Proof& p = MakeProof();
+  const std::string text = FormatCertificate(p.certificate);
+  const auto parsed = ParseCertificate(text, "cert.txt");
+  ASSERT_TRUE(parsed.ok()) << parsed.diagnostics.Format();
+  EXPECT_EQ(FormatCertificate(*parsed.value), text);
+  const auto checks = CheckCertificate(*parsed.value, p.set, p.schema, Rest);
+  ASSERT_EQ(checks.size(), 1u);
+  EXPECT_TRUE(checks[0].ok) << checks[0].error;
+  EXPECT_GT(checks[0].leaves, 0);
+  EXPECT_GT(checks[0].min_margin, 0.0);
+}
+
+TEST(Certificate, TamperedProofsAreRejected) {
+  const Proof& p = MakeProof();
+  const std::string text = FormatCertificate(p.certificate);
+  ASSERT_NE(text.find("\nX\n"), std::string::npos);
+  ASSERT_NE(text.find("\nS "), std::string::npos);
+  ASSERT_NE(text.find("\nC "), std::string::npos);
+  // A proved leaf claimed pruned: its hypotheses do hold somewhere.
+  {
+    const auto c = Check(p, ReplaceLine(text, "P ", 1, "X"));
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_FALSE(c[0].ok);
+    EXPECT_NE(c[0].error.find("not pruned"), std::string::npos) << c[0].error;
+  }
+  // A split point moved outside its box.
+  {
+    const auto c = Check(p, ReplaceLine(text, "S ", 0, "S 0 0x1p+40"));
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_FALSE(c[0].ok);
+    EXPECT_NE(c[0].error.find("outside its box"), std::string::npos) << c[0].error;
+  }
+  // A case split that leaves a row out does not cover the box.
+  {
+    std::string cases;
+    const size_t at = text.find("\nC ") + 1;
+    cases = text.substr(at, text.find('\n', at) - at);
+    const std::string fewer = cases.substr(0, cases.rfind(' '));
+    const auto c = Check(p, ReplaceLine(text, cases, 0, fewer));
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_FALSE(c[0].ok);
+  }
+}
+
+TEST(Certificate, AProofOfAnotherConstraintSetDoesNotCheck) {
+  const Proof& p = MakeProof();
+  // The same tree against F_P alone with a faster joint (q̇_M > |q̈| δt): F_P is then not
+  // compatible with F_A, so at least one leaf must fail.
+  JointLimits limits;
+  limits.dt = 0.01;
+  limits.qd_min = -1.5, limits.qd_max = 1.5;
+  const auto schema = OneJointSchema(limits);
+  const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  const auto checks = CheckCertificate(p.certificate, set, schema, Rest);
+  ASSERT_EQ(checks.size(), 1u);
+  EXPECT_FALSE(checks[0].ok);
+}
+
+TEST(Certificate, MalformedFilesGiveLineAndColumn) {
+  const Proof& p = MakeProof();
+  const std::string text = FormatCertificate(p.certificate);
+  auto error_of = [](const std::string& t) {
+    const auto r = ParseCertificate(t, "cert.txt");
+    EXPECT_FALSE(r.ok());
+    return r.diagnostics.Format();
+  };
+  EXPECT_NE(error_of("").find("cert.txt:"), std::string::npos);
+  EXPECT_NE(error_of("not a certificate\n").find("cert.txt:1:1: error"), std::string::npos);
+  // Truncated in the middle of a tree.
+  EXPECT_NE(error_of(text.substr(0, text.size() / 2)).find("truncated"), std::string::npos);
+  // A split point that is not a number, with its column.
+  const std::string bad = ReplaceLine(text, "S ", 0, "S 0 zero");
+  const std::string message = error_of(bad);
+  EXPECT_NE(message.find(":5: error: expected a finite split point"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace ccert::reachability
