@@ -2,11 +2,17 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include "analyzer/joint_compatibility.h"
 #include "reachability/joint_system.h"
@@ -20,24 +26,44 @@ std::string Format(double x) {
   return buf;
 }
 
-reachability::JointInitialBox InitialBoxOf(const constraints::Case& c, int joint) {
-  reachability::JointInitialBox b;
-  const auto& in = c.initial;
-  auto at = [joint](const Eigen::VectorXd& v) { return joint < v.size() ? v[joint] : 0.0; };
-  b.box = {reachability::Interval(at(in.q_min), at(in.q_max)),
-           reachability::Interval(at(in.qd_min), at(in.qd_max)),
-           reachability::Interval(at(in.qdd_min), at(in.qdd_max))};
-  return b;
+// Writes the certificate through a temporary file, so that a file of that name is always
+// complete.
+constexpr const char* kCertificateFile = "certificate.txt";
+
+bool WriteCertificate(const reachability::Certificate& certificate,
+                      const std::filesystem::path& path, std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec) {
+    *error = path.parent_path().string() + ": " + ec.message();
+    return false;
+  }
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << reachability::FormatCertificate(certificate);
+    if (!f.flush()) {
+      *error = tmp.string() + ": write failed";
+      return false;
+    }
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    *error = path.string() + ": " + ec.message();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
 
 CheckReport AnalyzeCase(const constraints::Case& loaded, const CheckOptions& options,
-                        std::ostream& err) {
+                        std::ostream& err, reachability::Certificate* certificate) {
   CheckReport report;
   report.case_name = loaded.name;
   report.case_file = loaded.file;
   report.case_hash = constraints::FormatContentHash(loaded.content_hash);
+  if (certificate != nullptr) *certificate = {report.case_hash, {}};
   const bool progress = options.progress.value_or(isatty(2) != 0);
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -49,6 +75,7 @@ CheckReport AnalyzeCase(const constraints::Case& loaded, const CheckOptions& opt
 
   JointAnalysisOptions jo;
   jo.max_k = options.max_k;
+  jo.max_boxes = options.max_boxes;
   jo.bmc_depth = options.bmc_depth;
   jo.deadline = deadline;
   if (progress)
@@ -56,12 +83,44 @@ CheckReport AnalyzeCase(const constraints::Case& loaded, const CheckOptions& opt
       err << "\r" << line << "\x1b[K" << std::flush;
     };
   bool any_falsified = false, all_proved = true, any_reformulation = false;
-  for (const reachability::JointSystem& system : ex.joints) {
-    JointAnalysis a = AnalyzeJoint(set, loaded.schema, system, InitialBoxOf(loaded, system.joint),
-                                   loaded.control_constraints, loaded.estate_constraints, jo);
+  // Joints are independent problems: analysed on every core, reported in joint order.
+  std::vector<JointAnalysis> results(ex.joints.size());
+  {
+    std::mutex progress_mutex;
+    JointAnalysisOptions shared = jo;
+    if (jo.progress)
+      shared.progress = [&progress_mutex, &jo](const std::string& line) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        jo.progress(line);
+      };
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t j = next++; j < ex.joints.size(); j = next++) {
+        const reachability::JointSystem& system = ex.joints[j];
+        results[j] = AnalyzeJoint(set, loaded.schema, system, InitialBoxOf(loaded, system.joint),
+                                  loaded.control_constraints, loaded.estate_constraints, shared);
+      }
+    };
+    const size_t workers =
+        std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), ex.joints.size());
+    std::vector<std::thread> threads;
+    for (size_t t = 1; t < workers; ++t) threads.emplace_back(work);
+    work();
+    for (std::thread& t : threads) t.join();
+  }
+  for (size_t j = 0; j < ex.joints.size(); ++j) {
+    const reachability::JointSystem& system = ex.joints[j];
+    JointAnalysis& a = results[j];
     if (std::chrono::steady_clock::now() > deadline && !a.proved && !a.falsified)
       a.report.reason =
           "time budget of " + Format(options.time_budget_s) + " s exhausted: " + a.report.reason;
+    if (certificate != nullptr && a.proved && !system.rows.empty()) {
+      if (auto proof = reachability::CertificateOf(system, a.induction))
+        certificate->joints.push_back(std::move(*proof));
+      else
+        a.report.warnings.push_back(
+            "the proof tree was too large to keep: no certificate for this joint");
+    }
     any_falsified = any_falsified || a.falsified;
     all_proved = all_proved && a.proved;
     any_reformulation =
@@ -107,7 +166,10 @@ int RunCheck(const CheckOptions& options, std::ostream& out, std::ostream& err) 
     err << loaded.diagnostics.Format();
     return kExitBadInput;
   }
-  const CheckReport report = AnalyzeCase(*loaded.value, options, err);
+  reachability::Certificate certificate;
+  CheckReport report = AnalyzeCase(*loaded.value, options, err, &certificate);
+  if (!options.report_dir.empty() && !certificate.joints.empty())
+    report.certificate_file = kCertificateFile;
   out << FormatCheckSummary(report);
   if (!options.report_dir.empty()) {
     if (!options.write_report) {
@@ -115,12 +177,26 @@ int RunCheck(const CheckOptions& options, std::ostream& out, std::ostream& err) 
       return kExitInternalError;
     }
     std::string error;
+    // A certificate from an earlier run must not stand beside a report that has none, nor
+    // survive a report that could not be written.
+    const std::filesystem::path certificate_path =
+        std::filesystem::path(options.report_dir) / kCertificateFile;
+    std::error_code ignored;
+    std::filesystem::remove(certificate_path, ignored);
+    if (!report.certificate_file.empty() &&
+        !WriteCertificate(certificate, certificate_path, &error)) {
+      err << "ccert: error: cannot write the certificate: " << error << "\n";
+      return kExitInternalError;
+    }
     if (!options.write_report(report, options.report_dir, &error)) {
+      std::filesystem::remove(certificate_path, ignored);
       err << "ccert: error: cannot write the report: " << error << "\n";
       return kExitInternalError;
     }
   }
-  return ExitCodeOf(report.verdict);
+  const bool fails = std::find(options.fail_on.begin(), options.fail_on.end(), report.verdict) !=
+                     options.fail_on.end();
+  return fails ? ExitCodeOf(report.verdict) : kExitCertified;
 }
 
 }  // namespace ccert::analyzer

@@ -99,6 +99,7 @@ Reformulated AnalyseReformulation(const constraints::EStateSchema& schema,
   if (!prove) return r;
   reachability::InductionOptions io;
   io.max_k = options.max_k;
+  io.max_boxes = options.max_boxes;
   io.deadline = options.deadline;
   io.keep_tree = false;
   r.induction = reachability::ProveJointCompatibility(r.set, r.system, initial, io);
@@ -120,7 +121,62 @@ double UpperPositionBound(const constraints::ConstraintSet& set,
   return best;
 }
 
+JointInfo InfoOf(const constraints::EStateSchema& schema, const reachability::JointSystem& system) {
+  const constraints::JointParameters& lim = schema.joint_limits[static_cast<size_t>(system.joint)];
+  JointInfo info;
+  info.name = system.joint_name;
+  info.dt = system.dt;
+  info.lower = {lim.q_min, lim.qd_min, lim.qdd_min, lim.qddd_min};
+  info.upper = {lim.q_max, lim.qd_max, lim.qdd_max, lim.qddd_max};
+  return info;
+}
+
+// The phase plane of the report at q̈ = 0 on a 201 × 401 grid over the position and velocity
+// limits; none when either is unbounded.
+std::optional<PhasePlane> SamplePhasePlane(const constraints::ConstraintSet& set,
+                                           const reachability::JointSystem& system,
+                                           const JointInfo& info) {
+  constexpr int kPositions = 201, kVelocities = 401;
+  for (int d = 0; d < 2; ++d)
+    if (!std::isfinite(info.lower[static_cast<size_t>(d)]) ||
+        !std::isfinite(info.upper[static_cast<size_t>(d)]) ||
+        !(info.lower[static_cast<size_t>(d)] < info.upper[static_cast<size_t>(d)]))
+      return std::nullopt;
+  reachability::JointRowEvaluator<double> rows(set, system);
+  PhasePlane plane;
+  const bool acceleration_ok = info.lower[2] <= 0.0 && 0.0 <= info.upper[2];
+  for (int i = 0; i < kPositions; ++i) {
+    const double q = i + 1 == kPositions
+                         ? info.upper[0]
+                         : info.lower[0] + (info.upper[0] - info.lower[0]) * i / (kPositions - 1);
+    std::optional<std::pair<double, double>> range;
+    for (int k = 0; k < kVelocities && acceleration_ok; ++k) {
+      const double qd = k + 1 == kVelocities ? info.upper[1]
+                                             : info.lower[1] + (info.upper[1] - info.lower[1]) * k /
+                                                                   (kVelocities - 1);
+      if (reachability::PointAdmissibleInterval(system, rows.Evaluate({q, qd, 0.0})).empty())
+        continue;
+      if (!range) range = std::pair{qd, qd};
+      range->first = std::min(range->first, qd);
+      range->second = std::max(range->second, qd);
+    }
+    plane.q.push_back(q);
+    plane.qd_range.push_back(range);
+  }
+  return plane;
+}
+
 }  // namespace
+
+reachability::JointInitialBox InitialBoxOf(const constraints::Case& c, int joint) {
+  reachability::JointInitialBox b;
+  const auto& in = c.initial;
+  auto at = [joint](const Eigen::VectorXd& v) { return joint < v.size() ? v[joint] : 0.0; };
+  b.box = {reachability::Interval(at(in.q_min), at(in.q_max)),
+           reachability::Interval(at(in.qd_min), at(in.qd_max)),
+           reachability::Interval(at(in.qdd_min), at(in.qdd_max))};
+  return b;
+}
 
 JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
                            const constraints::EStateSchema& schema,
@@ -131,8 +187,11 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
                            const JointAnalysisOptions& options) {
   JointAnalysis out;
   AnalysisReport& rep = out.report;
+  rep.kind = "joint_compatibility";
   rep.name = "joint_compatibility(" + system.joint_name + ")";
   rep.constraints = Labels(set, system);
+  rep.joint = InfoOf(schema, system);
+  rep.phase_plane = SamplePhasePlane(set, system, *rep.joint);
   const double dt = system.dt;
   if (system.rows.empty()) {
     rep.verdict = Verdict::kCertified;
@@ -235,6 +294,7 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
   // 2. k-induction.
   reachability::InductionOptions io;
   io.max_k = options.max_k;
+  io.max_boxes = options.max_boxes;
   io.deadline = options.deadline;
   if (options.progress) {
     const std::string name = system.joint_name;

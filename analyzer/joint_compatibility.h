@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analyzer/verdict.h"
+#include "constraints/case_file.h"
 #include "constraints/constraint_set.h"
 #include "constraints/constraint_spec.h"
 #include "constraints/estate_schema.h"
@@ -21,6 +22,7 @@ namespace ccert::analyzer {
 
 struct JointAnalysisOptions {
   int max_k = 2;
+  long max_boxes = 4'000'000;  // per proof obligation
   int bmc_depth = 4000;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   /// Called with a progress line (no newline), e.g. "joint j0: induction k=1, 20480 boxes".
@@ -42,6 +44,9 @@ struct JointAnalysis {
 /// (for reformulations); they may be empty, which disables reformulations. Sound: the report
 /// says `proved` only from a completed k-induction, `falsified` only with a confirmed
 /// witness; everything else is inconclusive with the reason.
+/// The initial set of `joint` in a case, as a box (q, q̇, q̈).
+reachability::JointInitialBox InitialBoxOf(const constraints::Case& c, int joint);
+
 JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
                            const constraints::EStateSchema& schema,
                            const reachability::JointSystem& system,

@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 // GCC 12 reports a false -Wnull-dereference inside std::string as inlined into CLI11's
 // parser (only with optimisation); it is not in our code.
@@ -15,7 +16,9 @@
 
 #include "analyzer/check.h"
 #include "analyzer/lint.h"
+#include "analyzer/verify_cert.h"
 #include "reports/json_report.h"
+#include "reports/report_writer.h"
 
 namespace {
 
@@ -37,16 +40,45 @@ int Run(int argc, char** argv) {
   CLI::App* check = app.add_subcommand(
       "check", "Run every analysis the case asks for and write the report (exit code: verdict)");
   check->add_option("CASE", check_options.case_path, "case file (YAML, ccert: 1)")->required();
-  check->add_option("--report-dir", check_options.report_dir,
-                    "directory for report.json (created if missing)");
+  CLI::Option* report_dir =
+      check->add_option("--report-dir", check_options.report_dir,
+                        "directory for the report files (created if missing): report.json, "
+                        "report.md, report.html, junit.xml, witness_<joint>.csv");
+  std::string formats = "json,md,html,junit";
+  check
+      ->add_option("--format", formats,
+                   "comma-separated report files to write: json, md, html, junit (witness CSVs "
+                   "are always written)")
+      ->capture_default_str()
+      ->needs(report_dir);
+  std::string fail_on = "incompatible,asb_required,invalid,inconclusive";
+  check
+      ->add_option("--fail-on", fail_on,
+                   "comma-separated verdicts that exit non-zero (with their exit code), or none; "
+                   "other verdicts exit 0")
+      ->capture_default_str();
   check
       ->add_option("--time-budget", check_options.time_budget_s,
                    "wall-clock budget [s]; when exhausted the verdict is inconclusive")
       ->check(CLI::PositiveNumber);
+  check
+      ->add_option("--max-boxes", check_options.max_boxes,
+                   "boxes per proof obligation; when exhausted the verdict is inconclusive (the "
+                   "same on every machine, unlike --time-budget)")
+      ->check(CLI::Range(1L, 1'000'000'000L));
   check->add_option("--max-k", check_options.max_k, "largest k of the k-induction")
       ->check(CLI::Range(1, 8));
   check->add_option("--bmc-depth", check_options.bmc_depth, "longest witness searched [steps]")
       ->check(CLI::Range(1, 1000000));
+
+  std::string verify_case, verify_certificate;
+  CLI::App* verify = app.add_subcommand(
+      "verify-cert",
+      "Re-check a proof certificate written by `ccert check` against its case, without "
+      "searching (exit 0 valid and complete, 1 invalid, 3 valid but partial)");
+  verify->add_option("CASE", verify_case, "case file (YAML, ccert: 1)")->required();
+  verify->add_option("CERTIFICATE", verify_certificate, "certificate.txt from a report directory")
+      ->required();
 
   try {
     app.parse(argc, argv);
@@ -56,7 +88,18 @@ int Run(int argc, char** argv) {
     return code == 0 ? 0 : kUsageError;
   }
   if (lint->parsed()) return ccert::analyzer::RunLint(lint_case, std::cout, std::cerr);
-  if (check->parsed()) return ccert::reports::RunCheckCommand(check_options, std::cout, std::cerr);
+  if (verify->parsed())
+    return ccert::analyzer::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr);
+  if (check->parsed()) {
+    std::vector<ccert::reports::ReportFormat> chosen;
+    std::string error;
+    if (!ccert::reports::ParseReportFormats(formats, &chosen, &error) ||
+        !ccert::reports::ParseFailOn(fail_on, &check_options.fail_on, &error)) {
+      std::cerr << "ccert check: error: " << error << "\n";
+      return kUsageError;
+    }
+    return ccert::reports::RunCheckCommand(check_options, std::cout, std::cerr, chosen);
+  }
   return kUsageError;
 }
 

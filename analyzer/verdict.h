@@ -59,8 +59,26 @@ struct WitnessReport {
   bool initial_state_empty = false;  // σ_0 itself has an empty set
 };
 
+/// The joint an analysis is about, for reports and plots.
+struct JointInfo {
+  std::string name;
+  double dt = 0.0;  // control period [s]
+  /// Limits of q [rad], q̇ [rad/s], q̈ [rad/s²], q⃛ [rad/s³]; ±∞ where the case gives none.
+  std::array<double, 4> lower{}, upper{};
+};
+
+/// The (q, q̇) states at q̈ = `qdd` where the admissible interval is non-empty and the e-state
+/// limits hold, sampled on a grid: for each q[i], the smallest and largest such q̇ of the
+/// grid (nullopt where there is none). An illustration (evidence: sampled), not a proof.
+struct PhasePlane {
+  double qdd = 0.0;
+  std::vector<double> q;
+  std::vector<std::optional<std::pair<double, double>>> qd_range;
+};
+
 /// One analysis (e.g. the decoupled compatibility of one joint).
 struct AnalysisReport {
+  std::string kind;  // "joint_compatibility"
   std::string name;
   Verdict verdict = Verdict::kInconclusive;
   Evidence evidence = Evidence::kSampled;
@@ -70,6 +88,8 @@ struct AnalysisReport {
   std::vector<std::string> recommendations;
   std::vector<std::string> warnings;
   std::string reason;  // why, in one sentence (for inconclusive: what is missing)
+  std::optional<JointInfo> joint;
+  std::optional<PhasePlane> phase_plane;
 };
 
 /// Everything `ccert check` found.
@@ -81,6 +101,8 @@ struct CheckReport {
   std::string reason;
   std::vector<AnalysisReport> analyses;
   std::vector<std::string> not_analysed;  // "F_O(link6, wheel): reads geometry …"
+  /// The certificate file written beside the report (relative to it), or empty.
+  std::string certificate_file;
 };
 
 }  // namespace ccert::analyzer

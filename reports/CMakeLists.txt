@@ -1,4 +1,4 @@
-# ccert::reports — JSON (canonical), and later Markdown, HTML, JUnit, CSV. Depends on
+# ccert::reports — JSON (canonical) and, rendered from it, Markdown, HTML, JUnit, CSV. Depends on
 # ccert::analyzer; nlohmann-json stays private to this folder.
 find_package(nlohmann_json REQUIRED)
 

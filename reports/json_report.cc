@@ -71,6 +71,42 @@ ordered_json Witness(const analyzer::WitnessReport& w) {
   return j;
 }
 
+// A limit: null when the case gives none (±∞).
+ordered_json Limit(double x) { return std::isfinite(x) ? Number(x) : ordered_json(nullptr); }
+
+ordered_json Joint(const analyzer::JointInfo& info) {
+  ordered_json j = ordered_json::object();
+  j["name"] = info.name;
+  j["dt_s"] = Number(info.dt);
+  ordered_json limits = ordered_json::object();
+  static constexpr const char* kUnits[4] = {"rad", "rad_per_s", "rad_per_s2", "rad_per_s3"};
+  static constexpr const char* kNames[4] = {"q", "qd", "qdd", "qddd"};
+  for (size_t d = 0; d < 4; ++d) {
+    limits[std::string(kNames[d]) + "_min_" + kUnits[d]] = Limit(info.lower[d]);
+    limits[std::string(kNames[d]) + "_max_" + kUnits[d]] = Limit(info.upper[d]);
+  }
+  j["limits"] = limits;
+  return j;
+}
+
+ordered_json Plane(const analyzer::PhasePlane& plane) {
+  ordered_json j = ordered_json::object();
+  j["evidence"] = "sampled";
+  j["qdd_rad_per_s2"] = Number(plane.qdd);
+  ordered_json q = ordered_json::array(), lower = ordered_json::array(),
+               upper = ordered_json::array();
+  for (size_t i = 0; i < plane.q.size(); ++i) {
+    q.push_back(Number(plane.q[i]));
+    const auto& range = plane.qd_range[i];
+    lower.push_back(range ? Number(range->first) : ordered_json(nullptr));
+    upper.push_back(range ? Number(range->second) : ordered_json(nullptr));
+  }
+  j["q_rad"] = q;
+  j["qd_lower_rad_per_s"] = lower;
+  j["qd_upper_rad_per_s"] = upper;
+  return j;
+}
+
 }  // namespace
 
 std::string FormatJsonReport(const analyzer::CheckReport& report) {
@@ -84,6 +120,7 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
   ordered_json analyses = ordered_json::array();
   for (const analyzer::AnalysisReport& a : report.analyses) {
     ordered_json x = ordered_json::object();
+    x["kind"] = a.kind;
     x["name"] = a.name;
     x["verdict"] = analyzer::VerdictName(a.verdict);
     x["evidence"] = analyzer::EvidenceName(a.evidence);
@@ -95,10 +132,13 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
     if (a.witness) x["witness"] = Witness(*a.witness);
     x["warnings"] = a.warnings;
     x["recommendations"] = a.recommendations;
+    if (a.joint) x["joint"] = Joint(*a.joint);
+    if (a.phase_plane) x["phase_plane"] = Plane(*a.phase_plane);
     analyses.push_back(x);
   }
   j["analyses"] = analyses;
   j["not_analysed"] = report.not_analysed;
+  if (!report.certificate_file.empty()) j["certificate"] = report.certificate_file;
   return j.dump(2) + "\n";
 }
 
@@ -124,8 +164,12 @@ bool WriteJsonReport(const analyzer::CheckReport& report, const std::string& dir
   return true;
 }
 
-int RunCheckCommand(analyzer::CheckOptions options, std::ostream& out, std::ostream& err) {
-  options.write_report = WriteJsonReport;
+int RunCheckCommand(analyzer::CheckOptions options, std::ostream& out, std::ostream& err,
+                    const std::vector<ReportFormat>& formats) {
+  options.write_report = [formats](const analyzer::CheckReport& report, const std::string& dir,
+                                   std::string* error) {
+    return WriteReports(report, dir, formats, error);
+  };
   return analyzer::RunCheck(options, out, err);
 }
 

@@ -4,9 +4,11 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "analyzer/check.h"
 #include "analyzer/verdict.h"
+#include "reports/report_writer.h"
 
 namespace ccert::reports {
 
@@ -18,8 +20,10 @@ std::string FormatJsonReport(const analyzer::CheckReport& report);
 bool WriteJsonReport(const analyzer::CheckReport& report, const std::string& dir,
                      std::string* error);
 
-/// `ccert check` with the JSON writer wired in: analyzer::RunCheck with
-/// options.write_report = WriteJsonReport. Returns the exit code (DESIGN.md §6).
-int RunCheckCommand(analyzer::CheckOptions options, std::ostream& out, std::ostream& err);
+/// `ccert check` with the report writer wired in: analyzer::RunCheck with
+/// options.write_report = WriteReports(…, formats, …) (reports/report_writer.h). Returns the
+/// exit code (DESIGN.md §6, narrowed by options.fail_on).
+int RunCheckCommand(analyzer::CheckOptions options, std::ostream& out, std::ostream& err,
+                    const std::vector<ReportFormat>& formats = AllReportFormats());
 
 }  // namespace ccert::reports

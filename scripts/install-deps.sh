@@ -9,6 +9,7 @@ packages=(
   libnlopt-cxx-dev libceres-dev libfcl-dev liburdfdom-dev libtinyxml-dev
   libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  chromium python3 python3-jsonschema
 )
 if [[ "${CCERT_FUZZ:-0}" == 1 ]]; then
   packages+=(clang libclang-rt-14-dev)

@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "reachability/joint_induction.h"
 #include "tests/reachability/joint_test_cases.h"
 
 namespace ccert::reachability {
@@ -98,7 +99,9 @@ int EmptySetsFound(const constraints::ConstraintSet& set, const JointSystem& sys
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   int empty = 0;
   for (int run = 0; run < 200; ++run) {
-    JointState s{-1.0 + 2.0 * uni(rng), -1.5 + 3.0 * uni(rng), 0.0};
+    const auto& lo = system.limit_lower;
+    const auto& hi = system.limit_upper;
+    JointState s{lo[0] + (hi[0] - lo[0]) * uni(rng), lo[1] + (hi[1] - lo[1]) * uni(rng), 0.0};
     if (PointAdmissibleInterval(system, rows.Evaluate(s)).empty()) continue;  // not admissible
     for (int k = 0; k < 1500; ++k) {
       const AdmissibleInterval ai = PointAdmissibleInterval(system, rows.Evaluate(s));
@@ -129,6 +132,66 @@ TEST(BruteForce, ProvedFormulationsNeverReachAnEmptySet) {
   const auto slow_schema = OneJointSchema(slow);
   const auto set = Compile(slow_schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
   EXPECT_EQ(EmptySetsFound(set, ExtractJointSystems(set, slow_schema).joints[0], 11), 0);
+}
+
+// Asymmetric limits (the braking rate differs on each side, the range is off-centre): F_P'
+// is proved, the brute force finds no empty set and the witness search finds none.
+TEST(AsymmetricLimits, BrakingAwarePositionLimitIsProvedAndNeverEmpty) {
+  testing::JointLimits limits;
+  limits.q_min = -0.3, limits.q_max = 1.2;
+  limits.qd_min = -0.8, limits.qd_max = 1.5;
+  limits.qdd_min = -3.0, limits.qdd_max = 1.5;
+  limits.dt = 0.01;
+  const auto schema = OneJointSchema(limits);
+  const auto set = Compile(schema, {Builtin("F_P'"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  const JointSystem& system = ex.joints[0];
+  InductionOptions options;
+  options.max_k = 2;
+  options.keep_tree = false;
+  const InductionResult r = ProveJointCompatibility(set, system, Point(0.2, 0.0), options);
+  ASSERT_EQ(r.status, InductionStatus::kProved) << r.reason;
+  EXPECT_GT(r.step.min_margin_proved, 0.0);
+  EXPECT_EQ(EmptySetsFound(set, system, 13), 0);
+  EXPECT_FALSE(SearchJointWitness(set, system, Point(0.2, 0.0), {}).found);
+  // The naive limit with the same asymmetric joint is falsified, on the side where the
+  // joint is fast and brakes slowly (upward: q̇ up to 1.5 against a deceleration of 3).
+  const auto naive = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  const BmcResult w =
+      SearchJointWitness(naive, ExtractJointSystems(naive, schema).joints[0], Point(0.2, 0.0), {});
+  ASSERT_TRUE(w.found);
+  EXPECT_TRUE(w.witness.confirmed);
+  EXPECT_GT(w.witness.overshoot, 0.0);
+}
+
+// A moving initial state: the witness starts there, and F_P' is proved from a box of
+// initial velocities (the base case covers every state of the box).
+TEST(NonZeroInitialVelocity, WitnessStartsThereAndTheReformulationIsProvedFromABox) {
+  testing::JointLimits limits;
+  limits.dt = 0.01;
+  const auto schema = OneJointSchema(limits);
+  const auto naive = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction naive_ex = ExtractJointSystems(naive, schema);
+  const JointSystem& naive_system = naive_ex.joints[0];
+  const BmcResult w = SearchJointWitness(naive, naive_system, Point(0.5, 1.0), {});
+  ASSERT_TRUE(w.found);
+  EXPECT_TRUE(w.witness.confirmed);
+  EXPECT_EQ(w.witness.states.front(), (JointState{0.5, 1.0, 0.0}));
+  const AdmissibleInterval first = PointAdmissibleInterval(
+      naive_system,
+      JointRowEvaluator<double>(naive, naive_system).Evaluate(w.witness.states.front()));
+  EXPECT_FALSE(first.empty());
+
+  const auto set = Compile(schema, {Builtin("F_P'"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  const JointSystem& system = ex.joints[0];
+  JointInitialBox moving;
+  moving.box = {Interval(-0.2, 0.2), Interval(0.5, 1.0), Interval(0.0)};
+  InductionOptions options;
+  options.keep_tree = false;
+  const InductionResult r = ProveJointCompatibility(set, system, moving, options);
+  ASSERT_EQ(r.status, InductionStatus::kProved) << r.reason;
+  EXPECT_FALSE(SearchJointWitness(set, system, Point(0.2, 1.0), {}).found);
 }
 
 }  // namespace

@@ -1,0 +1,192 @@
+#include "reports/junit_report.h"
+
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "reports/internal/report_view.h"
+
+namespace ccert::reports {
+namespace {
+
+using internal::Array;
+using internal::Find;
+using internal::Json;
+using internal::Number;
+using internal::Short;
+using internal::String;
+using internal::Strings;
+
+// Escapes for XML 1.0 text and quoted attributes. In attributes, quotes, line breaks and tabs are
+// character references, since a parser normalises literal ones to spaces; a carriage return is
+// one everywhere (a parser drops it before a line feed). XML 1.0 cannot hold the other C0
+// controls, nor U+FFFE and U+FFFF, at all, even as references: they become U+FFFD. The input
+// is valid UTF-8 (nlohmann-json rejects anything else), so other bytes >= 0x80 pass through.
+std::string Xml(std::string_view s, bool attribute = true) {
+  std::string out;
+  out.reserve(s.size());
+  constexpr const char* kReplacement = "\xEF\xBF\xBD";
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    const auto b = static_cast<unsigned char>(c);
+    if (b == 0xEF && s.substr(i + 1, 1) == "\xBF" && i + 2 < s.size() &&
+        (s[i + 2] == '\xBE' || s[i + 2] == '\xBF')) {
+      out += kReplacement;
+      i += 2;
+      continue;
+    }
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += attribute ? "&quot;" : "\"";
+        break;
+      case '\'':
+        out += attribute ? "&apos;" : "'";
+        break;
+      case '\n':
+        out += attribute ? "&#10;" : "\n";
+        break;
+      case '\r':
+        out += "&#13;";
+        break;
+      case '\t':
+        out += attribute ? "&#9;" : "\t";
+        break;
+      default:
+        if (b < 0x20)
+          out += kReplacement;
+        else
+          out += c;
+    }
+  }
+  return out;
+}
+
+enum class Outcome { kPass, kFailure, kError };
+
+Outcome OutcomeOf(const std::string& verdict) {
+  if (verdict == "certified" || verdict == "certified_with_asb") return Outcome::kPass;
+  if (verdict == "incompatible" || verdict == "asb_required" || verdict == "invalid")
+    return Outcome::kFailure;
+  return Outcome::kError;
+}
+
+std::string StateText(const Json* state) {
+  if (state == nullptr) return "?";
+  const auto v = [&](const char* key) {
+    const std::optional<double> x = Number(*state, key);
+    return x ? Short(*x) : std::string("?");
+  };
+  return "q = " + v("q_rad") + " rad, qd = " + v("qd_rad_per_s") +
+         " rad/s, qdd = " + v("qdd_rad_per_s2") + " rad/s^2";
+}
+
+// The plain-text body of a failure or error: what a CI log or test-report view shows.
+std::string Body(const Json& a) {
+  std::ostringstream o;
+  o << String(a, "verdict", "unknown") << " (" << String(a, "evidence", "unknown evidence")
+    << ")\n";
+  if (const std::string reason = String(a, "reason"); !reason.empty()) o << reason << "\n";
+  if (const Json* w = Find(a, "witness")) {
+    if (const Json* c = Find(*w, "crossing")) {
+      o << "conflicting constraints:\n";
+      for (const char* side : {"lower", "upper"}) {
+        const std::string name = String(*c, std::string(side) + "_bound_constraint");
+        if (name.empty()) continue;
+        const std::string where = String(*c, std::string(side) + "_bound_where");
+        o << "  " << name << (where.empty() ? "" : " (" + where + ")") << ": " << side
+          << " bound on u\n";
+      }
+      if (const std::optional<double> x = Number(*c, "crossing_rad_per_s"))
+        o << "  crossing by " << Short(*x) << " rad/s\n";
+    }
+    o << "witness";
+    if (const std::string joint = String(*w, "joint"); !joint.empty()) o << " on " << joint;
+    o << ": " << Array(*w, "controls_rad_per_s").size() << " steps\n"
+      << "  initial: " << StateText(Find(*w, "initial_state")) << "\n"
+      << "  final:   " << StateText(Find(*w, "final_state")) << "\n";
+    if (const Json* best = Find(*w, "best_effort"))
+      if (const std::optional<double> over = Number(*best, "max_overshoot_rad"))
+        o << "  braking from the final state overshoots the position limit by " << Short(*over)
+          << " rad\n";
+  }
+  const std::vector<std::string> recommendations = Strings(a, "recommendations");
+  if (!recommendations.empty()) o << "recommendations:\n";
+  for (const std::string& r : recommendations) o << "  - " << r << "\n";
+  const std::vector<std::string> warnings = Strings(a, "warnings");
+  if (!warnings.empty()) o << "warnings:\n";
+  for (const std::string& w : warnings) o << "  - " << w << "\n";
+  return o.str();
+}
+
+}  // namespace
+
+std::string RenderJunitReport(std::string_view report_json) {
+  const Json report = internal::ParseReport(report_json);
+  const std::string case_name = String(report, "case", "unnamed");
+  const Json& analyses = Array(report, "analyses");
+  const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
+
+  std::ostringstream cases;
+  int tests = 0, failures = 0, errors = 0;
+  for (const Json& a : analyses) {
+    ++tests;
+    const std::string verdict = String(a, "verdict", "unknown");
+    const std::string name = String(a, "name", "analysis " + std::to_string(tests));
+    cases << "    <testcase classname=\"" << Xml(case_name) << "\" name=\"" << Xml(name)
+          << "\" time=\"0\"";
+    const Outcome outcome = OutcomeOf(verdict);
+    if (outcome == Outcome::kPass) {
+      const std::vector<std::string> warnings = Strings(a, "warnings");
+      if (warnings.empty()) {
+        cases << "/>\n";
+        continue;
+      }
+      // A pass can still carry warnings (e.g. a tight bound); keep them visible.
+      cases << ">\n      <system-out>" << Xml(Body(a), false) << "</system-out>\n    </testcase>\n";
+      continue;
+    }
+    const char* element = outcome == Outcome::kFailure ? "failure" : "error";
+    (outcome == Outcome::kFailure ? failures : errors) += 1;
+    cases << ">\n      <" << element << " type=\"" << Xml(verdict) << "\" message=\""
+          << Xml(verdict + ": " + String(a, "reason")) << "\">" << Xml(Body(a), false) << "</"
+          << element << ">\n    </testcase>\n";
+  }
+  if (!not_analysed.empty()) {
+    ++tests;
+    ++errors;
+    std::string body = "these constraint rows were not analysed:\n";
+    for (const std::string& n : not_analysed) body += "  " + n + "\n";
+    cases << "    <testcase classname=\"" << Xml(case_name)
+          << "\" name=\"not_analysed\" time=\"0\">\n      <error type=\"not_analysed\" message=\""
+          << Xml(std::to_string(not_analysed.size()) +
+                 " constraint rows were not analysed, so the case cannot be certified")
+          << "\">" << Xml(body, false) << "</error>\n    </testcase>\n";
+  }
+
+  std::ostringstream o;
+  const std::string counts = " tests=\"" + std::to_string(tests) + "\" failures=\"" +
+                             std::to_string(failures) + "\" errors=\"" + std::to_string(errors) +
+                             "\" skipped=\"0\"";
+  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    << "<testsuites name=\"ccert\"" << counts << ">\n"
+    << "  <testsuite name=\"" << Xml(case_name) << "\"" << counts << " time=\"0\">\n"
+    << "    <properties>\n";
+  for (const char* key : {"verdict", "reason", "case_file", "case_hash", "certificate"})
+    if (Find(report, key) != nullptr)
+      o << "      <property name=\"" << key << "\" value=\"" << Xml(String(report, key))
+        << "\"/>\n";
+  o << "    </properties>\n" << cases.str() << "  </testsuite>\n</testsuites>\n";
+  return o.str();
+}
+
+}  // namespace ccert::reports

@@ -1,0 +1,375 @@
+#include "reports/markdown_report.h"
+
+#include <algorithm>
+#include <array>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "reports/csv_traces.h"
+#include "reports/internal/report_view.h"
+
+namespace ccert::reports {
+namespace {
+
+using internal::Array;
+using internal::Find;
+using internal::Json;
+using internal::Number;
+using internal::Short;
+using internal::String;
+using internal::Strings;
+
+bool IsAlnum(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+}
+
+// Backslash-escapes the ASCII punctuation that GitHub Markdown can read as markup (inline
+// HTML, emphasis, links, table cells), and folds line breaks so one field stays one line. An
+// underscore between two letters or digits is never emphasis (GFM), so F_P stays readable.
+std::string Text(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '_' && i > 0 && i + 1 < s.size() && IsAlnum(s[i - 1]) && IsAlnum(s[i + 1])) {
+      out += c;
+      continue;
+    }
+    switch (c) {
+      case '\\':
+      case '`':
+      case '*':
+      case '_':
+      case '[':
+      case ']':
+      case '<':
+      case '>':
+      case '|':
+      case '~':
+      case '&':
+      case '#':
+        out += '\\';
+        out += c;
+        break;
+      case '\n':
+      case '\r':
+        out += ' ';
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// A code span holding `s` literally: the fence is one backtick longer than the longest run
+// inside. Pipes are escaped because GitHub splits table cells on them even in code spans.
+std::string Code(std::string_view s) {
+  std::string body;
+  size_t run = 0, longest = 0;
+  for (char c : s) {
+    run = c == '`' ? run + 1 : 0;
+    longest = std::max(longest, run);
+    if (c == '\n' || c == '\r')
+      body += ' ';
+    else if (c == '|')
+      body += "\\|";
+    else
+      body += c;
+  }
+  if (body.empty()) return "` `";
+  const std::string fence(longest + 1, '`');
+  const bool pad = body.front() == '`' || body.back() == '`';
+  return fence + (pad ? " " : "") + body + (pad ? " " : "") + fence;
+}
+
+bool IsFindingVerdict(const std::string& v) {
+  return v == "incompatible" || v == "asb_required" || v == "invalid";
+}
+bool IsCertifiedVerdict(const std::string& v) {
+  return v == "certified" || v == "certified_with_asb";
+}
+
+const char* Mark(const std::string& verdict) {
+  if (IsCertifiedVerdict(verdict)) return "✅";
+  if (IsFindingVerdict(verdict)) return "❌";
+  return "⚠️";
+}
+
+// The answer to "can I deploy?" for the overall verdict.
+std::string Headline(const std::string& verdict) {
+  if (verdict == "certified") return "✅ Can deploy: the constraint set is certified compatible.";
+  if (verdict == "certified_with_asb")
+    return "✅ Can deploy with the configured ASB: certified with a verified alternative safe "
+           "behaviour.";
+  if (verdict == "incompatible")
+    return "❌ Do not deploy: incompatible. The controller can reach a state with no admissible "
+           "control; a known reformulation removes the conflict.";
+  if (verdict == "asb_required")
+    return "❌ Do not deploy without an ASB: asb_required. The constraints cannot be shown "
+           "compatible and no reformulation is known; configure and verify an alternative safe "
+           "behaviour.";
+  if (verdict == "invalid")
+    return "❌ Do not deploy: invalid. A constraint does not keep the robot within its limits "
+           "between control steps.";
+  if (verdict == "inconclusive")
+    return "⚠️ Do not deploy yet: inconclusive. Nothing was found, but compatibility is not "
+           "proved.";
+  return "⚠️ Do not deploy: unknown verdict " + Code(verdict) + ".";
+}
+
+// The metric a reader looks at first; the others are listed under the analysis.
+std::string KeyMetric(const Json& analysis) {
+  static constexpr std::array kPreferred = {
+      "max_overshoot_rad",
+      "crossing_rad_per_s",
+      "min_margin_proved_lower_bound_rad_per_s",
+      "min_margin_rad_per_s",
+      "min_margin_sampled_rad_per_s",
+  };
+  const Json* metrics = Find(analysis, "metrics");
+  if (metrics == nullptr) return "—";
+  for (const char* key : kPreferred)
+    if (const std::optional<double> v = Number(*metrics, key)) return Code(key) + " = " + Short(*v);
+  return "—";
+}
+
+std::string Interval(const Json& state) {
+  const std::optional<double> lo = Number(state, "admissible_lower_rad_per_s");
+  const std::optional<double> hi = Number(state, "admissible_upper_rad_per_s");
+  if (!lo || !hi) return "";
+  // Appended piecewise: `"[" + std::string` trips GCC 12's false -Wrestrict at -O3.
+  std::string text = "[";
+  text += Short(*lo) + ", " + Short(*hi) + "]";
+  if (*lo > *hi) text += " (empty)";
+  return text;
+}
+
+std::string StateCell(const Json& state, std::string_view key) {
+  const std::optional<double> v = Number(state, key);
+  return v ? Short(*v) : "";
+}
+
+void WriteStateRow(std::ostringstream& o, const std::string& label, const Json& state) {
+  o << "| " << label << " | " << StateCell(state, "q_rad") << " | "
+    << StateCell(state, "qd_rad_per_s") << " | " << StateCell(state, "qdd_rad_per_s2") << " | "
+    << Interval(state) << " |\n";
+}
+
+void WriteConflict(std::ostringstream& o, const Json& crossing) {
+  std::string items;
+  for (const char* side : {"lower", "upper"}) {
+    const std::string name = String(crossing, std::string(side) + "_bound_constraint");
+    if (name.empty()) continue;
+    const std::string where = String(crossing, std::string(side) + "_bound_where");
+    items += "- " + Code(name) + (where.empty() ? "" : " at " + Code(where)) + ": sets the " +
+             side + " bound on u\n";
+  }
+  if (items.empty()) return;
+  o << "**Conflicting constraints** (they admit no common control at the final state of the "
+       "witness):\n\n"
+    << items << "\n";
+}
+
+void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_name) {
+  const std::string joint = String(w, "joint");
+  const size_t steps = Array(w, "controls_rad_per_s").size();
+  o << "**Witness**";
+  if (const Json* r = Find(w, "replayed"); r != nullptr && r->is_boolean() && r->get<bool>())
+    o << " (replayed)";
+  if (!joint.empty()) o << " on joint " << Code(joint);
+  o << ": " << steps << " admissible steps";
+  const std::string strategy = String(w, "strategy");
+  if (!strategy.empty()) o << " (" << Text(strategy) << ")";
+  o << ".\n\n";
+
+  const Json& states = Array(w, "states");
+  const Json* initial = states.empty() ? Find(w, "initial_state") : &states.front();
+  const Json* final_state = states.empty() ? Find(w, "final_state") : &states.back();
+  if (initial != nullptr || final_state != nullptr) {
+    o << "| state | q [rad] | q̇ [rad/s] | q̈ [rad/s²] | admissible u [rad/s] |\n"
+         "|---|---|---|---|---|\n";
+    if (initial != nullptr) WriteStateRow(o, "initial (step 0)", *initial);
+    if (final_state != nullptr)
+      WriteStateRow(o, "final (step " + std::to_string(steps) + ")", *final_state);
+    o << "\n";
+  }
+  if (const Json* ivs = Find(w, "initial_state_is_ivs");
+      ivs != nullptr && ivs->is_boolean() && ivs->get<bool>())
+    o << "- The initial state already has an empty admissible set.\n";
+  if (const Json* crossing = Find(w, "crossing"))
+    if (const std::optional<double> c = Number(*crossing, "crossing_rad_per_s"))
+      o << "- Crossing: the lower bound on u exceeds the upper bound by " << Short(*c)
+        << " rad/s.\n";
+  if (const Json* best = Find(w, "best_effort")) {
+    if (const std::optional<double> over = Number(*best, "max_overshoot_rad")) {
+      o << "- Overshoot: braking from the final state";
+      if (const std::string how = String(*best, "description"); !how.empty())
+        o << " (" << Text(how) << ")";
+      o << ", the joint passes its position limit by " << Short(*over) << " rad";
+      if (const std::optional<double> n = Number(*best, "steps"))
+        o << " (" << Short(*n) << " steps)";
+      o << ".\n";
+    }
+  }
+  if (!csv_name.empty()) o << "- Every step: " << Code(csv_name) << ".\n";
+  o << "\n";
+}
+
+void WriteJoint(std::ostringstream& o, const Json& joint) {
+  struct Row {
+    const char* symbol;
+    const char* lo;
+    const char* hi;
+    const char* unit;
+  };
+  static constexpr std::array kRows = {
+      Row{"q", "q_min_rad", "q_max_rad", "rad"},
+      Row{"q̇", "qd_min_rad_per_s", "qd_max_rad_per_s", "rad/s"},
+      Row{"q̈", "qdd_min_rad_per_s2", "qdd_max_rad_per_s2", "rad/s²"},
+      Row{"q⃛", "qddd_min_rad_per_s3", "qddd_max_rad_per_s3", "rad/s³"},
+  };
+  std::vector<std::string> parts;
+  if (const std::optional<double> dt = Number(joint, "dt_s"))
+    parts.push_back("δt " + Short(*dt) + " s");
+  if (const Json* limits = Find(joint, "limits")) {
+    for (const Row& r : kRows) {
+      const std::optional<double> lo = Number(*limits, r.lo), hi = Number(*limits, r.hi);
+      if (!lo && !hi) continue;
+      parts.push_back(std::string(r.symbol) + " ∈ [" + (lo ? Short(*lo) : "−∞") + ", " +
+                      (hi ? Short(*hi) : "∞") + "] " + r.unit);
+    }
+  }
+  if (parts.empty()) return;
+  o << "**Joint**";
+  const std::string name = String(joint, "name");
+  if (!name.empty()) o << " " << Code(name);
+  o << ": ";
+  for (size_t i = 0; i < parts.size(); ++i) o << (i ? " · " : "") << parts[i];
+  o << ".\n\n";
+}
+
+void WriteList(std::ostringstream& o, const char* title, const std::vector<std::string>& items,
+               bool numbered) {
+  if (items.empty()) return;
+  o << "**" << title << "**\n\n";
+  for (size_t i = 0; i < items.size(); ++i)
+    o << (numbered ? std::to_string(i + 1) + ". " : std::string("- ")) << Text(items[i]) << "\n";
+  o << "\n";
+}
+
+void WriteMetrics(std::ostringstream& o, const Json& analysis) {
+  const Json* metrics = Find(analysis, "metrics");
+  if (metrics == nullptr || !metrics->is_object() || metrics->empty()) return;
+  o << "**Metrics**: ";
+  bool first = true;
+  for (auto it = metrics->begin(); it != metrics->end(); ++it) {
+    const std::optional<double> v = internal::NumberOf(it.value());
+    if (!v) continue;
+    o << (first ? "" : " · ") << Code(it.key()) << " = " << Short(*v);
+    first = false;
+  }
+  o << "\n\n";
+}
+
+// `csv_name`: the file RenderWitnessCsvs names for this analysis's witness.
+void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_name) {
+  const std::string verdict = String(a, "verdict", "unknown");
+  o << "### " << Mark(verdict) << " " << Code(String(a, "name", "analysis")) << ": "
+    << Text(verdict) << " (" << Text(String(a, "evidence", "unknown evidence")) << ")\n\n";
+  const std::string reason = String(a, "reason");
+  if (!reason.empty()) o << Text(reason) << "\n\n";
+  if (const Json* w = Find(a, "witness")) {
+    if (const Json* crossing = Find(*w, "crossing")) WriteConflict(o, *crossing);
+    WriteWitness(o, *w, csv_name);
+  }
+  if (const Json* joint = Find(a, "joint")) WriteJoint(o, *joint);
+  WriteMetrics(o, a);
+  WriteList(o, "Recommendations", Strings(a, "recommendations"), true);
+  WriteList(o, "Warnings", Strings(a, "warnings"), false);
+}
+
+}  // namespace
+
+std::string RenderMarkdownReport(std::string_view report_json) {
+  const Json report = internal::ParseReport(report_json);
+  const std::string verdict = String(report, "verdict", "unknown");
+  std::ostringstream o;
+  o << "## " << Headline(verdict) << "\n\n";
+  const std::string reason = String(report, "reason");
+  if (!reason.empty()) o << Text(reason) << "\n\n";
+  o << "Case " << Code(String(report, "case", "unnamed"));
+  if (const std::string file = String(report, "case_file"); !file.empty())
+    o << " from " << Code(file);
+  if (const std::string hash = String(report, "case_hash"); !hash.empty())
+    o << " (content hash " << Code(hash) << ")";
+  o << ".\n\n";
+  if (const std::string certificate = String(report, "certificate"); !certificate.empty())
+    o << "Proof certificate: " << Code(certificate) << " (re-checked independently by "
+      << Code("ccert verify-cert") << ").\n\n";
+
+  const Json& analyses = Array(report, "analyses");
+  // RenderWitnessCsvs names one trace per analysis with a witness, in order.
+  std::vector<std::string> csv_names(analyses.size());
+  {
+    const std::vector<CsvTrace> traces = RenderWitnessCsvs(report_json);
+    size_t next = 0;
+    for (size_t i = 0; i < analyses.size() && next < traces.size(); ++i) {
+      const Json* w = Find(analyses[i], "witness");
+      if (w != nullptr && w->is_object()) csv_names[i] = traces[next++].file_name;
+    }
+  }
+  o << "### Analyses\n\n";
+  if (analyses.empty()) {
+    o << "No analysis ran.\n\n";
+  } else {
+    o << "| analysis | constraint set | evidence | verdict | key metric |\n"
+         "|---|---|---|---|---|\n";
+    for (const Json& a : analyses) {
+      const std::vector<std::string> constraints = Strings(a, "constraints");
+      std::string set;
+      for (size_t i = 0; i < constraints.size(); ++i) set += (i ? ", " : "") + Code(constraints[i]);
+      const std::string v = String(a, "verdict", "unknown");
+      o << "| " << Code(String(a, "name", "analysis")) << " | " << (set.empty() ? "—" : set)
+        << " | " << Text(String(a, "evidence", "—")) << " | " << Mark(v) << " " << Text(v) << " | "
+        << KeyMetric(a) << " |\n";
+    }
+    o << "\n";
+  }
+
+  // Findings first, then what is not decided, then notes on what passed.
+  const auto section = [&](const char* title, auto select) {
+    bool any = false;
+    for (size_t i = 0; i < analyses.size(); ++i) {
+      if (!select(analyses[i])) continue;
+      if (!any) o << "## " << title << "\n\n";
+      any = true;
+      WriteAnalysis(o, analyses[i], csv_names[i]);
+    }
+  };
+  section("Findings", [](const Json& a) { return IsFindingVerdict(String(a, "verdict")); });
+  section("Not proved", [](const Json& a) {
+    const std::string v = String(a, "verdict");
+    return !IsFindingVerdict(v) && !IsCertifiedVerdict(v);
+  });
+  section("Notes on certified analyses", [](const Json& a) {
+    return IsCertifiedVerdict(String(a, "verdict")) &&
+           (!Array(a, "warnings").empty() || !Array(a, "recommendations").empty());
+  });
+
+  const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
+  if (!not_analysed.empty()) {
+    o << "## Not analysed\n\n"
+      << "These constraint rows were not analysed, so the case cannot be certified:\n\n";
+    for (const std::string& n : not_analysed) o << "- " << Text(n) << "\n";
+    o << "\n";
+  }
+  o << "<sub>Rendered from report.json by ccert. Evidence: *proved* is a sound proof, "
+       "*falsified* a replayed witness, *sampled* no violation found in samples (never a "
+       "proof).</sub>\n";
+  return o.str();
+}
+
+}  // namespace ccert::reports

@@ -1,0 +1,222 @@
+#include "reports/report_writer.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <set>
+#include <utility>
+
+#include "reports/csv_traces.h"
+#include "reports/html_report.h"
+#include "reports/json_report.h"
+#include "reports/junit_report.h"
+#include "reports/markdown_report.h"
+
+namespace ccert::reports {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr analyzer::Verdict kVerdicts[] = {
+    analyzer::Verdict::kCertified,    analyzer::Verdict::kCertifiedWithAsb,
+    analyzer::Verdict::kIncompatible, analyzer::Verdict::kAsbRequired,
+    analyzer::Verdict::kInvalid,      analyzer::Verdict::kInconclusive,
+};
+
+std::vector<std::string_view> SplitCommas(std::string_view list) {
+  std::vector<std::string_view> items;
+  while (true) {
+    const size_t comma = list.find(',');
+    items.push_back(list.substr(0, comma));
+    if (comma == std::string_view::npos) return items;
+    list.remove_prefix(comma + 1);
+  }
+}
+
+// A file of the report set, whichever run wrote it.
+bool IsReportFile(const std::string& name) {
+  for (ReportFormat f : AllReportFormats())
+    if (name == ReportFileName(f)) return true;
+  return name.size() > 12 && name.rfind("witness_", 0) == 0 &&
+         name.compare(name.size() - 4, 4, ".csv") == 0;
+}
+
+std::string ErrnoText() { return std::strerror(errno); }
+
+bool WriteFile(const fs::path& path, const std::string& text, std::string* error) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) {
+    *error = path.string() + ": cannot open for writing: " + ErrnoText();
+    return false;
+  }
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const std::string write_error = written ? "" : ErrnoText();
+  // fclose flushes: a full disk can surface only here.
+  if (std::fclose(f) != 0 || !written) {
+    *error = path.string() + ": write failed: " + (written ? ErrnoText() : write_error);
+    return false;
+  }
+  return true;
+}
+
+// The report files in `dir`, listed before any is removed (removing while iterating a
+// directory leaves unspecified which entries are seen).
+std::vector<fs::path> ReportFilesIn(const fs::path& dir, std::error_code& ec) {
+  std::vector<fs::path> found;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (IsReportFile(it->path().filename().string())) found.push_back(it->path());
+  return found;
+}
+
+// Removes every report file in `dir` and the temporaries named, ignoring errors: used on the
+// failure path, where the first error is the one reported.
+void RemoveReportFiles(const fs::path& dir, const std::vector<fs::path>& temporaries) {
+  std::error_code ec;
+  for (const fs::path& t : temporaries) fs::remove(t, ec);
+  for (const fs::path& p : ReportFilesIn(dir, ec)) fs::remove(p, ec);
+}
+
+}  // namespace
+
+const char* ReportFormatName(ReportFormat format) {
+  switch (format) {
+    case ReportFormat::kJson:
+      return "json";
+    case ReportFormat::kMarkdown:
+      return "md";
+    case ReportFormat::kHtml:
+      return "html";
+    case ReportFormat::kJunit:
+      return "junit";
+  }
+  return "json";
+}
+
+const char* ReportFileName(ReportFormat format) {
+  switch (format) {
+    case ReportFormat::kJson:
+      return "report.json";
+    case ReportFormat::kMarkdown:
+      return "report.md";
+    case ReportFormat::kHtml:
+      return "report.html";
+    case ReportFormat::kJunit:
+      return "junit.xml";
+  }
+  return "report.json";
+}
+
+std::vector<ReportFormat> AllReportFormats() {
+  return {ReportFormat::kJson, ReportFormat::kMarkdown, ReportFormat::kHtml, ReportFormat::kJunit};
+}
+
+bool ParseReportFormats(std::string_view list, std::vector<ReportFormat>* formats,
+                        std::string* error) {
+  const std::vector<ReportFormat> all = AllReportFormats();
+  std::vector<ReportFormat> chosen;
+  for (std::string_view item : SplitCommas(list)) {
+    const auto it = std::find_if(all.begin(), all.end(),
+                                 [&](ReportFormat f) { return item == ReportFormatName(f); });
+    if (it == all.end()) {
+      *error = "--format: unknown format '" + std::string(item) +
+               "'; valid formats: json, md, html, junit (comma-separated)";
+      return false;
+    }
+    if (std::find(chosen.begin(), chosen.end(), *it) == chosen.end()) chosen.push_back(*it);
+  }
+  // Write in the canonical order, whatever order the list names them.
+  std::sort(chosen.begin(), chosen.end());
+  *formats = std::move(chosen);
+  return true;
+}
+
+bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts,
+                 std::string* error) {
+  if (list == "none") {
+    verdicts->clear();
+    return true;
+  }
+  std::vector<analyzer::Verdict> chosen;
+  for (std::string_view item : SplitCommas(list)) {
+    const auto* it = std::find_if(std::begin(kVerdicts), std::end(kVerdicts),
+                                  [&](auto v) { return item == analyzer::VerdictName(v); });
+    if (it == std::end(kVerdicts)) {
+      *error = "--fail-on: unknown verdict '" + std::string(item) +
+               "'; valid verdicts: certified, certified_with_asb, incompatible, asb_required, "
+               "invalid, inconclusive (comma-separated), or none";
+      return false;
+    }
+    if (std::find(chosen.begin(), chosen.end(), *it) == chosen.end()) chosen.push_back(*it);
+  }
+  *verdicts = std::move(chosen);
+  return true;
+}
+
+bool WriteReports(const analyzer::CheckReport& report, const std::string& dir,
+                  const std::vector<ReportFormat>& formats, std::string* error) {
+  const fs::path root(dir);
+  std::error_code ec;
+  fs::create_directories(root, ec);
+  if (ec) {
+    *error = dir + ": " + ec.message();
+    return false;
+  }
+  // Render everything before touching the directory.
+  const std::string json = FormatJsonReport(report);
+  std::vector<std::pair<std::string, std::string>> files;  // name, text
+  for (ReportFormat f : formats) {
+    switch (f) {
+      case ReportFormat::kJson:
+        files.emplace_back(ReportFileName(f), json);
+        break;
+      case ReportFormat::kMarkdown:
+        files.emplace_back(ReportFileName(f), RenderMarkdownReport(json));
+        break;
+      case ReportFormat::kHtml:
+        files.emplace_back(ReportFileName(f), RenderHtmlReport(json));
+        break;
+      case ReportFormat::kJunit:
+        files.emplace_back(ReportFileName(f), RenderJunitReport(json));
+        break;
+    }
+  }
+  for (CsvTrace& t : RenderWitnessCsvs(json))
+    files.emplace_back(std::move(t.file_name), std::move(t.text));
+
+  std::vector<fs::path> temporaries;
+  const auto fail = [&] {
+    RemoveReportFiles(root, temporaries);
+    return false;
+  };
+  for (const auto& [name, text] : files) {
+    temporaries.push_back(root / ("." + name + ".tmp"));
+    if (!WriteFile(temporaries.back(), text, error)) return fail();
+  }
+  std::set<std::string> written;
+  for (const auto& file : files) written.insert(file.first);
+  const std::vector<fs::path> earlier = ReportFilesIn(root, ec);
+  if (ec) {
+    *error = dir + ": " + ec.message();
+    return fail();
+  }
+  for (const fs::path& p : earlier) {
+    if (written.count(p.filename().string()) != 0) continue;
+    fs::remove(p, ec);
+    if (ec) {
+      *error = p.string() + ": cannot remove the file of an earlier run: " + ec.message();
+      return fail();
+    }
+  }
+  for (size_t i = 0; i < files.size(); ++i) {
+    fs::rename(temporaries[i], root / files[i].first, ec);
+    if (ec) {
+      *error = (root / files[i].first).string() + ": " + ec.message();
+      return fail();
+    }
+  }
+  return true;
+}
+
+}  // namespace ccert::reports

@@ -1,0 +1,104 @@
+// witness_<joint>.csv: one row per witness state; every number reads back to the same double.
+#include "reports/csv_traces.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "reports/json_report.h"
+#include "tests/reports/report_samples.h"
+
+namespace ccert::reports {
+namespace {
+
+using testing::Falsified;
+using testing::Proved;
+using testing::WithJointFields;
+
+constexpr const char* kHeader =
+    "step,t_s,q_rad,qd_rad_per_s,qdd_rad_per_s2,u_rad_per_s,admissible_lower_rad_per_s,"
+    "admissible_upper_rad_per_s";
+
+std::vector<std::vector<std::string>> Rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+double Read(const std::string& cell) { return std::strtod(cell.c_str(), nullptr); }
+
+TEST(CsvTraces, OneRowPerWitnessStateThatReadsBackExactly) {
+  const analyzer::CheckReport report = Falsified();
+  const std::vector<CsvTrace> traces = RenderWitnessCsvs(FormatJsonReport(report));
+  ASSERT_EQ(traces.size(), 1u);
+  EXPECT_EQ(traces[0].file_name, "witness_j0.csv");
+  const auto rows = Rows(traces[0].text);
+  const analyzer::WitnessReport& w = *report.analyses[0].witness;
+  ASSERT_EQ(rows.size(), w.states.size() + 1);
+  EXPECT_EQ(traces[0].text.substr(0, traces[0].text.find('\n')), kHeader);
+  for (size_t k = 0; k < w.states.size(); ++k) {
+    const std::vector<std::string>& r = rows[k + 1];
+    ASSERT_EQ(r.size(), 8u) << k;
+    EXPECT_EQ(r[0], std::to_string(k));
+    EXPECT_EQ(r[1], "");  // no "joint": {"dt_s"} in this report
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(Read(r[2 + i]), w.states[k][i]) << k << " " << i;
+    if (k < w.controls.size())
+      EXPECT_EQ(Read(r[5]), w.controls[k]);
+    else
+      EXPECT_EQ(r[5], "");
+    EXPECT_EQ(Read(r[6]), w.intervals[k].first);
+    EXPECT_EQ(Read(r[7]), w.intervals[k].second);
+  }
+  // The values 9 digits would round: 0.1 + 0.2 and a control nudged 1e-12 inside its bound.
+  EXPECT_EQ(rows[2][2], "0.30000000000000004");
+  EXPECT_EQ(rows[1][5], "1.499999999999");
+}
+
+TEST(CsvTraces, TimeIsStepTimesTheJointPeriod) {
+  const auto traces = RenderWitnessCsvs(FormatJsonReport(WithJointFields(Falsified())));
+  ASSERT_EQ(traces.size(), 1u);
+  const auto rows = Rows(traces[0].text);
+  EXPECT_EQ(rows[1][1], "0");
+  EXPECT_EQ(rows[2][1], "0.01");
+  EXPECT_EQ(rows[3][1], "0.02");
+}
+
+TEST(CsvTraces, NoWitnessNoFile) {
+  EXPECT_TRUE(RenderWitnessCsvs(FormatJsonReport(Proved())).empty());
+}
+
+TEST(CsvTraces, FileNamesStayInsideTheDirectoryAndDoNotCollide) {
+  EXPECT_EQ(WitnessCsvFileName("../etc/passwd"), "witness_.._etc_passwd.csv");
+  EXPECT_EQ(WitnessCsvFileName("arm/joint 1"), "witness_arm_joint_1.csv");
+  analyzer::CheckReport r = Falsified();
+  r.analyses.push_back(r.analyses[0]);
+  r.analyses.push_back(r.analyses[0]);
+  r.analyses[1].witness->joint = "j0";
+  r.analyses[2].witness->joint = "j/0";  // sanitises to j_0, still unique
+  const auto traces = RenderWitnessCsvs(FormatJsonReport(r));
+  ASSERT_EQ(traces.size(), 3u);
+  EXPECT_EQ(traces[0].file_name, "witness_j0.csv");
+  EXPECT_EQ(traces[1].file_name, "witness_j0_2.csv");
+  EXPECT_EQ(traces[2].file_name, "witness_j_0.csv");
+}
+
+TEST(CsvTraces, NonFiniteValuesAreSpelledOut) {
+  analyzer::CheckReport r = Falsified();
+  r.analyses[0].witness->intervals[2].second = -std::numeric_limits<double>::infinity();
+  const auto rows = Rows(RenderWitnessCsvs(FormatJsonReport(r))[0].text);
+  EXPECT_EQ(rows[3][7], "-inf");
+}
+
+}  // namespace
+}  // namespace ccert::reports

@@ -1,0 +1,116 @@
+// junit.xml: one testcase per analysis, failures for findings, errors for what is not proved,
+// and well-formed XML whatever the report's strings hold (checked by Python's XML parsers).
+#include "reports/junit_report.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "reports/json_report.h"
+#include "tests/reports/report_samples.h"
+
+namespace ccert::reports {
+namespace {
+
+using testing::Falsified;
+using testing::FreshDir;
+using testing::Incomplete;
+using testing::Proved;
+using testing::RunCommand;
+using testing::WriteText;
+
+// Parses `xml` with xml.dom.minidom (strict: exit 1 on any well-formedness error), then prints
+// the attribute `attribute` of the first element `element`, as ElementTree decodes it.
+int ParseWithPython(const std::string& xml, const std::string& element,
+                    const std::string& attribute, std::string* value) {
+  const std::string dir = FreshDir("junit_report_test");
+  WriteText(dir + "/junit.xml", xml);
+  const std::string script =
+      "import sys, xml.dom.minidom, xml.etree.ElementTree as ET\n"
+      "xml.dom.minidom.parse(sys.argv[1])\n"
+      "e = ET.parse(sys.argv[1]).getroot().find('.//' + sys.argv[2])\n"
+      "sys.stdout.buffer.write(e.get(sys.argv[3]).encode('utf-8'))\n";
+  WriteText(dir + "/parse.py", script);
+  return RunCommand(
+      "python3 " + dir + "/parse.py " + dir + "/junit.xml " + element + " " + attribute + " 2>&1",
+      value);
+}
+
+TEST(JunitReport, FailsFindingsAndPassesProofs) {
+  const std::string falsified = RenderJunitReport(FormatJsonReport(Falsified()));
+  EXPECT_NE(falsified.find("<testsuite name=\"one_joint\" tests=\"1\" failures=\"1\" "
+                           "errors=\"0\" skipped=\"0\""),
+            std::string::npos)
+      << falsified;
+  EXPECT_NE(falsified.find("<testcase classname=\"one_joint\" name=\"joint_compatibility(j0)\" "
+                           "time=\"0\">\n      <failure type=\"incompatible\" message=\""
+                           "incompatible: after 2 admissible steps"),
+            std::string::npos)
+      << falsified;
+  for (const char* body : {"  F_A(j0, lower) (cases/one_joint.yaml:16): lower bound on u\n",
+                           "  initial: q = 0 rad, qd = 0 rad/s, qdd = 0 rad/s^2\n",
+                           "  final:   q = 0.999 rad, qd = 1.5 rad/s, qdd = 0 rad/s^2\n",
+                           "recommendations:\n  - replace F_P by F_P' (eq 26-29)\n",
+                           "warnings:\n  - the witness saturates F_V\n"})
+    EXPECT_NE(falsified.find(body), std::string::npos) << body;
+
+  const std::string proved = RenderJunitReport(FormatJsonReport(Proved()));
+  EXPECT_NE(proved.find("failures=\"0\" errors=\"0\""), std::string::npos);
+  EXPECT_EQ(proved.find("<failure"), std::string::npos);
+  EXPECT_NE(proved.find("<system-out>certified (proved)"), std::string::npos) << proved;
+  EXPECT_NE(proved.find("<property name=\"certificate\" value=\"certificate.txt\"/>"),
+            std::string::npos);
+  EXPECT_EQ(falsified.find("certificate"), std::string::npos);
+}
+
+TEST(JunitReport, InconclusiveAndUnanalysedRowsAreErrors) {
+  const std::string xml = RenderJunitReport(FormatJsonReport(Incomplete()));
+  EXPECT_NE(xml.find("tests=\"3\" failures=\"0\" errors=\"2\" skipped=\"0\""), std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("name=\"joint_compatibility(j1)\" time=\"0\">\n      <error "
+                     "type=\"inconclusive\""),
+            std::string::npos);
+  EXPECT_NE(xml.find("name=\"not_analysed\" time=\"0\">\n      <error type=\"not_analysed\" "
+                     "message=\"1 constraint rows were not analysed"),
+            std::string::npos);
+  EXPECT_EQ(xml.find("<skipped"), std::string::npos);
+}
+
+TEST(JunitReport, ParsesAsXmlWithTheHostileStringIntact) {
+  analyzer::CheckReport r = Falsified();
+  const std::string hostile = "a<b>&c\"d'e]]>f\n\tq̇ &amp; <!-- x --> <![CDATA[ y ]]>";
+  r.case_name = hostile;
+  r.analyses[0].name = hostile;
+  r.analyses[0].reason = hostile;
+  r.analyses[0].recommendations = {hostile};
+  const std::string xml = RenderJunitReport(FormatJsonReport(r));
+  std::string value;
+  ASSERT_EQ(ParseWithPython(xml, "testcase", "classname", &value), 0) << value << "\n" << xml;
+  EXPECT_EQ(value, hostile);
+  ASSERT_EQ(ParseWithPython(xml, "failure", "message", &value), 0) << value;
+  EXPECT_EQ(value, "incompatible: " + hostile);
+}
+
+TEST(JunitReport, ReplacesCharactersXmlCannotHold) {
+  analyzer::CheckReport r = Falsified();
+  r.case_name = std::string("bell\x07 nul") + '\0' + " end\xEF\xBF\xBF";
+  const std::string xml = RenderJunitReport(FormatJsonReport(r));
+  std::string value;
+  ASSERT_EQ(ParseWithPython(xml, "testcase", "classname", &value), 0) << value;
+  EXPECT_EQ(value, "bell\xEF\xBF\xBD nul\xEF\xBF\xBD end\xEF\xBF\xBD");
+}
+
+TEST(JunitReport, TheParserCheckRejectsMalformedXml) {
+  std::string value;
+  EXPECT_NE(ParseWithPython("<testsuites><testcase classname=\"a<b\"/></testsuites>", "testcase",
+                            "classname", &value),
+            0);
+}
+
+TEST(JunitReport, RejectsTextThatIsNotAReport) {
+  EXPECT_THROW(RenderJunitReport("not json"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ccert::reports

@@ -1,0 +1,126 @@
+// report.md: verdict first, the analyses table, findings with their conflicting constraints
+// and witness, rendered from report.json text only and tolerant of absent fields.
+#include "reports/markdown_report.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "reports/json_report.h"
+#include "tests/reports/report_samples.h"
+
+namespace ccert::reports {
+namespace {
+
+using testing::Falsified;
+using testing::Incomplete;
+using testing::Proved;
+using testing::WithJointFields;
+
+std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+TEST(MarkdownReport, OpensWithTheDeployAnswer) {
+  EXPECT_EQ(FirstLine(RenderMarkdownReport(FormatJsonReport(Falsified()))),
+            "## ❌ Do not deploy: incompatible. The controller can reach a state with no "
+            "admissible control; a known reformulation removes the conflict.");
+  EXPECT_EQ(FirstLine(RenderMarkdownReport(FormatJsonReport(Proved()))),
+            "## ✅ Can deploy: the constraint set is certified compatible.");
+  EXPECT_EQ(
+      FirstLine(RenderMarkdownReport(FormatJsonReport(Incomplete()))),
+      "## ⚠️ Do not deploy yet: inconclusive. Nothing was found, but compatibility is not "
+      "proved.");
+}
+
+TEST(MarkdownReport, NamesTheCertificateWhenThereIsOne) {
+  EXPECT_NE(RenderMarkdownReport(FormatJsonReport(Proved()))
+                .find("Proof certificate: `certificate.txt` (re-checked independently by "
+                      "`ccert verify-cert`).\n"),
+            std::string::npos);
+  EXPECT_EQ(RenderMarkdownReport(FormatJsonReport(Falsified())).find("certificate"),
+            std::string::npos);
+}
+
+TEST(MarkdownReport, TabulatesEveryAnalysisWithItsKeyMetric) {
+  const std::string md = RenderMarkdownReport(FormatJsonReport(Incomplete()));
+  EXPECT_NE(
+      md.find("| analysis | constraint set | evidence | verdict | key metric |\n"
+              "|---|---|---|---|---|\n"
+              "| `joint_compatibility(j0)` | `F_P*(j0, upper)`, `F_A(j0, lower)` | proved | "
+              "✅ certified | `min_margin_proved_lower_bound_rad_per_s` = 1.07e-05 |\n"
+              "| `joint_compatibility(j1)` | `F_P'(j1, upper)` | sampled | ⚠️ inconclusive "
+              "| `min_margin_sampled_rad_per_s` = inf |\n"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("## Not proved\n\n### ⚠️ `joint_compatibility(j1)`: inconclusive (sampled)"),
+      std::string::npos);
+  // A certified analysis with a warning still shows it.
+  EXPECT_NE(md.find("## Notes on certified analyses"), std::string::npos);
+  EXPECT_NE(md.find("- F_P\\* is tight"), std::string::npos);
+  EXPECT_NE(md.find("## Not analysed\n"), std::string::npos);
+  EXPECT_NE(md.find("- F_O(body1, block): reads geometry (distance or J_AB)\n"), std::string::npos);
+}
+
+TEST(MarkdownReport, ShowsTheConflictWitnessAndRecommendationsOfAFinding) {
+  const std::string md = RenderMarkdownReport(FormatJsonReport(Falsified()));
+  for (const char* expected : {
+           "## Findings\n\n### ❌ `joint_compatibility(j0)`: incompatible (falsified)\n",
+           "- `F_A(j0, lower)` at `cases/one_joint.yaml:16`: sets the lower bound on u\n"
+           "- `F_P(j0, upper)` at `cases/one_joint.yaml:14`: sets the upper bound on u\n",
+           "**Witness** (replayed) on joint `j0`: 2 admissible steps (always the upper bound).",
+           "| initial (step 0) | 0 | 0 | 0 | [-0.004, 0.004] |\n"
+           "| final (step 2) | 0.999 | 1.5 | 0 | [1.496, 0.5] (empty) |\n",
+           "- Crossing: the lower bound on u exceeds the upper bound by 0.996 rad/s.\n",
+           "the joint passes its position limit by 0.56 rad (375 steps).\n",
+           "- Every step: `witness_j0.csv`.\n",
+           "**Recommendations**\n\n1. replace F_P by F_P' (eq 26-29)\n",
+           "**Warnings**\n\n- the witness saturates F_V\n",
+       })
+    EXPECT_NE(md.find(expected), std::string::npos) << expected << "\n---\n" << md;
+}
+
+TEST(MarkdownReport, ShowsTheAnnouncedJointLimitsAndLeavesOutNullOnes) {
+  const std::string md = RenderMarkdownReport(FormatJsonReport(WithJointFields(Falsified())));
+  EXPECT_NE(md.find("**Joint** `j0`: δt 0.01 s · q ∈ [-1, 1] rad · q̇ ∈ [-1.5, 1.5] rad/s · "
+                    "q̈ ∈ [-2, 2] rad/s².\n"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("q⃛"), std::string::npos);
+  // Without the fields there is no joint line at all.
+  EXPECT_EQ(RenderMarkdownReport(FormatJsonReport(Falsified())).find("**Joint**"),
+            std::string::npos);
+}
+
+TEST(MarkdownReport, EscapesMarkupFromTheReport) {
+  analyzer::CheckReport r = Falsified();
+  r.case_name = "x`y|z";
+  r.reason = "<img src=x onerror=alert(1)> *bold* [link](http://e) | cell _em_ snake_case";
+  r.analyses[0].constraints = {"F|P"};
+  const std::string md = RenderMarkdownReport(FormatJsonReport(r));
+  EXPECT_NE(md.find("Case ``x`y\\|z``"), std::string::npos) << md;
+  EXPECT_NE(md.find("\\<img src=x onerror=alert(1)\\> \\*bold\\* \\[link\\](http://e) \\| cell "
+                    "\\_em\\_ snake_case"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("<img"), md.find("\\<img") + 1);  // only escaped, once
+  EXPECT_NE(md.find("| `F\\|P` |"), std::string::npos);
+}
+
+TEST(MarkdownReport, IsDeterministicAndToleratesAMinimalReport) {
+  const std::string json = FormatJsonReport(Falsified());
+  EXPECT_EQ(RenderMarkdownReport(json), RenderMarkdownReport(json));
+  const std::string md = RenderMarkdownReport(
+      R"({"ccert_report": 1, "analyses": [{"witness": {"crossing": 3}}, 7, {"metrics": []}]})");
+  EXPECT_EQ(FirstLine(md), "## ⚠️ Do not deploy: unknown verdict `unknown`.");
+  EXPECT_NE(md.find("| `analysis` | — | — | ⚠️ unknown | — |"), std::string::npos) << md;
+}
+
+TEST(MarkdownReport, RejectsTextThatIsNotAReport) {
+  EXPECT_THROW(RenderMarkdownReport("{"), std::invalid_argument);
+  EXPECT_THROW(RenderMarkdownReport(R"({"ccert_report": 2})"), std::invalid_argument);
+  EXPECT_THROW(RenderMarkdownReport("[]"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ccert::reports

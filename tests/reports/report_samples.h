@@ -1,0 +1,195 @@
+// What the reports/ tests render: constructed CheckReports (falsified with a witness, proved,
+// inconclusive with unanalysed rows), the optional per-joint fields ("joint", "phase_plane"),
+// two small case files that check in well under a second, and a helper that runs a command
+// (python3) and captures its output.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "analyzer/verdict.h"
+
+namespace ccert::reports::testing {
+
+inline analyzer::CheckReport Falsified() {
+  analyzer::CheckReport r;
+  r.case_name = "one_joint";
+  r.case_file = "cases/one_joint.yaml";
+  r.case_hash = "0123456789abcdef";
+  r.verdict = analyzer::Verdict::kIncompatible;
+  r.reason = "a joint's constraints admit a reachable state with an empty admissible set";
+  analyzer::AnalysisReport a;
+  a.kind = "joint_compatibility";
+  a.name = "joint_compatibility(j0)";
+  a.verdict = analyzer::Verdict::kIncompatible;
+  a.evidence = analyzer::Evidence::kFalsified;
+  a.reason = "after 2 admissible steps F_A(j0, lower) and F_P(j0, upper) admit no common control";
+  a.constraints = {"F_P(j0, upper)", "F_A(j0, lower)"};
+  a.metrics = {{"witness_steps", 2}, {"crossing_rad_per_s", 0.996}, {"max_overshoot_rad", 0.56}};
+  analyzer::WitnessReport w;
+  w.joint = "j0";
+  w.states = {{0.0, 0.0, 0.0}, {0.1 + 0.2, 1.5 - 1e-12, 150.0}, {0.999, 1.5, 0.0}};
+  w.controls = {1.5 - 1e-12, 1.5};
+  w.intervals = {{-0.004, 0.004}, {1.46, 1.5}, {1.496, 0.5}};
+  w.lower_constraint = "F_A(j0, lower)";
+  w.lower_where = "cases/one_joint.yaml:16";
+  w.upper_constraint = "F_P(j0, upper)";
+  w.upper_where = "cases/one_joint.yaml:14";
+  w.crossing = 0.996;
+  w.overshoot = 0.56;
+  w.best_effort_steps = 375;
+  w.strategy = "always the upper bound";
+  a.witness = w;
+  a.recommendations = {"replace F_P by F_P' (eq 26-29)"};
+  a.warnings = {"the witness saturates F_V"};
+  r.analyses.push_back(a);
+  return r;
+}
+
+inline analyzer::CheckReport Proved() {
+  analyzer::CheckReport r;
+  r.case_name = "one_joint_ok";
+  r.case_file = "cases/one_joint_ok.yaml";
+  r.case_hash = "fedcba9876543210";
+  r.verdict = analyzer::Verdict::kCertified;
+  r.reason = "every joint's constraint set is proved compatible";
+  r.certificate_file = "certificate.txt";
+  analyzer::AnalysisReport a;
+  a.kind = "joint_compatibility";
+  a.name = "joint_compatibility(j0)";
+  a.verdict = analyzer::Verdict::kCertified;
+  a.evidence = analyzer::Evidence::kProved;
+  a.reason = "proved by 1-induction over the joint's e-state limits";
+  a.constraints = {"F_P*(j0, upper)", "F_A(j0, lower)"};
+  a.metrics = {{"k", 1}, {"min_margin_proved_lower_bound_rad_per_s", 1.07e-5}};
+  a.warnings = {"F_P* is tight: a double-precision controller can find the set empty"};
+  r.analyses.push_back(a);
+  return r;
+}
+
+// Inconclusive: one analysis sampled, rows left unanalysed, a non-finite metric.
+inline analyzer::CheckReport Incomplete() {
+  analyzer::CheckReport r = Proved();
+  r.case_name = "two_joints";
+  r.verdict = analyzer::Verdict::kInconclusive;
+  r.reason = "compatibility of some joint could be neither proved nor falsified";
+  analyzer::AnalysisReport a;
+  a.kind = "joint_compatibility";
+  a.name = "joint_compatibility(j1)";
+  a.verdict = analyzer::Verdict::kInconclusive;
+  a.evidence = analyzer::Evidence::kSampled;
+  a.reason = "time budget of 1 s exhausted: no witness in 1316 control sequences";
+  a.constraints = {"F_P'(j1, upper)"};
+  a.metrics = {{"boxes", 20481},
+               {"min_margin_sampled_rad_per_s", std::numeric_limits<double>::infinity()}};
+  r.analyses.push_back(a);
+  r.not_analysed = {"F_O(body1, block): reads geometry (distance or J_AB)"};
+  return r;
+}
+
+// The per-joint fields of report.json ("joint" with no jerk limit, so two null limits, and
+// "phase_plane" with a position where no velocity is admissible) on every analysis.
+inline analyzer::CheckReport WithJointFields(analyzer::CheckReport r) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (analyzer::AnalysisReport& a : r.analyses) {
+    analyzer::JointInfo info;
+    info.name = "j0";
+    info.dt = 0.01;
+    info.lower = {-1.0, -1.5, -2.0, -kInf};
+    info.upper = {1.0, 1.5, 2.0, kInf};
+    a.joint = info;
+    analyzer::PhasePlane plane;
+    plane.q = {-1.0, 0.0, 1.0};
+    plane.qd_range = {std::nullopt, std::pair{-1.5, 1.5}, std::pair{-1.5, 0.0}};
+    a.phase_plane = plane;
+  }
+  return r;
+}
+
+// One joint, ±1 rad, ±1.5 rad/s, ±2 rad/s², δt = 0.01 s. {F_P, F_V} is proved compatible
+// (u = 0 is always admissible) in ~0.1 s; adding F_A makes it incompatible (the naive bound
+// of eq 18-19 with a joint that cannot stop in one step), falsified in ~0.3 s.
+inline constexpr const char* kCompatibleCase = R"(ccert: 1
+name: one_joint_ok
+robot:
+  chain:
+    name: one
+    joints:
+      - {name: j0, link: l0, type: revolute, axis: [0, 0, 1],
+         limits: {lower: -1, upper: 1, velocity: 1.5}}
+control: {level: velocity, dt: 0.01, execution: exact}
+limits: {position: from_urdf, velocity: from_urdf, acceleration: 2.0}
+estate_constraints:
+  - builtin: f_P
+  - builtin: f_V
+control_constraints:
+  - builtin: F_P
+  - builtin: F_V
+initial:
+  q: [0]
+asb: none
+)";
+
+inline constexpr const char* kIncompatibleCase = R"(ccert: 1
+name: one_joint_naive
+robot:
+  chain:
+    name: one
+    joints:
+      - {name: j0, link: l0, type: revolute, axis: [0, 0, 1],
+         limits: {lower: -1, upper: 1, velocity: 1.5}}
+control: {level: velocity, dt: 0.01, execution: exact}
+limits: {position: from_urdf, velocity: from_urdf, acceleration: 2.0}
+estate_constraints:
+  - builtin: f_P
+  - builtin: f_V
+control_constraints:
+  - builtin: F_P
+  - builtin: F_V
+  - builtin: F_A
+initial:
+  q: [0]
+asb: none
+)";
+
+/// A fresh, empty directory under the build tree.
+inline std::string FreshDir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::path(CCERT_BINARY_DIR) / "reports_tests" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+inline std::string ReadText(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream text;
+  text << f.rdbuf();
+  return text.str();
+}
+
+/// Runs `command` through the shell; returns its exit status (-1 if it did not exit) and
+/// its standard output in `*output`.
+inline int RunCommand(const std::string& command, std::string* output) {
+  output->clear();
+  std::FILE* p = popen(command.c_str(), "r");
+  if (p == nullptr) return -1;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) output->append(buf.data(), n);
+  const int status = pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace ccert::reports::testing
