@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -26,10 +27,10 @@ std::string Format(double x) {
   return buf;
 }
 
-// Writes the certificate through a temporary file, so that a file of that name is always
-// complete.
 constexpr const char* kCertificateFile = "certificate.txt";
 
+// Writes the certificate through a temporary file, so that a file of that name is always
+// complete.
 bool WriteCertificate(const reachability::Certificate& certificate,
                       const std::filesystem::path& path, std::string* error) {
   std::error_code ec;
@@ -94,11 +95,21 @@ CheckReport AnalyzeCase(const constraints::Case& loaded, const CheckOptions& opt
         jo.progress(line);
       };
     std::atomic<size_t> next{0};
+    // An exception in a worker is rethrown here after the join (main reports it as an
+    // internal error): it must not terminate the process from another thread.
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
     auto work = [&] {
-      for (size_t j = next++; j < ex.joints.size(); j = next++) {
-        const reachability::JointSystem& system = ex.joints[j];
-        results[j] = AnalyzeJoint(set, loaded.schema, system, InitialBoxOf(loaded, system.joint),
-                                  loaded.control_constraints, loaded.estate_constraints, shared);
+      try {
+        for (size_t j = next++; j < ex.joints.size(); j = next++) {
+          const reachability::JointSystem& system = ex.joints[j];
+          results[j] = AnalyzeJoint(set, loaded.schema, system, InitialBoxOf(loaded, system.joint),
+                                    loaded.control_constraints, loaded.estate_constraints, shared);
+        }
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = ex.joints.size();
       }
     };
     const size_t workers =
@@ -107,6 +118,7 @@ CheckReport AnalyzeCase(const constraints::Case& loaded, const CheckOptions& opt
     for (size_t t = 1; t < workers; ++t) threads.emplace_back(work);
     work();
     for (std::thread& t : threads) t.join();
+    if (failure) std::rethrow_exception(failure);
   }
   for (size_t j = 0; j < ex.joints.size(); ++j) {
     const reachability::JointSystem& system = ex.joints[j];
