@@ -29,6 +29,21 @@ ccert_add_folder_tests(analyzer)
 find_package(nlohmann_json REQUIRED)
 ccert_add_folder_tests(reports nlohmann_json::nlohmann_json)  # the test parses report.json
 
+# Golden reports: one ctest per bundled case, so that ctest -j runs them side by side. They
+# are labelled `golden` (minutes in Release; the sanitizer pass of .ci/run leaves them out).
+add_executable(reports_golden_cases reports/golden_cases.cc)
+target_link_libraries(reports_golden_cases PRIVATE ccert::reports nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(reports_golden_cases PRIVATE CCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           CCERT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+file(GLOB golden_cases CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/*.yaml)
+foreach(case_file ${golden_cases})
+  get_filename_component(stem ${case_file} NAME_WE)
+  add_test(NAME reports.golden.${stem} COMMAND reports_golden_cases
+           --gtest_filter=Cases/GoldenReport.MatchesTheCheckedInReport/${stem})
+  set_tests_properties(reports.golden.${stem} PROPERTIES LABELS golden)
+endforeach()
+
 # Include-layering lint: a folder may include only folders below it in DESIGN.md §5.
 add_executable(layering_test layering_test.cc)
 target_link_libraries(layering_test PRIVATE ccert::options GTest::gtest_main)
