@@ -12,9 +12,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -55,11 +55,47 @@ std::string Element(const std::string& html, const std::string& opening,
   return html.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
 }
 
+// The phase-plane <svg> element of `joint` (plain string search: std::regex recurses per
+// character and overflows the stack on pages this size under AddressSanitizer).
 std::string PhasePlaneOf(const std::string& html, const std::string& joint) {
-  const std::regex open("<svg class=\"phase-plane\" id=\"[^\"]*\" data-joint=\"" + joint + "\"");
-  std::smatch m;
-  if (!std::regex_search(html, m, open)) return "";
-  return Element(html, m.str(), "</svg>");
+  const std::string open = "<svg class=\"phase-plane\" id=\"";
+  for (size_t at = html.find(open); at != std::string::npos; at = html.find(open, at + 1)) {
+    const size_t id_end = html.find('"', at + open.size());
+    if (id_end == std::string::npos) return "";
+    if (html.compare(id_end, 14 + joint.size() + 1, "\" data-joint=\"" + joint + "\"") == 0) {
+      const size_t end = html.find("</svg>", at);
+      return html.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    }
+  }
+  return "";
+}
+
+// The opening tag that contains `marker`, or "".
+std::string TagWith(const std::string& html, const std::string& marker) {
+  const size_t at = html.find(marker);
+  if (at == std::string::npos) return "";
+  const size_t begin = html.rfind('<', at);
+  const size_t end = html.find('>', at);
+  if (begin == std::string::npos || end == std::string::npos) return "";
+  return html.substr(begin, end - begin + 1);
+}
+
+// The value of attribute `name` in `tag`, or "".
+std::string Attribute(const std::string& tag, const std::string& name) {
+  const std::string key = " " + name + "=\"";
+  const size_t at = tag.find(key);
+  if (at == std::string::npos) return "";
+  const size_t end = tag.find('"', at + key.size());
+  return end == std::string::npos ? "" : tag.substr(at + key.size(), end - at - key.size());
+}
+
+// The first two numbers of an SVG path "M x y L …", as text.
+std::pair<std::string, std::string> PathStart(const std::string& d) {
+  std::istringstream in(d);
+  std::string x, y;
+  if (!(in.get() == 'M')) return {};
+  in >> x >> y;
+  return {x, y};
 }
 
 // A one-analysis report in the announced format, for the tolerance and labelling tests.
@@ -181,15 +217,12 @@ TEST(HtmlReport, DrawsThePhasePlaneOfTheFalsifiedJointWithItsWitness) {
 
 TEST(HtmlReport, StartsTheWitnessPathAtTheStartMarker) {
   const std::string svg = PhasePlaneOf(FixtureHtml(), "joint1");
-  std::smatch path, start;
-  ASSERT_TRUE(std::regex_search(svg, path,
-                                std::regex("class=\"witness-path\"[^>]* d=\"M([-0-9.]+) "
-                                           "([-0-9.]+)")));
-  ASSERT_TRUE(std::regex_search(svg, start,
-                                std::regex("class=\"witness-start\" cx=\"([-0-9.]+)\" "
-                                           "cy=\"([-0-9.]+)\"")));
-  EXPECT_EQ(path[1], start[1]);
-  EXPECT_EQ(path[2], start[2]);
+  const auto [x, y] = PathStart(Attribute(TagWith(svg, "class=\"witness-path\""), "d"));
+  ASSERT_FALSE(x.empty());
+  ASSERT_FALSE(y.empty());
+  const std::string start = TagWith(svg, "class=\"witness-start\"");
+  EXPECT_EQ(x, Attribute(start, "cx"));
+  EXPECT_EQ(y, Attribute(start, "cy"));
 }
 
 TEST(HtmlReport, MarksWhereTheWitnessEntersTheInevitableViolationRegion) {
@@ -361,9 +394,9 @@ TEST(HtmlReport, DecimatesLongWitnessesForDrawingOnly) {
                       {"admissible_upper_rad_per_s", 0.6}});
   r["analyses"][0]["witness"]["states"] = states;
   const std::string svg = PhasePlaneOf(RenderHtmlReport(r.dump()), "j0");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(svg, m, std::regex("data-states=\"10000\" data-drawn=\"(\\d+)\"")));
-  EXPECT_LE(std::stoi(m[1].str()), 1502);
+  const std::string drawn = Attribute(TagWith(svg, "data-states=\"10000\""), "data-drawn");
+  ASSERT_FALSE(drawn.empty());
+  EXPECT_LE(std::stoi(drawn), 1502);
   EXPECT_NE(svg.find("(10000 states)"), std::string::npos);
 }
 
@@ -470,8 +503,10 @@ TEST(HtmlReportInBrowser, ChromiumDrawsThePhasePlaneWithoutConsoleMessages) {
   const std::string dom = ReadFile(dir / "dom.html");
   const std::string svg = PhasePlaneOf(dom, "joint1");
   ASSERT_FALSE(svg.empty()) << "no phase plane for joint1 in the browser's DOM";
-  EXPECT_TRUE(std::regex_search(svg, std::regex("<path class=\"witness-path\"[^>]* d=\"M[-0-9.]+ "
-                                                "[-0-9.]+ L")));
+  const std::string path = TagWith(svg, "<path class=\"witness-path\"");
+  const std::string path_d = Attribute(path, "d");
+  EXPECT_FALSE(PathStart(path_d).second.empty()) << path;
+  EXPECT_NE(path_d.find(" L"), std::string::npos) << path;
 
   // A blank 1200 × 2000 screenshot is ~11 kB with one colour.
   EXPECT_GT(fs::file_size(dir / "page.png"), 100000u);
