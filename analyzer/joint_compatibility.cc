@@ -201,17 +201,11 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
     return out;
   }
 
-  // 1. Witness search first: a falsified set needs no proof attempt.
-  if (options.progress) options.progress("joint " + system.joint_name + ": witness search");
-  reachability::BmcOptions bo;
-  bo.max_depth = options.bmc_depth;
-  bo.deadline = options.deadline;
-  const reachability::BmcResult bmc = reachability::SearchJointWitness(set, system, initial, bo);
-  if (bmc.found) {
+  // A confirmed witness: the finding, the violation it leads to, and the reformulations.
+  auto report_falsified = [&](const reachability::JointWitness& w) {
     out.falsified = true;
     rep.verdict = Verdict::kIncompatible;
     rep.evidence = Evidence::kFalsified;
-    const reachability::JointWitness& w = bmc.witness;
     rep.witness = ToReport(set, system, w);
     const WitnessReport& wr = *rep.witness;
     rep.metrics.push_back({"witness_steps", static_cast<double>(w.controls.size())});
@@ -288,6 +282,16 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
                                     " against " + wr.upper_constraint +
                                     ": reformulate the constraints or guarantee an ASB");
     }
+  };
+
+  // 1. Witness search first: a falsified set needs no proof attempt.
+  if (options.progress) options.progress("joint " + system.joint_name + ": witness search");
+  reachability::BmcOptions bo;
+  bo.max_depth = options.bmc_depth;
+  bo.deadline = options.deadline;
+  const reachability::BmcResult bmc = reachability::SearchJointWitness(set, system, initial, bo);
+  if (bmc.found) {
+    report_falsified(bmc.witness);
     return out;
   }
 
@@ -340,8 +344,31 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
         "double-precision controller can find it empty; add a slack to the position bound or "
         "use F_P'");
   }
-  if (ind.status == InductionStatus::kBaseViolation)
-    rep.reason = ind.reason + " (found by the proof's base case; no replayed witness yet)";
+  if (ind.status == InductionStatus::kBaseViolation) {
+    // The base case's counterexample is a point (σ0, θ_0 … θ_{m−1}) where every hypothesis
+    // holds in interval arithmetic: its path is a witness once replayed.
+    const reachability::BnbOutcome& f = ind.last_failure;
+    reachability::JointState start{};
+    size_t v = 0;
+    for (int d = 0; d < reachability::kNumStateDims; ++d)
+      start[static_cast<size_t>(d)] = system.tracked[static_cast<size_t>(d)] && v < f.point.size()
+                                          ? f.point[v++]
+                                          : initial.box[static_cast<size_t>(d)].mid();
+    const std::vector<double> thetas(f.point.begin() + static_cast<std::ptrdiff_t>(v),
+                                     f.point.end());
+    reachability::JointWitness w;
+    if (reachability::WitnessFromControlFractions(
+            set, system, start, thetas,
+            "found by the complete bounded check of the proof's base case (" +
+                std::to_string(f.steps) + " steps, every admissible control)",
+            &w)) {
+      report_falsified(w);
+      return out;
+    }
+    rep.reason = ind.reason +
+                 " (found by the proof's base case; its replay in double precision "
+                 "did not confirm it, so it is not reported as a witness)";
+  }
   return out;
 }
 

@@ -89,6 +89,28 @@ bool ReplayWitness(const constraints::ConstraintSet& set, const JointSystem& sys
   return w->confirmed;
 }
 
+bool WitnessFromControlFractions(const constraints::ConstraintSet& set, const JointSystem& system,
+                                 const JointState& start, const std::vector<double>& thetas,
+                                 const std::string& strategy, JointWitness* out) {
+  JointWitness w;
+  w.strategy = strategy;
+  w.states = {start};
+  JointRowEvaluator<double> rows(set, system);
+  JointState s = start;
+  for (double theta : thetas) {
+    const AdmissibleInterval ai = PointAdmissibleInterval(system, rows.Evaluate(s));
+    if (ai.empty()) break;  // the path ends early: the replay says it is not a witness
+    const double u = Inside(ai.lower + theta * ai.width(), ai);
+    w.controls.push_back(u);
+    s = Step(s, u, system.dt);
+  }
+  // A path that meets an empty set before its last fraction is a (shorter) witness too.
+  const bool confirmed = ReplayWitness(set, system, &w);
+  if (confirmed) ComputeBestEffort(set, system, &w);
+  *out = std::move(w);
+  return confirmed;
+}
+
 void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem& system,
                        JointWitness* w) {
   if (w->states.empty()) return;

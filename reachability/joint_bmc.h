@@ -69,6 +69,14 @@ BmcResult SearchJointWitness(const constraints::ConstraintSet& set, const JointS
 bool ReplayWitness(const constraints::ConstraintSet& set, const JointSystem& system,
                    JointWitness* w);
 
+/// A witness from a point of a proof obligation (the base case's counterexample): from
+/// `start`, step i takes u = L + θ_i (U − L) at the state reached, nudged strictly inside
+/// [L, U] so that the interval replay can confirm it. Replays it and, when confirmed, fills
+/// the best effort. Returns `confirmed`; `out` holds the attempt either way.
+bool WitnessFromControlFractions(const constraints::ConstraintSet& set, const JointSystem& system,
+                                 const JointState& start, const std::vector<double>& thetas,
+                                 const std::string& strategy, JointWitness* out);
+
 /// Fills the best-effort fields of a replayed witness.
 void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem& system,
                        JointWitness* w);

@@ -123,6 +123,37 @@ TEST(Check, InitialStateAlreadyInevitablyViolatingIsReportedAsSuch) {
       << r.analyses[0].reason;
 }
 
+TEST(Check, AViolationInsideTheInitialSetIsAReplayedWitnessFromTheProofsBaseCase) {
+  // The user's "notch" row empties the admissible set only near q = 0.35, inside the initial
+  // box but at none of its corners or its centre: the heuristic search (one step deep here)
+  // misses it, the base case of the induction covers every initial state and finds it.
+  std::string text = OneJointCase("F_P'", "  q: {min: [0.2], max: [0.8]}\n");
+  const std::string extra = R"yaml(  - name: notch
+    for_each: joint
+    expression: "u[j] <= 10 * abs(q[j] - 0.35) - 0.1"
+initial:
+)yaml";
+  text.replace(text.find("initial:\n"), 9, extra);
+  auto loaded = constraints::LoadCaseString(text, "notch.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
+  CheckOptions options;
+  options.progress = false;
+  options.bmc_depth = 1;
+  std::ostringstream err;
+  const CheckReport r = AnalyzeCase(*loaded.value, options, err);
+  ASSERT_EQ(r.analyses.size(), 1u);
+  const AnalysisReport& a = r.analyses[0];
+  EXPECT_EQ(a.evidence, Evidence::kFalsified) << a.reason;
+  ASSERT_TRUE(a.witness.has_value());
+  const double q0 = a.witness->states.front()[0];
+  EXPECT_GT(q0, 0.35 - 0.0096);
+  EXPECT_LT(q0, 0.35 + 0.0096);
+  EXPECT_EQ(a.witness->upper_constraint, "notch(j0)");
+  EXPECT_EQ(a.witness->lower_constraint, "F_A(j0, lower)");
+  EXPECT_GT(a.witness->crossing, 0.0);
+  EXPECT_EQ(r.verdict, Verdict::kAsbRequired);
+}
+
 TEST(Check, BadCaseFileExitsWithTwo) {
   CheckOptions options;
   options.case_path = "/nonexistent/case.yaml";

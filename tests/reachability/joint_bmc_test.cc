@@ -46,6 +46,32 @@ TEST(JointWitnessSearch, NaivePositionLimitOvershootsByAboutFiftySixCentiradians
   }
 }
 
+TEST(WitnessFromControlFractions, AllOnesIsTheUpperBoundStrategyAndReplays) {
+  const auto schema = OneJointSchema({});
+  const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  // From rest at full acceleration, naive F_P empties the set shortly before the limit.
+  JointWitness w;
+  ASSERT_TRUE(WitnessFromControlFractions(set, ex.joints[0], {0.0, 0.0, 0.0},
+                                          std::vector<double>(2000, 1.0), "all ones", &w));
+  EXPECT_TRUE(w.confirmed);
+  EXPECT_LT(w.controls.size(), 2000u);  // it met the empty set before the last fraction
+  EXPECT_TRUE(w.intervals.back().empty());
+  // Full speed at the limit: close to the continuous stop distance 0.5625 (the search's
+  // best witness, with a tuned approach, reaches 0.560).
+  EXPECT_GT(w.overshoot, 0.555);
+  EXPECT_LE(w.overshoot, 0.5625);
+  for (size_t k = 0; k < w.controls.size(); ++k) {
+    EXPECT_GE(w.controls[k], w.intervals[k].lower);
+    EXPECT_LE(w.controls[k], w.intervals[k].upper);
+  }
+  // Fractions that stay clear of the limit are no witness.
+  JointWitness none;
+  EXPECT_FALSE(WitnessFromControlFractions(set, ex.joints[0], {0.0, 0.0, 0.0},
+                                           std::vector<double>(50, 0.5), "middle", &none));
+  EXPECT_FALSE(none.confirmed);
+}
+
 TEST(JointWitnessSearch, BrakingAwarePositionLimitHasNoWitness) {
   const auto schema = OneJointSchema({});
   const auto set = Compile(schema, {Builtin("F_P'"), Builtin("F_V"), Builtin("F_A")});
