@@ -17,6 +17,7 @@
 
 #include "analyzer/joint_compatibility.h"
 #include "reachability/joint_system.h"
+#include "reachability/proof_cache.h"
 
 namespace ccert::analyzer {
 namespace {
@@ -79,6 +80,10 @@ CheckReport AnalyzeCase(const constraints::Case& loaded, const CheckOptions& opt
   jo.max_boxes = options.max_boxes;
   jo.bmc_depth = options.bmc_depth;
   jo.deadline = deadline;
+  // Joints with the same problem (equal limits and constraints) share proofs: one searches,
+  // the others re-check its tree.
+  reachability::ProofCache proof_cache;
+  jo.proof_cache = &proof_cache;
   if (progress)
     jo.progress = [&err](const std::string& line) {
       err << "\r" << line << "\x1b[K" << std::flush;

@@ -102,6 +102,7 @@ Reformulated AnalyseReformulation(const constraints::EStateSchema& schema,
   io.max_boxes = options.max_boxes;
   io.deadline = options.deadline;
   io.keep_tree = false;
+  io.cache = options.proof_cache;
   r.induction = reachability::ProveJointCompatibility(r.set, r.system, initial, io);
   return r;
 }
@@ -300,6 +301,7 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
   io.max_k = options.max_k;
   io.max_boxes = options.max_boxes;
   io.deadline = options.deadline;
+  io.cache = options.proof_cache;
   if (options.progress) {
     const std::string name = system.joint_name;
     auto progress = options.progress;

@@ -29,6 +29,8 @@ struct JointAnalysisOptions {
   std::function<void(const std::string&)> progress;
   /// Analyse the F_P → F_P' / F_P* reformulations when F_P is found incompatible.
   bool analyse_reformulations = true;
+  /// Proofs shared between the joints of one case (re-checked before use), or null.
+  reachability::ProofCache* proof_cache = nullptr;
 };
 
 /// Result of one joint, with the proof for the certificate when proved.

@@ -1,6 +1,7 @@
 // Time to prove the decoupled joint compatibility of {F_P', F_V, F_A} by k-induction
-// (k = 1): the paper's case (±1 rad, ±1.5 rad/s, ±2 rad/s², 500 Hz) for one joint, and the
-// seven joints of a Franka Panda with its datasheet limits at 1 kHz.
+// (k = 1): the paper's case (±1 rad, ±1.5 rad/s, ±2 rad/s², 500 Hz) for one joint, six equal
+// joints with and without shared proofs, and the seven joints of a Franka Panda with its
+// datasheet limits at 1 kHz.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include "constraints/constraint_set.h"
 #include "reachability/joint_induction.h"
 #include "reachability/joint_system.h"
+#include "reachability/proof_cache.h"
 
 namespace {
 
@@ -51,7 +53,7 @@ ccert::constraints::ConstraintSet Compile(const EStateSchema& schema) {
 }
 
 void ProveAll(benchmark::State& state, const std::vector<Limits>& joints, double dt,
-              const std::vector<double>& q0) {
+              const std::vector<double>& q0, bool share_proofs = false) {
   const EStateSchema schema = Schema(joints, dt);
   const auto set = Compile(schema);
   const auto ex = ccert::reachability::ExtractJointSystems(set, schema);
@@ -61,6 +63,8 @@ void ProveAll(benchmark::State& state, const std::vector<Limits>& joints, double
   long boxes = 0;
   for (auto _ : state) {
     boxes = 0;
+    ccert::reachability::ProofCache cache;
+    options.cache = share_proofs ? &cache : nullptr;
     for (size_t j = 0; j < ex.joints.size(); ++j) {
       ccert::reachability::JointInitialBox init;
       init.box = {Interval(q0[j]), Interval(0.0), Interval(0.0)};
@@ -77,6 +81,20 @@ void BM_PaperCaseOneJoint(benchmark::State& state) {
   ProveAll(state, {{-1.0, 1.0, 1.5, 2.0}}, 0.002, {0.0});
 }
 BENCHMARK(BM_PaperCaseOneJoint)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Six joints with the paper's limits (cases 02, 03, 05): searched six times, or searched once
+// and re-checked five times (ProofCache), one thread.
+void BM_SixEqualJoints(benchmark::State& state) {
+  const Limits paper{-1.0, 1.0, 1.5, 2.0};
+  ProveAll(state, std::vector<Limits>(6, paper), 0.002, std::vector<double>(6, 0.0),
+           state.range(0) != 0);
+}
+BENCHMARK(BM_SixEqualJoints)
+    ->ArgName("shared")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // Franka Panda datasheet limits (position [rad], velocity [rad/s], acceleration [rad/s²]).
 void BM_PandaSevenJoints(benchmark::State& state) {

@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "reachability/interval_jet.h"
+#include "reachability/proof_cache.h"
 
 namespace ccert::reachability {
 namespace {
@@ -741,6 +742,10 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
     stack.pop_back();
     ++out.boxes;
     if (replay != nullptr) {
+      if ((out.boxes & 1023) == 0 && std::chrono::steady_clock::now() > options.deadline) {
+        out.status = BnbStatus::kBudget;
+        return out;
+      }
       if (next_node >= replay->size()) return replay_fail("the tree ends before the box does");
       const ProofNode& node = (*replay)[next_node];
       switch (node.kind) {
@@ -941,12 +946,68 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
   return out;
 }
 
+// The admissible-interval width at σ_m of a point of an obligation's box, or +∞ when some
+// hypothesis is not certain there.
+double SampledWidthAt(const constraints::ConstraintSet& set, const JointSystem& system, int m,
+                      const std::vector<double>& point) {
+  Engine engine(set, system, m);
+  if (engine.n > kMaxJetDims || static_cast<int>(point.size()) != engine.n) return kInf;
+  Point p{};
+  std::copy(point.begin(), point.end(), p.begin());
+  engine.RunPoint(p, Cases());
+  const PathEvaluator<Interval>& pt = engine.point;
+  if (!pt.certain || pt.pruned || pt.indeterminate || !pt.has_width) return kInf;
+  return pt.width.mid();
+}
+
 }  // namespace
 
 BnbOutcome ProveObligation(const constraints::ConstraintSet& set, const JointSystem& system,
                            const std::array<Interval, kNumStateDims>& x0, int m,
                            const InductionOptions& options) {
-  return RunObligation(set, system, x0, m, options, nullptr, nullptr);
+  if (options.cache == nullptr) return RunObligation(set, system, x0, m, options, nullptr, nullptr);
+  const std::string key = ObligationKey(set, system, x0, m);
+  bool owner = false;
+  if (const auto shared = options.cache->Claim(key, &owner)) {
+    std::vector<ProofNode> tree = RemapTreeRows(shared->tree, shared->rows, system.rows);
+    std::string error;
+    BnbOutcome out = RunObligation(set, system, x0, m, options, &tree, &error);
+    if (out.status == BnbStatus::kProved) {
+      // The replay samples no point: the width at the other joint's narrowest point, when
+      // every hypothesis holds there for this joint too, is this joint's sampled width.
+      if (!shared->min_width_point.empty()) {
+        const double w = SampledWidthAt(set, system, m, shared->min_width_point);
+        if (std::isfinite(w)) {
+          out.min_width_sampled = w;
+          out.min_width_point = shared->min_width_point;
+        }
+      }
+      out.tree_complete = options.keep_tree;
+      if (options.keep_tree) out.tree = std::move(tree);
+      return out;
+    }
+    // Not a proof for this joint (the key matched, the rows did not): search as usual.
+  }
+  // The owner keeps its tree for the others, and publishes whatever happens.
+  struct Publisher {
+    ProofCache* cache;
+    const std::string* key;
+    std::shared_ptr<const ProofCache::Proof> proof;
+    ~Publisher() {
+      if (cache != nullptr) cache->Publish(*key, std::move(proof));
+    }
+  } publisher{owner ? options.cache : nullptr, &key, nullptr};
+  InductionOptions search = options;
+  search.keep_tree = options.keep_tree || owner;
+  BnbOutcome out = RunObligation(set, system, x0, m, search, nullptr, nullptr);
+  if (owner && out.status == BnbStatus::kProved && out.tree_complete)
+    publisher.proof = std::make_shared<const ProofCache::Proof>(
+        ProofCache::Proof{out.tree, system.rows, out.min_width_point});
+  if (!options.keep_tree) {
+    out.tree = {};
+    out.tree_complete = false;
+  }
+  return out;
 }
 
 TreeCheck CheckProofTree(const constraints::ConstraintSet& set, const JointSystem& system,

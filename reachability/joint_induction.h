@@ -96,6 +96,8 @@ struct BnbOutcome {
   std::vector<double> min_width_point;
 };
 
+class ProofCache;
+
 struct InductionOptions {
   int max_k = 3;
   long max_boxes = 4'000'000;  // per obligation
@@ -104,6 +106,10 @@ struct InductionOptions {
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   /// Called every ~20000 boxes with (k, m, boxes so far).
   std::function<void(int, int, long)> progress;
+  /// Proofs shared with other joints (reachability/proof_cache.h), or null. A shared proof is
+  /// used only after CheckProofTree accepts it for this joint; otherwise the obligation is
+  /// searched as without a cache.
+  ProofCache* cache = nullptr;
 };
 
 /// The initial set of one joint as a box per state dimension.
