@@ -61,20 +61,6 @@ Interval& Interval::operator-=(const Interval& b) { return *this = *this - b; }
 Interval& Interval::operator*=(const Interval& b) { return *this = *this * b; }
 Interval& Interval::operator/=(const Interval& b) { return *this = *this / b; }
 
-Interval operator/(const Interval& a, const Interval& b) {
-  if (b.ContainsZero()) return Interval::Entire();
-  // b has one sign; every quotient of endpoints is a real number or a limit ±∞, ±0.
-  double q[4];
-  int k = 0;
-  for (double x : {a.lower(), a.upper()}) {
-    for (double y : {b.lower(), b.upper()}) {
-      if (std::isinf(x) && std::isinf(y)) return Interval::Entire();
-      q[k++] = x / y;
-    }
-  }
-  return FromRaw(Down(std::min({q[0], q[1], q[2], q[3]})), Up(std::max({q[0], q[1], q[2], q[3]})));
-}
-
 Interval sqrt(const Interval& x) {
   const double lo = std::max(x.lower(), 0.0), hi = std::max(x.upper(), 0.0);
   const double l = lo == 0.0 ? 0.0 : std::max(0.0, Down(std::sqrt(lo)));

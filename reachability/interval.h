@@ -95,25 +95,48 @@ inline Interval operator-(const Interval& a, const Interval& b) {
 inline Interval operator-(const Interval& a) { return Interval(-a.upper(), -a.lower()); }
 inline Interval operator*(const Interval& a, const Interval& b) {
   // A zero factor gives an exact 0 (also against ±∞: the factor is a real 0); every other
-  // product is rounded outward.
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  const double xs[2] = {a.lower(), a.upper()}, ys[2] = {b.lower(), b.upper()};
-  for (double x : xs) {
-    for (double y : ys) {
-      if (x == 0.0 || y == 0.0) {
-        lo = std::min(lo, 0.0);
-        hi = std::max(hi, 0.0);
-      } else {
-        const double p = x * y;
-        lo = std::min(lo, internal::NextDown(p));
-        hi = std::max(hi, internal::NextUp(p));
-      }
-    }
+  // product is rounded outward. The signs of the operands say which endpoint products are
+  // the extremes (rounding to nearest is monotone, so the rounded extremes are the extremes
+  // of the rounded products).
+  const auto down = [](double x, double y) {
+    return x == 0.0 || y == 0.0 ? 0.0 : internal::NextDown(x * y);
+  };
+  const auto up = [](double x, double y) {
+    return x == 0.0 || y == 0.0 ? 0.0 : internal::NextUp(x * y);
+  };
+  const double al = a.lower(), au = a.upper(), bl = b.lower(), bu = b.upper();
+  if (al >= 0.0) {
+    if (bl >= 0.0) return internal::FromBounds(down(al, bl), up(au, bu));
+    if (bu <= 0.0) return internal::FromBounds(down(au, bl), up(al, bu));
+    return internal::FromBounds(down(au, bl), up(au, bu));
   }
-  return internal::FromBounds(lo, hi);
+  if (au <= 0.0) {
+    if (bl >= 0.0) return internal::FromBounds(down(al, bu), up(au, bl));
+    if (bu <= 0.0) return internal::FromBounds(down(au, bu), up(al, bl));
+    return internal::FromBounds(down(al, bu), up(al, bl));
+  }
+  if (bl >= 0.0) return internal::FromBounds(down(al, bu), up(au, bu));
+  if (bu <= 0.0) return internal::FromBounds(down(au, bl), up(al, bl));
+  return internal::FromBounds(std::min(down(al, bu), down(au, bl)),
+                              std::max(up(al, bl), up(au, bu)));
 }
 /// Division by an interval containing 0 gives Entire().
-Interval operator/(const Interval& a, const Interval& b);
+inline Interval operator/(const Interval& a, const Interval& b) {
+  const double al = a.lower(), au = a.upper(), bl = b.lower(), bu = b.upper();
+  if (b.ContainsZero()) return Interval::Entire();
+  // b has one sign; ∞/∞ has no limit.
+  if ((std::isinf(al) || std::isinf(au)) && (std::isinf(bl) || std::isinf(bu)))
+    return Interval::Entire();
+  double lo, hi;
+  if (bl > 0.0) {
+    lo = al >= 0.0 ? al / bu : al / bl;
+    hi = au >= 0.0 ? au / bl : au / bu;
+  } else {
+    lo = au >= 0.0 ? au / bu : au / bl;
+    hi = al >= 0.0 ? al / bl : al / bu;
+  }
+  return internal::FromBounds(internal::NextDown(lo), internal::NextUp(hi));
+}
 
 /// Square root over the clamped domain: sqrt([l, u]) = [√max(l, 0), √max(u, 0)]; an
 /// interval entirely below 0 gives [0, 0] (the DSL's sqrt treats negatives as 0).

@@ -494,19 +494,31 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
   // Lagrangian relaxation with the hypothesis g ≤ 0, valid where the hypotheses hold), by the
   // natural extension, the mean-value form, and the monotonicity test: where ∂h/∂x_i has a
   // fixed sign on the box, the minimum over the box lies on a face, bounded recursively.
-  std::function<double(const Box&, const ConclusionId&, double, size_t, int)> bound_on =
-      [&](const Box& box, const ConclusionId& id, double lambda, size_t gap, int depth) -> double {
-    engine.RunJet(box);
-    if (engine.jet.indeterminate) return -kInf;
-    const IntervalJet* c = find_conclusion(engine.jet.conclusions(), id);
+  // `at` is the evaluation of the box itself when the caller has it (the jet, and at the
+  // centre the point evaluation), so that the first level does not evaluate it again.
+  struct Evaluated {
+    const std::vector<Conclusion<IntervalJet>>* conclusions;
+    const std::vector<IntervalJet>* gaps;
+    const std::vector<Conclusion<Interval>>* centre_conclusions;
+    const std::vector<Interval>* centre_gaps;
+  };
+  std::function<double(const Box&, const ConclusionId&, double, size_t, int, const Evaluated*)>
+      bound_on = [&](const Box& box, const ConclusionId& id, double lambda, size_t gap, int depth,
+                     const Evaluated* at) -> double {
+    if (at == nullptr) {
+      engine.RunJet(box);
+      if (engine.jet.indeterminate) return -kInf;
+    }
+    const std::vector<IntervalJet>& jet_gaps = at ? *at->gaps : engine.jet.gaps();
+    const IntervalJet* c = find_conclusion(at ? *at->conclusions : engine.jet.conclusions(), id);
     if (c == nullptr) return -kInf;
     IntervalJet h = *c;
     const double requested = lambda;
     if (lambda < 0.0) {
       // Automatic multiplier: the λ ≥ 0 that best cancels the first-order variation of c
       // along g over the box (least squares on gradient midpoints, weighted by widths).
-      if (gap >= engine.jet.gaps().size()) return -kInf;
-      const IntervalJet& g = engine.jet.gaps()[gap];
+      if (gap >= jet_gaps.size()) return -kInf;
+      const IntervalJet& g = jet_gaps[gap];
       double num = 0.0, den = 0.0;
       for (int i = 0; i < n; ++i) {
         const double w =
@@ -519,22 +531,25 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
       lambda = den > 0.0 && std::isfinite(num) ? std::max(0.0, -num / den) : 0.0;
     }
     if (lambda > 0.0) {
-      if (gap >= engine.jet.gaps().size()) return -kInf;
-      h = h + IntervalJet(lambda) * engine.jet.gaps()[gap];
+      if (gap >= jet_gaps.size()) return -kInf;
+      h = h + IntervalJet(lambda) * jet_gaps[gap];
     }
     double lower = h.lower();
     if (lower >= 0.0) return lower;
     if (h.smooth()) {
       const Point centre = centre_of(box);
-      engine.RunPoint(centre, box.cases);
+      if (at == nullptr || at->centre_conclusions == nullptr) engine.RunPoint(centre, box.cases);
+      const auto& point_conclusions =
+          at && at->centre_conclusions ? *at->centre_conclusions : engine.point.conclusions();
+      const auto& point_gaps = at && at->centre_gaps ? *at->centre_gaps : engine.point.gaps();
       const Conclusion<Interval>* pc = nullptr;
-      for (const auto& x : engine.point.conclusions())
+      for (const auto& x : point_conclusions)
         if (x.id == id) pc = &x;
       if (pc == nullptr) return lower;
       Interval hc = pc->value;
       if (lambda > 0.0) {
-        if (gap >= engine.point.gaps().size()) return lower;
-        hc = hc + Interval(lambda) * engine.point.gaps()[gap];
+        if (gap >= point_gaps.size()) return lower;
+        hc = hc + Interval(lambda) * point_gaps[gap];
       }
       lower = std::max(lower, MeanValueLower(h, hc, box.x, centre, n));
     }
@@ -553,7 +568,7 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
         reduced = true;
       }
     }
-    if (reduced) lower = std::max(lower, bound_on(face, id, requested, gap, depth + 1));
+    if (reduced) lower = std::max(lower, bound_on(face, id, requested, gap, depth + 1, nullptr));
     return lower;
   };
 
@@ -662,10 +677,13 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
       double lower = lowers[k];
       if (lower < 0.0 && thorough && a.proved && cs[k].id.kind != ConclusionId::kIndeterminate) {
         const ConclusionId id = cs[k].id;
-        lower = std::max(lower, bound_on(box, id, 0.0, 0, 0));
+        ensure_centre();
+        const Evaluated here{&cs, &gaps, &pcs, &pgaps};
+        lower = std::max(lower, bound_on(box, id, 0.0, 0, 0, &here));
         if (cs[k].value.smooth()) {
           for (size_t i = 0; lower < 0.0 && i < gaps.size(); ++i)
-            if (gaps[i].upper() >= 0.0) lower = std::max(lower, bound_on(box, id, -1.0, i, 0));
+            if (gaps[i].upper() >= 0.0)
+              lower = std::max(lower, bound_on(box, id, -1.0, i, 0, &here));
         }
         if (lower < 0.0 && m > 0) lower = std::max(lower, free_bound(box, id));
         lowers[k] = lower;

@@ -64,6 +64,68 @@ TEST(IntervalArithmetic, EnclosesExactRationalResultsOfTheFourOperations) {
   }
 }
 
+// The product and quotient pick their extreme endpoint combination from the signs: the result
+// lies within the hull of the four outward-rounded endpoint results (equal to it except where
+// an endpoint product underflows to 0) and encloses every exact endpoint result.
+TEST(IntervalArithmetic, ProductAndQuotientAreAsTightAsTheHullOfTheEndpointResults) {
+  std::mt19937_64 rng(7);
+  const double specials[] = {0.0, -0.0, 1.0, -1.0, kInf, -kInf, 1e-310, -3.5};
+  std::uniform_int_distribution<int> which(0, 15);
+  auto pick = [&] {
+    const int i = which(rng);
+    return i < 8 ? specials[i] : RandomDouble(rng);
+  };
+  auto within = [](const Interval& r, double lo, double hi) {
+    return lo <= r.lower() && r.upper() <= hi;
+  };
+  auto encloses_endpoint = [&](const Interval& r, double x, double y, bool divide) {
+    if (std::isinf(x) || std::isinf(y)) return true;  // limits: the hull test covers them
+    const mpq_class exact =
+        divide ? mpq_class(mpq_class(x) / mpq_class(y)) : mpq_class(mpq_class(x) * mpq_class(y));
+    return static_cast<bool>(Encloses(r, exact));
+  };
+  for (int trial = 0; trial < 50000; ++trial) {
+    const double v[4] = {pick(), pick(), pick(), pick()};
+    const Interval a(std::min(v[0], v[1]), std::max(v[0], v[1]));
+    const Interval b(std::min(v[2], v[3]), std::max(v[2], v[3]));
+    double lo = kInf, hi = -kInf;
+    for (double x : {a.lower(), a.upper()}) {
+      for (double y : {b.lower(), b.upper()}) {
+        const bool zero = x == 0.0 || y == 0.0;
+        lo = std::min(lo, zero ? 0.0 : std::nextafter(x * y, -kInf));
+        hi = std::max(hi, zero ? 0.0 : std::nextafter(x * y, kInf));
+      }
+    }
+    const Interval product = a * b;
+    EXPECT_TRUE(within(product, lo, hi)) << a.ToString() << " * " << b.ToString();
+    for (double x : {a.lower(), a.upper()})
+      for (double y : {b.lower(), b.upper()})
+        EXPECT_TRUE(encloses_endpoint(product, x, y, false))
+            << a.ToString() << " * " << b.ToString();
+    if (b.ContainsZero()) continue;
+    bool no_limit = false;
+    lo = kInf, hi = -kInf;
+    for (double x : {a.lower(), a.upper()}) {
+      for (double y : {b.lower(), b.upper()}) {
+        if (std::isinf(x) && std::isinf(y)) no_limit = true;
+        lo = std::min(lo, std::nextafter(x / y, -kInf));
+        hi = std::max(hi, std::nextafter(x / y, kInf));
+      }
+    }
+    const Interval quotient = a / b;
+    if (no_limit) {
+      EXPECT_EQ(quotient.lower(), -kInf);
+      EXPECT_EQ(quotient.upper(), kInf);
+      continue;
+    }
+    EXPECT_TRUE(within(quotient, lo, hi)) << a.ToString() << " / " << b.ToString();
+    for (double x : {a.lower(), a.upper()})
+      for (double y : {b.lower(), b.upper()})
+        EXPECT_TRUE(encloses_endpoint(quotient, x, y, true))
+            << a.ToString() << " / " << b.ToString();
+  }
+}
+
 TEST(IntervalArithmetic, EnclosesExactPowersAbsMinMaxFloorCeil) {
   std::mt19937_64 rng(43);
   for (int trial = 0; trial < 5000; ++trial) {
