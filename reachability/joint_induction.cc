@@ -1,6 +1,7 @@
 #include "reachability/joint_induction.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -317,13 +318,20 @@ struct Engine {
   PathEvaluator<Interval> point;
   int n = 0;
 
+  // The evaluation is a function of (box, cases, mode): the bounds of one box often ask for
+  // the same face again (one per conclusion and multiplier), which is then not re-evaluated.
   void RunJet(const Box& box) {
+    if (jet_valid_ && jet_free_ == jet.free_last && box.cases == jet_cases_ && SameBox(box)) return;
     IntervalJet vars[kMaxJetDims];
     for (int i = 0; i < n; ++i) {
       const Interval& x = box.x[static_cast<size_t>(i)];
       vars[i] = x.IsPoint() ? IntervalJet::Constant(x) : IntervalJet::Variable(x, i);
     }
     jet.Run(vars, box.cases);
+    jet_valid_ = true;
+    jet_free_ = jet.free_last;
+    jet_cases_ = box.cases;
+    for (int i = 0; i < n; ++i) jet_box_[static_cast<size_t>(i)] = box.x[static_cast<size_t>(i)];
   }
   void RunPoint(const std::array<double, kMaxJetDims>& p, const Cases& cases,
                 double last_u = std::numeric_limits<double>::quiet_NaN()) {
@@ -338,6 +346,22 @@ struct Engine {
     RunJet(box);
     jet.free_last = false;
   }
+
+ private:
+  bool SameBox(const Box& box) const {
+    for (int i = 0; i < n; ++i) {
+      const Interval& a = box.x[static_cast<size_t>(i)];
+      const Interval& b = jet_box_[static_cast<size_t>(i)];
+      // Bitwise, so that −0 and +0 are not taken for the same bound.
+      if (std::bit_cast<std::uint64_t>(a.lower()) != std::bit_cast<std::uint64_t>(b.lower()) ||
+          std::bit_cast<std::uint64_t>(a.upper()) != std::bit_cast<std::uint64_t>(b.upper()))
+        return false;
+    }
+    return true;
+  }
+  bool jet_valid_ = false, jet_free_ = false;
+  Cases jet_cases_;
+  std::array<Interval, kMaxJetDims> jet_box_;
 };
 
 using Coords = std::array<Interval, kMaxJetDims>;
