@@ -3,20 +3,18 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <ostream>
 #include <sstream>
-#include <thread>
 
 #include "analyzer/joint_compatibility.h"
 #include "reachability/joint_system.h"
+#include "reachability/parallel.h"
 #include "reachability/proof_cache.h"
 
 namespace ccert::analyzer {
@@ -99,31 +97,13 @@ CheckReport AnalyzeCase(const constraints::Case& loaded, const CheckOptions& opt
         const std::lock_guard<std::mutex> lock(progress_mutex);
         jo.progress(line);
       };
-    std::atomic<size_t> next{0};
-    // An exception in a worker is rethrown here after the join (main reports it as an
-    // internal error): it must not terminate the process from another thread.
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto work = [&] {
-      try {
-        for (size_t j = next++; j < ex.joints.size(); j = next++) {
-          const reachability::JointSystem& system = ex.joints[j];
-          results[j] = AnalyzeJoint(set, loaded.schema, system, InitialBoxOf(loaded, system.joint),
-                                    loaded.control_constraints, loaded.estate_constraints, shared);
-        }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = ex.joints.size();
-      }
-    };
-    const size_t workers =
-        std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), ex.joints.size());
-    std::vector<std::thread> threads;
-    for (size_t t = 1; t < workers; ++t) threads.emplace_back(work);
-    work();
-    for (std::thread& t : threads) t.join();
-    if (failure) std::rethrow_exception(failure);
+    // An exception in a worker is rethrown here (main reports it as an internal error): it
+    // must not terminate the process from another thread.
+    reachability::ParallelFor(ex.joints.size(), [&](size_t j) {
+      const reachability::JointSystem& system = ex.joints[j];
+      results[j] = AnalyzeJoint(set, loaded.schema, system, InitialBoxOf(loaded, system.joint),
+                                loaded.control_constraints, loaded.estate_constraints, shared);
+    });
   }
   for (size_t j = 0; j < ex.joints.size(); ++j) {
     const reachability::JointSystem& system = ex.joints[j];

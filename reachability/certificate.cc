@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "reachability/interval_jet.h"
+#include "reachability/parallel.h"
 
 namespace ccert::reachability {
 namespace {
@@ -211,9 +212,8 @@ std::vector<JointCertificateCheck> CheckCertificate(
     const Certificate& certificate, const constraints::ConstraintSet& set,
     const constraints::EStateSchema& schema,
     const std::function<JointInitialBox(int joint)>& initial) {
-  std::vector<JointCertificateCheck> checks;
   const JointExtraction ex = ExtractJointSystems(set, schema);
-  for (const JointCertificate& j : certificate.joints) {
+  auto check_joint = [&](const JointCertificate& j) {
     JointCertificateCheck c;
     c.joint_name = j.joint_name;
     c.k = j.k;
@@ -221,19 +221,16 @@ std::vector<JointCertificateCheck> CheckCertificate(
     if (j.joint < 0 || j.joint >= static_cast<int>(ex.joints.size()) ||
         ex.joints[static_cast<size_t>(j.joint)].joint_name != j.joint_name) {
       c.error = "the case has no joint " + std::to_string(j.joint) + " named " + j.joint_name;
-      checks.push_back(c);
-      continue;
+      return c;
     }
     const JointSystem& system = ex.joints[static_cast<size_t>(j.joint)];
     if (!system.HasFiniteDomain()) {
       c.error = "the joint's domain is unbounded: no induction over it can hold";
-      checks.push_back(c);
-      continue;
+      return c;
     }
     if (static_cast<int>(j.obligations.size()) != j.k + 1) {
       c.error = "expected one proof per obligation m = 0 … k";
-      checks.push_back(c);
-      continue;
+      return c;
     }
     const JointInitialBox init = initial(j.joint);
     c.ok = true;
@@ -249,8 +246,11 @@ std::vector<JointCertificateCheck> CheckCertificate(
         c.min_margin = t.min_margin;
       }
     }
-    checks.push_back(c);
-  }
+    return c;
+  };
+  // The joints' proofs are independent: checked on every core, reported in file order.
+  std::vector<JointCertificateCheck> checks(certificate.joints.size());
+  ParallelFor(checks.size(), [&](size_t i) { checks[i] = check_joint(certificate.joints[i]); });
   return checks;
 }
 
