@@ -10,6 +10,7 @@
 #include <concepts>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -135,13 +136,25 @@ T ClampedSqrt(const T& x) {
   }
 }
 
+// A slot of the evaluation stack or of the min_over variables, left uninitialised: a set
+// scalar (IntervalJet) is ~150 bytes and a program uses a few of the 64 slots, so
+// default-constructing them all took longer than the evaluation. A slot's value is
+// constructed when it is pushed or set; the scalars hold no resources, so it is never
+// destroyed.
+template <typename T>
+union Slot {
+  Slot() {}
+  ~Slot() {}
+  T value;
+};
+
 template <typename T>
 T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateView<T>& sigma,
-             std::span<const T> u, T* loop_vars);
+             std::span<const T> u, Slot<T>* loop_vars);
 
 template <typename T>
 T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const T& hi,
-          const EStateView<T>& sigma, std::span<const T> u, T* loop_vars) {
+          const EStateView<T>& sigma, std::span<const T> u, Slot<T>* loop_vars) {
   const ProgramRef& body = store.programs[static_cast<size_t>(ins.a)];
   const int slot = ins.b;
   const long max_terms = static_cast<long>(ins.value) + 1;
@@ -155,7 +168,7 @@ T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const 
     double lower = kInf, upper = kInf;
     if (u_hi - u_lo + 1 <= kMaxSetMinOverTerms) {
       for (double m = u_lo; m <= u_hi; m += 1.0) {
-        loop_vars[slot] = T(m, m);
+        std::construct_at(&loop_vars[slot].value, T(m, m));
         const T v = EvaluateAt(store, body, sigma, u, loop_vars);
         lower = std::fmin(lower, v.lower());
         if (m >= i_lo && m <= i_hi) upper = std::fmin(upper, v.upper());
@@ -165,18 +178,18 @@ T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const 
       if (i_lo > i_hi && ins.value >= 1.0) {
         upper = -kInf;
         for (double m = u_lo; m <= u_hi; m += 1.0) {
-          loop_vars[slot] = T(m, m);
+          std::construct_at(&loop_vars[slot].value, T(m, m));
           upper = std::fmax(upper, EvaluateAt(store, body, sigma, u, loop_vars).upper());
         }
       }
     } else {
-      loop_vars[slot] = T(u_lo, u_hi);
+      std::construct_at(&loop_vars[slot].value, T(u_lo, u_hi));
       const T hull = EvaluateAt(store, body, sigma, u, loop_vars);
       lower = hull.lower();
       if (ins.value >= 1.0) upper = hull.upper();
       if (i_lo <= i_hi && i_hi - i_lo + 1 <= kMaxSetMinOverTerms) {
         for (double m = i_lo; m <= i_hi; m += 1.0) {
-          loop_vars[slot] = T(m, m);
+          std::construct_at(&loop_vars[slot].value, T(m, m));
           upper = std::fmin(upper, EvaluateAt(store, body, sigma, u, loop_vars).upper());
         }
       }
@@ -189,7 +202,7 @@ T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const 
     bool have = false;
     long count = 0;
     for (double m = first; m <= last && count < max_terms; m += 1.0, ++count) {
-      loop_vars[slot] = T(m);
+      std::construct_at(&loop_vars[slot].value, T(m));
       const T v = EvaluateAt(store, body, sigma, u, loop_vars);
       if (!have || PointValue(v) < PointValue(best)) {
         best = v;
@@ -202,13 +215,13 @@ T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const 
 
 template <typename T>
 T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateView<T>& sigma,
-             std::span<const T> u, T* loop_vars) {
+             std::span<const T> u, Slot<T>* loop_vars) {
   using std::abs;
   using std::ceil;
   using std::floor;
   using std::fmax;
   using std::fmin;
-  T stack[kMaxStackDepth];
+  Slot<T> stack[kMaxStackDepth];
   int top = -1;
   const size_t n = sigma.q.size();
   const Instruction* code = store.code.data() + program.begin;
@@ -216,78 +229,80 @@ T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateV
     const Instruction& ins = code[k];
     switch (ins.op) {
       case OpCode::kConst:
-        stack[++top] = T(ins.value);
+        std::construct_at(&stack[++top].value, T(ins.value));
         break;
       case OpCode::kQ:
-        stack[++top] = sigma.q[static_cast<size_t>(ins.a)];
+        std::construct_at(&stack[++top].value, sigma.q[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kQd:
-        stack[++top] = sigma.qd[static_cast<size_t>(ins.a)];
+        std::construct_at(&stack[++top].value, sigma.qd[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kQdd:
-        stack[++top] = sigma.qdd[static_cast<size_t>(ins.a)];
+        std::construct_at(&stack[++top].value, sigma.qdd[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kU:
-        stack[++top] = u[static_cast<size_t>(ins.a)];
+        std::construct_at(&stack[++top].value, u[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kDistance:
-        stack[++top] = sigma.distance[static_cast<size_t>(ins.a)];
+        std::construct_at(&stack[++top].value, sigma.distance[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kJab:
-        stack[++top] = sigma.jab[static_cast<size_t>(ins.a) * n + static_cast<size_t>(ins.b)];
+        std::construct_at(&stack[++top].value,
+                          sigma.jab[static_cast<size_t>(ins.a) * n + static_cast<size_t>(ins.b)]);
         break;
       case OpCode::kLoopVar:
-        stack[++top] = loop_vars[ins.a];
+        std::construct_at(&stack[++top].value, loop_vars[ins.a].value);
         break;
       case OpCode::kAdd:
-        stack[top - 1] = stack[top - 1] + stack[top];
+        stack[top - 1].value = stack[top - 1].value + stack[top].value;
         --top;
         break;
       case OpCode::kSub:
-        stack[top - 1] = stack[top - 1] - stack[top];
+        stack[top - 1].value = stack[top - 1].value - stack[top].value;
         --top;
         break;
       case OpCode::kMul:
-        stack[top - 1] = stack[top - 1] * stack[top];
+        stack[top - 1].value = stack[top - 1].value * stack[top].value;
         --top;
         break;
       case OpCode::kDiv:
-        stack[top - 1] = stack[top - 1] / stack[top];
+        stack[top - 1].value = stack[top - 1].value / stack[top].value;
         --top;
         break;
       case OpCode::kNeg:
-        stack[top] = -stack[top];
+        stack[top].value = -stack[top].value;
         break;
       case OpCode::kPow:
-        stack[top] = IntegerPower(stack[top], ins.a);
+        stack[top].value = IntegerPower(stack[top].value, ins.a);
         break;
       case OpCode::kSqrt:
-        stack[top] = ClampedSqrt(stack[top]);
+        stack[top].value = ClampedSqrt(stack[top].value);
         break;
       case OpCode::kAbs:
-        stack[top] = abs(stack[top]);
+        stack[top].value = abs(stack[top].value);
         break;
       case OpCode::kFloor:
-        stack[top] = floor(stack[top]);
+        stack[top].value = floor(stack[top].value);
         break;
       case OpCode::kCeil:
-        stack[top] = ceil(stack[top]);
+        stack[top].value = ceil(stack[top].value);
         break;
       case OpCode::kMin:
-        stack[top - 1] = fmin(stack[top - 1], stack[top]);
+        stack[top - 1].value = fmin(stack[top - 1].value, stack[top].value);
         --top;
         break;
       case OpCode::kMax:
-        stack[top - 1] = fmax(stack[top - 1], stack[top]);
+        stack[top - 1].value = fmax(stack[top - 1].value, stack[top].value);
         --top;
         break;
       case OpCode::kMinOver:
-        stack[top - 1] = MinOver(store, ins, stack[top - 1], stack[top], sigma, u, loop_vars);
+        stack[top - 1].value =
+            MinOver(store, ins, stack[top - 1].value, stack[top].value, sigma, u, loop_vars);
         --top;
         break;
     }
   }
-  return stack[0];
+  return stack[0].value;
 }
 
 }  // namespace internal
@@ -300,7 +315,7 @@ T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateV
 template <typename T>
 T Evaluate(const ProgramStore& store, const ProgramRef& program, const EStateView<T>& sigma,
            std::span<const T> u = {}) {
-  T loop_vars[kMaxLoopSlots];
+  internal::Slot<T> loop_vars[kMaxLoopSlots];
   return internal::EvaluateAt(store, program, sigma, u, loop_vars);
 }
 
