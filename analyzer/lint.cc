@@ -1,7 +1,6 @@
 #include "analyzer/lint.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <ostream>
 #include <sstream>
@@ -15,13 +14,7 @@ namespace {
 using constraints::Case;
 
 // Shortest decimal that reads back to the same double; -0 prints as 0.
-std::string Number(double value) {
-  if (value == 0.0) return "0";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
+std::string Number(double value) { return model::FormatShortest(value == 0.0 ? 0.0 : value); }
 
 // For values computed from a rotation matrix: rounding noise below 1e-12 prints as 0.
 std::string Rounded(double value) { return Number(std::abs(value) < 1e-12 ? 0.0 : value); }

@@ -1,7 +1,6 @@
 #include "constraints/case_file.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +11,7 @@
 
 #include "constraints/internal/yaml_reader.h"
 #include "constraints/prelude.h"
+#include "model/diagnostics.h"
 #include "model/mesh_loader.h"
 
 namespace ccert::constraints {
@@ -83,12 +83,6 @@ using internal::ReadStrings;
 using internal::Value;
 using internal::YamlSource;
 namespace fs = std::filesystem;
-
-std::string FormatNumber(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
 
 std::string Quoted(const std::string& name) { return "'" + name + "'"; }
 
@@ -292,7 +286,7 @@ std::optional<ControlSettings> CaseLoader::ReadControl(const Value& value) {
   if (auto dt = map.Required("dt")) {
     if (auto number = ReadNumber(source_, *dt)) {
       if (*number <= 0.0) {
-        Error(*dt, "control.dt must be > 0 [s], got " + FormatNumber(*number));
+        Error(*dt, "control.dt must be > 0 [s], got " + model::FormatShortest(*number));
         ok = false;
       }
       out.dt = *number;
@@ -419,7 +413,7 @@ std::optional<model::CollisionElement> CaseLoader::ReadShapeElement(const Value&
     if (!number) return false;
     if (allow_zero ? *number < 0.0 : *number <= 0.0) {
       Error(*v, v->path + " must be " + (allow_zero ? ">= 0" : "> 0") + " [m], got " +
-                    FormatNumber(*number));
+                    model::FormatShortest(*number));
       return false;
     }
     *target = *number;
@@ -432,8 +426,9 @@ std::optional<model::CollisionElement> CaseLoader::ReadShapeElement(const Value&
         if (!size) {
           ok = false;
         } else if ((size->array() <= 0.0).any()) {
-          Error(*v, v->path + " must be > 0 in every axis [m], got [" + FormatNumber(size->x()) +
-                        ", " + FormatNumber(size->y()) + ", " + FormatNumber(size->z()) + "]");
+          Error(*v, v->path + " must be > 0 in every axis [m], got [" +
+                        model::FormatShortest(size->x()) + ", " + model::FormatShortest(size->y()) +
+                        ", " + model::FormatShortest(size->z()) + "]");
           ok = false;
         } else {
           out.shape.size = *size;
@@ -715,7 +710,7 @@ std::optional<Bound> CaseLoader::ReadBound(const Value& value, LimitKind kind,
     if (kind == LimitKind::kVelocity && description->has_velocity) {
       if (description->velocity <= 0.0) {
         Error(value, value.path + ": the robot description gives joint " + Quoted(joint) +
-                         " a velocity limit of " + FormatNumber(description->velocity) +
+                         " a velocity limit of " + model::FormatShortest(description->velocity) +
                          "; it must be > 0");
         return std::nullopt;
       }
@@ -746,18 +741,21 @@ std::optional<Bound> CaseLoader::ReadBound(const Value& value, LimitKind kind,
     if (kind == LimitKind::kPosition) {
       if (*min >= *max) {
         Error(*min_value, value.path + ": min must be < max " + unit + ", got min " +
-                              FormatNumber(*min) + " and max " + FormatNumber(*max));
+                              model::FormatShortest(*min) + " and max " +
+                              model::FormatShortest(*max));
         return std::nullopt;
       }
       return Bound{*min, *max};
     }
     bool ok = true;
     if (*min >= 0.0) {
-      Error(*min_value, min_value->path + " must be < 0 " + unit + ", got " + FormatNumber(*min));
+      Error(*min_value,
+            min_value->path + " must be < 0 " + unit + ", got " + model::FormatShortest(*min));
       ok = false;
     }
     if (*max <= 0.0) {
-      Error(*max_value, max_value->path + " must be > 0 " + unit + ", got " + FormatNumber(*max));
+      Error(*max_value,
+            max_value->path + " must be > 0 " + unit + ", got " + model::FormatShortest(*max));
       ok = false;
     }
     if (!ok) return std::nullopt;
@@ -772,7 +770,7 @@ std::optional<Bound> CaseLoader::ReadBound(const Value& value, LimitKind kind,
     auto number = ReadNumber(source_, value);
     if (!number) return std::nullopt;
     if (*number <= 0.0) {
-      Error(value, value.path + " must be > 0 " + unit + ", got " + FormatNumber(*number));
+      Error(value, value.path + " must be > 0 " + unit + ", got " + model::FormatShortest(*number));
       return std::nullopt;
     }
     return Bound{-*number, *number};
@@ -921,7 +919,7 @@ bool CaseLoader::ReadEnvironment(const Value& value, Case* out) {
       auto number = ReadNumber(source_, *v);
       if (!number) return false;
       if (*number < 0.0) {
-        Error(*v, v->path + " must be >= 0 " + unit + ", got " + FormatNumber(*number));
+        Error(*v, v->path + " must be >= 0 " + unit + ", got " + model::FormatShortest(*number));
         return false;
       }
       *target = *number;
@@ -1249,8 +1247,8 @@ bool CaseLoader::ReadInitial(const Value& value, Case* out) {
     for (int i = 0; i < n; ++i) {
       const size_t k = static_cast<size_t>(i);
       if (lo[k] > hi[k]) {
-        Error(lo_items[k], lo_items[k].path + " = " + FormatNumber(lo[k]) + " is above " +
-                               hi_items[k].path + " = " + FormatNumber(hi[k]));
+        Error(lo_items[k], lo_items[k].path + " = " + model::FormatShortest(lo[k]) + " is above " +
+                               hi_items[k].path + " = " + model::FormatShortest(hi[k]));
         all = false;
         continue;
       }
@@ -1262,9 +1260,9 @@ bool CaseLoader::ReadInitial(const Value& value, Case* out) {
       const double u = p.*upper;
       for (const auto& [x, item] : {std::pair{lo[k], lo_items[k]}, std::pair{hi[k], hi_items[k]}}) {
         if (x < l || x > u) {
-          Error(item, item.path + " = " + FormatNumber(x) + " is outside the " + what +
-                          " limits [" + FormatNumber(l) + ", " + FormatNumber(u) + "] of joint " +
-                          Quoted(out->schema.joint_names[k]));
+          Error(item, item.path + " = " + model::FormatShortest(x) + " is outside the " + what +
+                          " limits [" + model::FormatShortest(l) + ", " + model::FormatShortest(u) +
+                          "] of joint " + Quoted(out->schema.joint_names[k]));
           all = false;
           break;
         }
@@ -1302,16 +1300,16 @@ std::optional<DamperParameters> CaseLoader::ReadDamper(const Value& value) {
   const double* vi = &ri;
   bool ok = true;
   if (*va <= 0.0) {
-    Error(*a, a->path + " must be > 0 [m/s], got " + FormatNumber(*va));
+    Error(*a, a->path + " must be > 0 [m/s], got " + model::FormatShortest(*va));
     ok = false;
   }
   if (*vs < 0.0) {
-    Error(*d_s, d_s->path + " must be >= 0 [m], got " + FormatNumber(*vs));
+    Error(*d_s, d_s->path + " must be >= 0 [m], got " + model::FormatShortest(*vs));
     ok = false;
   }
   if (*vi <= *vs) {
-    Error(*d_i,
-          d_i->path + " must be > d_s = " + FormatNumber(*vs) + " [m], got " + FormatNumber(*vi));
+    Error(*d_i, d_i->path + " must be > d_s = " + model::FormatShortest(*vs) + " [m], got " +
+                    model::FormatShortest(*vi));
     ok = false;
   }
   if (!ok) return std::nullopt;
@@ -1356,7 +1354,7 @@ std::optional<AsbSettings> CaseLoader::ReadAsb(const Value& value) {
       return;
     }
     if (*number <= 0.0 || *number > 1.0) {
-      Error(*v, v->path + " must be in (0, 1], got " + FormatNumber(*number));
+      Error(*v, v->path + " must be in (0, 1], got " + model::FormatShortest(*number));
       ok = false;
       return;
     }

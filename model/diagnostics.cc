@@ -1,6 +1,7 @@
 #include "model/diagnostics.h"
 
 #include <algorithm>
+#include <charconv>
 
 namespace ccert::model {
 namespace {
@@ -18,6 +19,12 @@ const char* SeverityName(Severity severity) {
 }
 
 }  // namespace
+
+std::string FormatShortest(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
 
 std::string FormatDiagnostic(const Diagnostic& diagnostic) {
   std::string out = diagnostic.where.file.empty() ? std::string("<input>") : diagnostic.where.file;

@@ -28,6 +28,11 @@ struct Diagnostic {
   std::string source_line;
 };
 
+/// The shortest decimal text that reads back to the same double ("inf", "-inf", "nan" for
+/// those): the one number format of messages, so that a value quoted in an error can be
+/// pasted back into a case file exactly.
+std::string FormatShortest(double value);
+
 /// Formats one diagnostic as `FILE:LINE:COL: error: message`, followed by the source
 /// line and a caret when they are known. Ends with a newline.
 std::string FormatDiagnostic(const Diagnostic& diagnostic);

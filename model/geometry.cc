@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 
 #include <fcl/narrowphase/collision_object.h>
 
+#include "model/diagnostics.h"
 #include "model/internal/analytic_distance.h"
 #include "model/internal/fcl_geometry.h"
 #include "model/mesh_loader.h"
@@ -64,17 +63,7 @@ struct GeometryWorkspace::Impl {
 
 namespace {
 
-std::string Num(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  // Shortest text that reads back to the same double.
-  for (int precision = 1; precision <= 17; ++precision) {
-    char shorter[32];
-    std::snprintf(shorter, sizeof(shorter), "%.*g", precision, value);
-    if (std::strtod(shorter, nullptr) == value) return shorter;
-  }
-  return buffer;
-}
+std::string Num(double value) { return FormatShortest(value); }
 
 std::string Vec(const Vector3d& v) {
   return "(" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + ")";

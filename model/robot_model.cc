@@ -1,13 +1,13 @@
 #include "model/robot_model.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
 #include <utility>
 
+#include "model/diagnostics.h"
 #include "model/internal/robot_model_builder.h"
 
 namespace ccert::model {
@@ -40,12 +40,6 @@ const char* JointTypeName(JointType type) {
       return "fixed";
   }
   return "fixed";
-}
-
-std::string FormatNumber(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
 }
 
 int RobotModel::FindLink(std::string_view name) const {
@@ -322,15 +316,15 @@ void RobotModelBuilder::ApplySelection(const ActiveJointSelection& selection,
     if (!std::isfinite(value)) {
       Error(where,
             "locked position of joint " + Quoted(name) + " must be finite, got " +
-                FormatNumber(value),
+                FormatShortest(value),
             diagnostics);
       continue;
     }
     if (limits.has_position && (value < limits.lower || value > limits.upper)) {
       Error(where,
-            "locked position " + FormatNumber(value) + " of joint " + Quoted(name) +
-                " is outside its limits [" + FormatNumber(limits.lower) + ", " +
-                FormatNumber(limits.upper) + "]",
+            "locked position " + FormatShortest(value) + " of joint " + Quoted(name) +
+                " is outside its limits [" + FormatShortest(limits.lower) + ", " +
+                FormatShortest(limits.upper) + "]",
             diagnostics);
       continue;
     }
@@ -350,7 +344,7 @@ void RobotModelBuilder::ApplySelection(const ActiveJointSelection& selection,
             "joint " + Quoted(joints[j].name) +
                 " is not active and its default locked position "
                 "0 is outside its limits [" +
-                FormatNumber(limits.lower) + ", " + FormatNumber(limits.upper) +
+                FormatShortest(limits.lower) + ", " + FormatShortest(limits.upper) +
                 "]; give it a locked position",
             diagnostics);
     }
@@ -367,7 +361,7 @@ void CheckJointLimits(const RobotModelBuilder& builder, const std::string& joint
   auto check_finite = [&](bool has, double value, const char* what) {
     if (has && !std::isfinite(value)) {
       builder.Error(where,
-                    joint + ": " + what + " limit must be finite, got " + FormatNumber(value),
+                    joint + ": " + what + " limit must be finite, got " + FormatShortest(value),
                     diagnostics);
       return false;
     }
@@ -378,20 +372,21 @@ void CheckJointLimits(const RobotModelBuilder& builder, const std::string& joint
     const bool upper_ok = check_finite(true, limits.upper, "upper");
     if (lower_ok && upper_ok && limits.lower > limits.upper) {
       builder.Error(where,
-                    joint + ": lower limit " + FormatNumber(limits.lower) +
-                        " is greater than upper limit " + FormatNumber(limits.upper),
+                    joint + ": lower limit " + FormatShortest(limits.lower) +
+                        " is greater than upper limit " + FormatShortest(limits.upper),
                     diagnostics);
     }
   }
   if (check_finite(limits.has_velocity, limits.velocity, "velocity") && limits.has_velocity &&
       IsMovable(type) && !(limits.velocity > 0.0)) {
     builder.Error(where,
-                  joint + ": velocity limit must be > 0, got " + FormatNumber(limits.velocity),
+                  joint + ": velocity limit must be > 0, got " + FormatShortest(limits.velocity),
                   diagnostics);
   }
   if (check_finite(limits.has_effort, limits.effort, "effort") && limits.has_effort &&
       limits.effort < 0.0) {
-    builder.Error(where, joint + ": effort limit must be >= 0, got " + FormatNumber(limits.effort),
+    builder.Error(where,
+                  joint + ": effort limit must be >= 0, got " + FormatShortest(limits.effort),
                   diagnostics);
   }
 }
@@ -417,7 +412,7 @@ void CheckShape(const RobotModelBuilder& builder, const std::string& owner, cons
   auto positive = [&](double value, const char* what) {
     if (!std::isfinite(value) || !(value > 0.0)) {
       builder.Error(where,
-                    owner + ": " + what + " must be > 0 and finite, got " + FormatNumber(value),
+                    owner + ": " + what + " must be > 0 and finite, got " + FormatShortest(value),
                     diagnostics);
     }
   };
@@ -439,7 +434,7 @@ void CheckShape(const RobotModelBuilder& builder, const std::string& owner, cons
       if (!std::isfinite(shape.length) || shape.length < 0.0) {
         builder.Error(
             where,
-            owner + ": capsule length must be >= 0 and finite, got " + FormatNumber(shape.length),
+            owner + ": capsule length must be >= 0 and finite, got " + FormatShortest(shape.length),
             diagnostics);
       }
       break;

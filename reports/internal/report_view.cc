@@ -1,10 +1,11 @@
 #include "reports/internal/report_view.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+
+#include "model/diagnostics.h"
 
 namespace ccert::reports::internal {
 
@@ -66,12 +67,6 @@ std::string Short(double x) {
   return buf;
 }
 
-std::string Exact(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
+std::string Exact(double x) { return model::FormatShortest(x); }
 
 }  // namespace ccert::reports::internal
