@@ -396,6 +396,27 @@ double RelaxedMeanValueLower(const IntervalJet& c, const Interval& c_centre, con
   return acc.lower();
 }
 
+// The multipliers worth trying in RelaxedMeanValueLower. Over a box centred at its midpoint
+// the bound is, up to rounding, λ·g(centre) + c(centre) − Σ_i (w_i / 2)·mag(∇c_i + λ ∇g_i):
+// concave and piecewise linear in λ, each magnitude turning where the midpoint of
+// ∇c_i + λ ∇g_i crosses 0. Its maximum over λ > 0 is at one of those turns, so they are the
+// candidates (any λ ≥ 0 gives a sound bound; these give the best one). Returns their number.
+int CandidateMultipliers(const IntervalJet& c, const IntervalJet& g, const Coords& box, int n,
+                         double* out) {
+  int count = 0;
+  const int dims = std::min(std::max(c.dims(), g.dims()), n);
+  for (int i = 0; i < dims; ++i) {
+    if (box[static_cast<size_t>(i)].IsPoint()) continue;
+    const Interval gc = i < c.dims() ? c.grad(i) : Interval(0.0);
+    const Interval gg = i < g.dims() ? g.grad(i) : Interval(0.0);
+    const double den = gg.lower() + gg.upper();
+    if (den == 0.0) continue;
+    const double lambda = -(gc.lower() + gc.upper()) / den;
+    if (lambda > 0.0 && lambda < 1e12) out[count++] = lambda;
+  }
+  return count;
+}
+
 }  // namespace
 
 std::string DescribeConclusion(const constraints::ConstraintSet& set, const ConclusionId& id) {
@@ -682,9 +703,11 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
           lower = std::max(lower, MeanValueLower(c, pcs[k].value, box.x, centre, n));
           for (size_t i = 0; lower < 0.0 && i < gaps.size(); ++i) {
             if (!gaps[i].smooth()) continue;
-            for (double lambda = 0.25; lambda <= 4096.0 && lower < 0.0; lambda *= 2.0)
+            double lambdas[kMaxJetDims];
+            const int count = CandidateMultipliers(c, gaps[i], box.x, n, lambdas);
+            for (int j = 0; j < count && lower < 0.0; ++j)
               lower = std::max(lower, RelaxedMeanValueLower(c, pcs[k].value, gaps[i], pgaps[i],
-                                                            lambda, box.x, centre, n));
+                                                            lambdas[j], box.x, centre, n));
           }
         }
       }
