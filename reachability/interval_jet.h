@@ -103,7 +103,18 @@ class IntervalJet {
       r.rough_ |= a.Varying() | b.Varying();
       return r;
     }
-    for (int i = 0; i < r.n_; ++i) r.grad_[i] = (a.grad_[i] - r.value_ * b.grad_[i]) / b.value_;
+    for (int i = 0; i < r.n_; ++i) {
+      const bool za = a.grad_[i].IsPoint() && a.grad_[i].lower() == 0.0;
+      const bool zb = b.grad_[i].IsPoint() && b.grad_[i].lower() == 0.0;
+      if (za && zb) continue;
+      if (zb) {
+        r.grad_[i] = a.grad_[i] / b.value_;
+      } else if (za) {
+        r.grad_[i] = -(r.value_ * b.grad_[i]) / b.value_;
+      } else {
+        r.grad_[i] = (a.grad_[i] - r.value_ * b.grad_[i]) / b.value_;
+      }
+    }
     return r;
   }
   friend IntervalJet operator-(const IntervalJet& a) {
