@@ -111,5 +111,46 @@ TEST(VerifyCert, ReChecksTheCertificateOfAProvedCase) {
       << gerr.str();
 }
 
+TEST(VerifyCert, JointsWithTheSameProblemShareAProofThatIsValidForEach) {
+  // Two equal joints at 100 Hz: one searches the proof, the other re-checks it for its own
+  // rows; both are reported alike and the certificate re-checks each tree on its own.
+  std::string text = Case(1.5);
+  text.replace(text.find("dt: 0.002"), 9, "dt: 0.01");
+  const std::string one = "      - {name: j0, link: l0, type: revolute, axis: [0, 0, 1]}\n";
+  text.replace(text.find(one), one.size(),
+               one + "      - {name: j1, link: l1, type: revolute, axis: [0, 0, 1]}\n");
+  text.replace(text.find("  q: [0]"), 8, "  q: [0, 0]");
+  const auto dir = std::filesystem::path(CCERT_BINARY_DIR) / "verify_cert_test_shared";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto case_path = dir / "case.yaml";
+  Write(case_path, text);
+  CheckOptions options;
+  options.case_path = case_path.string();
+  options.report_dir = (dir / "report").string();
+  options.progress = false;
+  CheckReport report;
+  options.write_report = [&report](const CheckReport& r, const std::string&, std::string*) {
+    report = r;
+    return true;
+  };
+  std::ostringstream out, err;
+  ASSERT_EQ(RunCheck(options, out, err), kExitCertified) << out.str() << err.str();
+  ASSERT_EQ(report.analyses.size(), 2u);
+  ASSERT_EQ(report.analyses[0].metrics.size(), report.analyses[1].metrics.size());
+  for (size_t i = 0; i < report.analyses[0].metrics.size(); ++i) {
+    EXPECT_EQ(report.analyses[0].metrics[i].key, report.analyses[1].metrics[i].key);
+    EXPECT_EQ(report.analyses[0].metrics[i].value, report.analyses[1].metrics[i].value)
+        << report.analyses[0].metrics[i].key;
+  }
+  std::ostringstream vout, verr;
+  EXPECT_EQ(
+      RunVerifyCert(case_path.string(), (dir / "report" / "certificate.txt").string(), vout, verr),
+      kExitCertified)
+      << vout.str() << verr.str();
+  EXPECT_NE(vout.str().find("joint_compatibility(j0): proof re-checked"), std::string::npos);
+  EXPECT_NE(vout.str().find("joint_compatibility(j1): proof re-checked"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ccert::analyzer
