@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -140,28 +138,6 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
   j["not_analysed"] = report.not_analysed;
   if (!report.certificate_file.empty()) j["certificate"] = report.certificate_file;
   return j.dump(2) + "\n";
-}
-
-bool WriteJsonReport(const analyzer::CheckReport& report, const std::string& dir,
-                     std::string* error) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    *error = dir + ": " + ec.message();
-    return false;
-  }
-  const std::string path = (std::filesystem::path(dir) / "report.json").string();
-  std::ofstream f(path);
-  if (!f) {
-    *error = path + ": cannot open for writing";
-    return false;
-  }
-  f << FormatJsonReport(report);
-  if (!f) {
-    *error = path + ": write failed";
-    return false;
-  }
-  return true;
 }
 
 int RunCheckCommand(analyzer::CheckOptions options, std::ostream& out, std::ostream& err,

@@ -15,11 +15,6 @@ namespace ccert::reports {
 /// The report as JSON text ("ccert_report": 1, "case", "verdict", "analyses", …).
 std::string FormatJsonReport(const analyzer::CheckReport& report);
 
-/// Writes FormatJsonReport to `dir`/report.json, creating `dir` when needed. Returns false
-/// with `error` set when the file cannot be written.
-bool WriteJsonReport(const analyzer::CheckReport& report, const std::string& dir,
-                     std::string* error);
-
 /// `ccert check` with the report writer wired in: analyzer::RunCheck with
 /// options.write_report = WriteReports(…, formats, …) (reports/report_writer.h). Returns the
 /// exit code (DESIGN.md §6, narrowed by options.fail_on).

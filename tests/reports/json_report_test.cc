@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/report_writer.h"
+
 namespace ccert::reports {
 namespace {
 
@@ -80,7 +82,7 @@ TEST(JsonReport, IsDeterministicAndWritesReportJson) {
   EXPECT_EQ(FormatJsonReport(Sample()), FormatJsonReport(Sample()));
   const std::string dir = std::string(CCERT_BINARY_DIR) + "/json_report_test_out";
   std::string error;
-  ASSERT_TRUE(WriteJsonReport(Sample(), dir, &error)) << error;
+  ASSERT_TRUE(WriteReports(Sample(), dir, {ReportFormat::kJson}, &error)) << error;
   std::ifstream f(dir + "/report.json");
   std::stringstream text;
   text << f.rdbuf();
