@@ -807,9 +807,12 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
     stack.pop_back();
     ++out.boxes;
     if (replay != nullptr) {
-      if ((out.boxes & 1023) == 0 && std::chrono::steady_clock::now() > options.deadline) {
-        out.status = BnbStatus::kBudget;
-        return out;
+      if ((out.boxes & 1023) == 0) {
+        if (std::chrono::steady_clock::now() > options.deadline) {
+          out.status = BnbStatus::kBudget;
+          return out;
+        }
+        if (options.progress && out.boxes % 20480 == 0) options.progress(0, m, out.boxes);
       }
       if (next_node >= replay->size()) return replay_fail("the tree ends before the box does");
       const ProofNode& node = (*replay)[next_node];
