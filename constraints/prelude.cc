@@ -38,6 +38,11 @@ std::vector<Builtin> MakeBuiltins() {
                 {Side::kLower, "u[j] >= qd[j] + qdd_min[j] * dt"}},
                {}});
   // Eq 27 as printed has a sign slip; this is the consistent mirror of eq 26 (DESIGN.md §2).
+  // Eq 26 is (d + (s² − s)|q̈|δt²/2) / ((s + 1) δt) with s = r / e, r = sqrt(2|q̈| max(d, 0)),
+  // e = |q̈| δt. Since s²|q̈|δt²/2 = max(d, 0), it equals r − 1.5e + 1.5e²/(r + e) + min(d, 0)/δt,
+  // written so here: each term reads r once, so interval enclosures do not carry the
+  // cancellation of s² against d (it made the proof of case study 2 need 3× the boxes).
+  // tests/constraints/prelude_test.cc checks it against eq 26 as printed.
   b.push_back({"F_P'",
                ConstraintKind::kControl,
                ForEach::kJoint,
@@ -47,13 +52,13 @@ std::vector<Builtin> MakeBuiltins() {
                {},
                {},
                {{Side::kUpper,
-                 "let d = q_max[j] - q[j];"
-                 " let s1 = sqrt(2 * abs(qdd_min[j]) * max(d, 0)) / (abs(qdd_min[j]) * dt);"
-                 " u[j] <= (d + 0.5 * (s1^2 - s1) * abs(qdd_min[j]) * dt^2) / ((s1 + 1) * dt)"},
+                 "let d = q_max[j] - q[j]; let e = abs(qdd_min[j]) * dt;"
+                 " let r = sqrt(2 * abs(qdd_min[j]) * max(d, 0));"
+                 " u[j] <= r - 1.5 * e + 1.5 * e^2 / (r + e) + min(d, 0) / dt"},
                 {Side::kLower,
-                 "let d = q[j] - q_min[j];"
-                 " let s2 = sqrt(2 * abs(qdd_max[j]) * max(d, 0)) / (abs(qdd_max[j]) * dt);"
-                 " u[j] >= (-d - 0.5 * (s2^2 - s2) * abs(qdd_max[j]) * dt^2) / ((s2 + 1) * dt)"}},
+                 "let d = q[j] - q_min[j]; let e = abs(qdd_max[j]) * dt;"
+                 " let r = sqrt(2 * abs(qdd_max[j]) * max(d, 0));"
+                 " u[j] >= -(r - 1.5 * e + 1.5 * e^2 / (r + e) + min(d, 0) / dt)"}},
                {}});
   // min over integers n = m + 1 >= 1 of (d + |qdd| dt^2 n (n - 1) / 2) / (n dt); the
   // function is convex in n with its real minimum at s1, so the integer minimum is at

@@ -43,8 +43,12 @@ struct JointSystem {
   bool HasFiniteDomain() const;
 };
 
-/// Relative widening of D beyond the e-state limits.
-inline constexpr double kDomainSlack = 1e-9;
+/// Relative widening of D beyond the e-state limits. Any widening is sound (Q is proved
+/// invariant on D); too little costs boxes: at a position limit the braking bound F_P' has a
+/// square-root singularity (no mean-value form), so "q(k+1) ≤ q_M + slack" is decided by the
+/// natural extension on boxes whose width shrinks with the slack squared. Measured on case
+/// study 2 with F_P': 1e-9 hits the resolution limit, 3e-9 needs 72k boxes, 1e-7 45k.
+inline constexpr double kDomainSlack = 1e-7;
 
 /// A row of the constraint set left out of every joint analysis, with the reason.
 struct CoupledRow {

@@ -96,6 +96,24 @@ TEST(BrakingBound, ReachesZeroAtEighthOfADeltaTSquared) {
   EXPECT_LT(BoundOnU("F_P'", OneJoint(1.0 - d / 2, 0.0), RowSide::kUpper), 0.0);
 }
 
+// The built-in is written r − 1.5e + 1.5e²/(r + e) (r = sqrt(2|q̈| d), e = |q̈| δt), which the
+// interval analysis encloses far more tightly; it must be eq 26 (and its mirror) as printed:
+// (d + (s² − s)|q̈|δt²/2) / ((s + 1) δt) with s = r / e, on both sides of the limit.
+TEST(BrakingBound, EqualsEquation26AsPrinted) {
+  for (double dt : {0.01, 0.002, 0.001}) {
+    for (double d : {-0.01, -1e-7, 0.0, 1e-9, 1e-7, 2.5e-5, 1e-3, 0.1, 0.5625, 1.0, 1.999}) {
+      const double acc = 2.0, s = std::sqrt(2.0 * acc * std::max(d, 0.0)) / (acc * dt);
+      const double printed = (d + 0.5 * (s * s - s) * acc * dt * dt) / ((s + 1.0) * dt);
+      const double tolerance = 1e-12 * std::max(1.0, std::fabs(printed));
+      EXPECT_NEAR(BoundOnU("F_P'", OneJoint(1.0 - d, 0.0), RowSide::kUpper, dt), printed, tolerance)
+          << "dt " << dt << " d " << d;
+      EXPECT_NEAR(BoundOnU("F_P'", OneJoint(-1.0 + d, 0.0), RowSide::kLower, dt), -printed,
+                  tolerance)
+          << "dt " << dt << " d " << d;
+    }
+  }
+}
+
 TEST(BrakingBound, FarFromTheLimitIsAboutAccelerationTimesDeltaTMoreConservative) {
   // d = 0.5625 (continuous braking speed 1.5): F_P' = 1.1175 / 0.76, F_P* = 1.49.
   const State s = OneJoint(1.0 - 0.5625, 0.0);
