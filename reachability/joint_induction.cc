@@ -659,6 +659,8 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
   std::vector<IntervalJet> gaps;
   std::vector<Conclusion<Interval>> pcs;
   std::vector<Interval> pgaps;
+  IntervalJet box_width;  // the admissible-interval width at σ_m over the analysed box
+  bool box_has_width = false;
   auto analyse = [&](const Box& box, bool thorough) {
     Analysis a;
     engine.RunJet(box);
@@ -670,6 +672,8 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
     a.undecided_side = engine.jet.undecided_side;
     const bool indeterminate = engine.jet.indeterminate;
     cs = engine.jet.conclusions();
+    box_has_width = engine.jet.has_width;
+    if (box_has_width) box_width = engine.jet.width;
     gaps = engine.jet.gaps();
     const Point centre = centre_of(box);
     bool centre_done = false;
@@ -745,6 +749,69 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
       }
     }
     return a;
+  };
+  // The gradient that decides where a failing box is cut. The bound that fails is, at its
+  // best, the mean-value form of the conclusion on the face of the θ in which it is monotone,
+  // relaxed with a hypothesis: its error is Σ_i mag(∂_i(c + λ g))·w_i/2, so cutting the
+  // dimension with the largest term helps it most. The raw gradient of c would over-weight a
+  // dimension whose variation the relaxation cancels (q̇ along a braking curve).
+  auto split_gradient = [&](const Box& box, const ConclusionId& id, const IntervalJet& c_box) {
+    std::array<Interval, kMaxJetDims> out_grad{};
+    for (int i = 0; i < n; ++i)
+      out_grad[static_cast<size_t>(i)] = i < c_box.dims() ? c_box.grad(i) : Interval(0.0);
+    Box face = box;
+    for (int i = num_state; i < n; ++i) {
+      const int sign = monotone_sign(c_box, i);
+      const Interval& x = box.x[static_cast<size_t>(i)];
+      if (sign != 0) face.x[static_cast<size_t>(i)] = Interval(sign > 0 ? x.lower() : x.upper());
+    }
+    engine.RunJet(face);
+    if (engine.jet.indeterminate) return out_grad;
+    const IntervalJet* c = find_conclusion(engine.jet.conclusions(), id);
+    if (c == nullptr || !c->smooth()) return out_grad;
+    const Point centre = centre_of(face);
+    engine.RunPoint(centre, face.cases);
+    const Conclusion<Interval>* pc = nullptr;
+    for (const auto& x : engine.point.conclusions())
+      if (x.id == id) pc = &x;
+    const auto& jet_gaps = engine.jet.gaps();
+    const auto& point_gaps = engine.point.gaps();
+    if (pc == nullptr || point_gaps.size() != jet_gaps.size()) return out_grad;
+    double best_lower = MeanValueLower(*c, pc->value, face.x, centre, n), best_lambda = 0.0;
+    const IntervalJet* best_gap = nullptr;
+    for (size_t i = 0; i < jet_gaps.size(); ++i) {
+      if (!jet_gaps[i].smooth()) continue;
+      double lambdas[kMaxJetDims];
+      const int count = CandidateMultipliers(*c, jet_gaps[i], face.x, n, lambdas);
+      for (int j = 0; j < count; ++j) {
+        const double lower = RelaxedMeanValueLower(*c, pc->value, jet_gaps[i], point_gaps[i],
+                                                   lambdas[j], face.x, centre, n);
+        if (lower > best_lower) {
+          best_lower = lower;
+          best_lambda = lambdas[j];
+          best_gap = &jet_gaps[i];
+        }
+      }
+    }
+    for (int i = 0; i < num_state; ++i) {
+      Interval g = i < c->dims() ? c->grad(i) : Interval(0.0);
+      if (best_gap != nullptr && i < best_gap->dims())
+        g = g + Interval(best_lambda) * best_gap->grad(i);
+      out_grad[static_cast<size_t>(i)] = g;
+    }
+    return out_grad;
+  };
+  // Samples the admissible-interval width at σ_m at a point where every hypothesis holds;
+  // false when one does not hold there.
+  auto sample_width = [&](const Point& p, const Cases& cases) {
+    engine.RunPoint(p, cases);
+    const PathEvaluator<Interval>& pt = engine.point;
+    if (!pt.certain || pt.pruned || pt.indeterminate || !pt.has_width) return false;
+    if (pt.width.mid() < out.min_width_sampled) {
+      out.min_width_sampled = pt.width.mid();
+      out.min_width_point = to_vector(p);
+    }
+    return true;
   };
   // Checks a point: a counterexample or a tight spot ends the search.
   auto check_point = [&](const Point& p, const Cases& cases) -> bool {
@@ -884,6 +951,26 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
       if (a.proved) {
         leaf.margin = a.margin;
         out.min_margin_proved = std::min(out.min_margin_proved, a.margin);
+        // The leaves are smallest where the width is: its corner of least linearised width
+        // is a sample (the reported width is then nearly independent of where cuts fell).
+        if (box_has_width) {
+          Point corner = centre_of(box);
+          for (int i = 0; i < n && i < box_width.dims(); ++i) {
+            // A heuristic (the sample is checked at its point): the width is a min − max, so
+            // its gradient is a hull whose sign is rarely certain; the midpoint's is used.
+            const double g = monotone_grad(box_width, i).mid();
+            const Interval& x = box.x[static_cast<size_t>(i)];
+            if (g > 0.0) corner[static_cast<size_t>(i)] = x.lower();
+            if (g < 0.0) corner[static_cast<size_t>(i)] = x.upper();
+          }
+          // The narrowest states often sit on a hypothesis' boundary (where a binding row
+          // changes): when the corner is outside, try points towards the centre.
+          const Point centre = centre_of(box);
+          for (int tries = 0; tries < 4 && !sample_width(corner, box.cases); ++tries)
+            for (int i = 0; i < n; ++i)
+              corner[static_cast<size_t>(i)] =
+                  0.5 * (corner[static_cast<size_t>(i)] + centre[static_cast<size_t>(i)]);
+        }
       }
       emit(std::move(leaf));
       continue;
@@ -939,15 +1026,16 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
       for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back(*it);
       continue;
     }
-    // Bisect: where the failing conclusion varies most (smear); when it is not smooth, the
-    // dimension whose halving improves its worst lower bound most.
+    // Bisect: where the bound of the failing conclusion loses most (split_gradient); when it
+    // is not smooth, the dimension whose halving improves its worst lower bound most.
     int split = -1;
     double best = -kInf;
     if (smooth) {
+      const std::array<Interval, kMaxJetDims> variation = split_gradient(box, failing_id, failing);
       for (int i = 0; i < n; ++i) {
         if (!splittable(box, i)) continue;
         const Interval& x = box.x[static_cast<size_t>(i)];
-        const Interval g = i < failing.dims() ? failing.grad(i) : Interval(0.0);
+        const Interval& g = variation[static_cast<size_t>(i)];
         if (i >= num_state) {
           // Never cut a θ in which the failing conclusion is monotone: the monotonicity test
           // reduces it to a face (u = L or u = U) exactly.
