@@ -1066,11 +1066,16 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
         const auto [lo_half, hi_half] = halves(box, i);
         const Analysis al = analyse(lo_half, false);
         const Analysis ah = analyse(hi_half, false);
-        const double sl = al.pruned || al.proved ? kInf : al.worst;
-        const double sh = ah.pruned || ah.proved ? kInf : ah.worst;
+        // The score is the sum of the halves' deficits (a settled half counts 0, one that
+        // could not be bounded −1e300): a cut that settles one half beats one that improves
+        // both a little, which at a kink no cut of that dimension removes repeats for ever.
+        const auto deficit = [](const Analysis& h) {
+          if (h.pruned || h.proved) return 0.0;
+          return std::isfinite(h.worst) ? std::min(h.worst, 0.0) : -1e300;
+        };
         const double w0 = root.x[static_cast<size_t>(i)].width();
-        const double score = std::min(sl, sh) + 1e-3 * std::min(std::max(sl, sh), 1e300) +
-                             1e-12 * (box.x[static_cast<size_t>(i)].width() / w0);
+        const double score =
+            deficit(al) + deficit(ah) + 1e-12 * (box.x[static_cast<size_t>(i)].width() / w0);
         if (score > best) {
           best = score;
           split = i;
