@@ -306,8 +306,10 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
     const std::string name = system.joint_name;
     auto progress = options.progress;
     io.progress = [name, progress](int k, int m, long boxes) {
-      progress("joint " + name + ": k-induction k=" + std::to_string(k) +
-               " m=" + std::to_string(m) + ", " + std::to_string(boxes) + " boxes");
+      // k = 0: the bounded check that follows an induction which did not prove the set.
+      progress("joint " + name + ": " +
+               (k > 0 ? "k-induction k=" + std::to_string(k) + " m=" : "bounded check m=") +
+               std::to_string(m) + ", " + std::to_string(boxes) + " boxes");
     };
   }
   out.induction = reachability::ProveJointCompatibility(set, system, initial, io);
@@ -337,7 +339,15 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
   }
   rep.verdict = Verdict::kInconclusive;
   rep.evidence = Evidence::kSampled;
-  rep.reason = ind.reason + "; no witness in " + bmc.description;
+  rep.reason = ind.reason;
+  if (ind.status != InductionStatus::kBaseViolation && ind.bounded_steps >= 0) {
+    // The base obligations cover every admissible control from the whole initial set: a
+    // proved bound on how soon a violation can occur, whatever the verdict.
+    rep.metrics.push_back({"bounded_check_steps", static_cast<double>(ind.bounded_steps)});
+    rep.reason += "; proved for every admissible control: no state reachable within " +
+                  std::to_string(ind.bounded_steps) + " steps has an empty admissible set";
+  }
+  rep.reason += "; no witness in " + bmc.description;
   if (ind.status == InductionStatus::kTight) {
     out.tight = true;
     rep.metrics.push_back({"min_margin_rad_per_s", 0.0});

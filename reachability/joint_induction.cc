@@ -1185,6 +1185,64 @@ TreeCheck CheckProofTree(const constraints::ConstraintSet& set, const JointSyste
   return check;
 }
 
+namespace {
+
+// The verdict of a base obligation that was not proved.
+void SetBaseFailure(const constraints::ConstraintSet& set, int m_base, BnbOutcome base,
+                    InductionResult* result) {
+  result->failure_in_base = true;
+  if (base.status == BnbStatus::kCounterexample &&
+      base.failing.kind != ConclusionId::kDomainLower &&
+      base.failing.kind != ConclusionId::kDomainUpper) {
+    result->status = InductionStatus::kBaseViolation;
+    result->reason = "a state reachable in " + std::to_string(m_base) +
+                     " steps from the initial set has an empty admissible set";
+  } else if (base.status == BnbStatus::kCounterexample) {
+    result->status = InductionStatus::kInconclusive;
+    result->reason = "a state reachable in " + std::to_string(m_base) +
+                     " steps from the initial set leaves the e-state limits (" +
+                     DescribeConclusion(set, base.failing) + " fails)";
+  } else if (base.status == BnbStatus::kTight) {
+    result->status = InductionStatus::kTight;
+    result->reason = "tight: margin 0 within rounding (" + DescribeConclusion(set, base.failing) +
+                     ") on a state reachable from the initial set";
+  } else {
+    result->status = InductionStatus::kInconclusive;
+    result->reason = std::string("base case ") + BnbStatusName(base.status);
+  }
+  result->last_failure = std::move(base);
+}
+
+// The complete bounded check after an induction that did not prove the set: base
+// obligations from the one after the last proved, up to options.bounded_steps (and the
+// jet's dimensions). Only a real violation changes the verdict; a tight, undecided or
+// budget-limited depth ends the check and keeps the induction's reason.
+void ExtendBoundedCheck(const constraints::ConstraintSet& set, const JointSystem& system,
+                        const JointInitialBox& initial, const InductionOptions& options,
+                        InductionResult* result) {
+  const int deepest = std::min(options.bounded_steps, kMaxJetDims - system.num_tracked());
+  for (int m = result->bounded_steps + 1; m >= 1 && m <= deepest; ++m) {
+    InductionOptions base_options = options;
+    base_options.progress = options.progress
+                                ? std::function<void(int, int, long)>(
+                                      [&](int, int step, long b) { options.progress(0, step, b); })
+                                : nullptr;
+    BnbOutcome base = ProveObligation(set, system, initial.box, m, base_options);
+    result->total_boxes += base.boxes;
+    if (base.status == BnbStatus::kProved) {
+      result->bounded_steps = m;
+      continue;
+    }
+    if (base.status == BnbStatus::kCounterexample &&
+        base.failing.kind != ConclusionId::kDomainLower &&
+        base.failing.kind != ConclusionId::kDomainUpper)
+      SetBaseFailure(set, m, std::move(base), result);
+    return;
+  }
+}
+
+}  // namespace
+
 InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
                                         const JointSystem& system, const JointInitialBox& initial,
                                         const InductionOptions& options) {
@@ -1211,30 +1269,10 @@ InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
     BnbOutcome base = ProveObligation(set, system, initial.box, m_base, base_options);
     result.total_boxes += base.boxes;
     if (base.status != BnbStatus::kProved) {
-      result.last_failure = base;
-      result.failure_in_base = true;
-      if (base.status == BnbStatus::kCounterexample &&
-          base.failing.kind != ConclusionId::kDomainLower &&
-          base.failing.kind != ConclusionId::kDomainUpper) {
-        result.status = InductionStatus::kBaseViolation;
-        result.reason = "a state reachable in " + std::to_string(m_base) +
-                        " steps from the initial set has an empty admissible set";
-      } else if (base.status == BnbStatus::kCounterexample) {
-        result.status = InductionStatus::kInconclusive;
-        result.reason = "a state reachable in " + std::to_string(m_base) +
-                        " steps from the initial set leaves the e-state limits (" +
-                        DescribeConclusion(set, base.failing) + " fails)";
-      } else if (base.status == BnbStatus::kTight) {
-        result.status = InductionStatus::kTight;
-        result.reason = "tight: margin 0 within rounding (" +
-                        DescribeConclusion(set, base.failing) +
-                        ") on a state reachable from the initial set";
-      } else {
-        result.status = InductionStatus::kInconclusive;
-        result.reason = std::string("base case ") + BnbStatusName(base.status);
-      }
+      SetBaseFailure(set, m_base, std::move(base), &result);
       return result;
     }
+    result.bounded_steps = m_base;
     bases.push_back(std::move(base));
     InductionOptions step_options = options;
     step_options.progress = base_options.progress;
@@ -1267,8 +1305,9 @@ InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
       result.reason = "undecided box at the resolution limit in the induction step at k = " +
                       std::to_string(k) + " (" + DescribeConclusion(set, step.failing) + ")";
     }
-    return result;
+    break;
   }
+  ExtendBoundedCheck(set, system, initial, options, &result);
   return result;
 }
 

@@ -100,11 +100,15 @@ class ProofCache;
 
 struct InductionOptions {
   int max_k = 3;
+  /// When the induction does not prove the set, the base obligations (every admissible control
+  /// from the initial set) go on up to this many steps: a complete bounded check. A
+  /// counterexample there is a real violation; a proof says how soon one cannot occur.
+  int bounded_steps = 4;
   long max_boxes = 4'000'000;  // per obligation
   bool keep_tree = true;
   long max_kept_nodes = 4'000'000;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  /// Called every ~20000 boxes with (k, m, boxes so far).
+  /// Called every ~20000 boxes with (k, m, boxes so far); k = 0 in the bounded check.
   std::function<void(int, int, long)> progress;
   /// Proofs shared with other joints (reachability/proof_cache.h), or null. A shared proof is
   /// used only after CheckProofTree accepts it for this joint; otherwise the obligation is
@@ -160,10 +164,16 @@ struct InductionResult {
   BnbOutcome last_failure;       // the obligation that stopped the search (CTI, tight, …)
   bool failure_in_base = false;
   long total_boxes = 0;
+  /// Every state reachable from the initial set in at most this many steps, under every
+  /// admissible control, has a non-empty admissible set and lies in D (proved by the base
+  /// obligations); −1 when not even the initial set was proved.
+  int bounded_steps = -1;
 };
 
-/// k-induction for k = 1 … options.max_k. Sound: kProved only when every obligation was
-/// proved. Precondition: system.HasFiniteDomain().
+/// k-induction for k = 1 … options.max_k, then (when not proved) the complete bounded check
+/// up to options.bounded_steps. Sound: kProved only when every obligation was proved;
+/// kBaseViolation only from a base obligation's counterexample. Precondition:
+/// system.HasFiniteDomain().
 InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
                                         const JointSystem& system, const JointInitialBox& initial,
                                         const InductionOptions& options);

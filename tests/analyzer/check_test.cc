@@ -154,6 +154,50 @@ initial:
   EXPECT_EQ(r.verdict, Verdict::kAsbRequired);
 }
 
+TEST(Check, AViolationThreeStepsAwayIsFoundByTheCompleteBoundedCheck) {
+  // From rest, q̇ grows by at most 2 rad/s² × 2 ms per step: the notch (empty near
+  // q̇ = 0.01 rad/s) is out of reach for two steps and reachable in three, and only by
+  // controls inside the admissible interval (full acceleration overshoots it). The
+  // heuristic search is one step deep here and the induction (k ≤ 2) finds only
+  // counterexamples to induction; the bounded check from the initial state finds it.
+  std::string text = OneJointCase("F_P'", "  q: [0]\n");
+  const std::string extra = R"yaml(  - name: notch
+    for_each: joint
+    expression: "u[j] <= 100 * abs(qd[j] - 0.01) - 0.1"
+initial:
+)yaml";
+  text.replace(text.find("initial:\n"), 9, extra);
+  auto loaded = constraints::LoadCaseString(text, "notch.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
+  CheckOptions options;
+  options.progress = false;
+  options.bmc_depth = 1;
+  std::ostringstream err;
+  const CheckReport r = AnalyzeCase(*loaded.value, options, err);
+  ASSERT_EQ(r.analyses.size(), 1u);
+  const AnalysisReport& a = r.analyses[0];
+  EXPECT_EQ(a.evidence, Evidence::kFalsified) << a.reason;
+  ASSERT_TRUE(a.witness.has_value());
+  EXPECT_EQ(a.witness->controls.size(), 3u);
+  EXPECT_NEAR(a.witness->states.back()[1], 0.01, 0.0011);
+  EXPECT_EQ(a.witness->upper_constraint, "notch(j0)");
+  EXPECT_GT(a.witness->crossing, 0.0);
+}
+
+TEST(Check, AnUnprovedSetReportsHowFarTheBoundedCheckProvedIt) {
+  // F_P* is tight (inconclusive); the bounded check still proves the first steps.
+  const CheckReport r = Analyze(OneJointCase("F_P*", "  q: [0]\n"));
+  ASSERT_EQ(r.analyses.size(), 1u);
+  const AnalysisReport& a = r.analyses[0];
+  EXPECT_EQ(a.verdict, Verdict::kInconclusive);
+  const Metric* steps = Find(a, "bounded_check_steps");
+  ASSERT_NE(steps, nullptr);
+  EXPECT_EQ(steps->value, 4.0);
+  EXPECT_NE(a.reason.find("no state reachable within 4 steps has an empty admissible set"),
+            std::string::npos)
+      << a.reason;
+}
+
 TEST(Check, BadCaseFileExitsWithTwo) {
   CheckOptions options;
   options.case_path = "/nonexistent/case.yaml";
