@@ -7,10 +7,14 @@
 // Search: extremal strategies (always the upper bound U, always the lower bound L), bang-bang
 // sequences with two switches (U^a L^m U^∞ and the mirror, a on a grid, m = 1 … 40) and
 // seeded random sequences (bounds or uniform in [L, U]) from every corner and the centre of
-// the initial box. This is evidence-driven and NOT complete: "no witness" proves nothing
-// (completeness is the k-induction's business). A reported witness is real: every control
-// is certainly inside the admissible interval of the state reached (interval replay from the
-// exact initial state), and the final emptiness is certain in interval arithmetic.
+// the initial box. This is evidence-driven and NOT complete: "no witness" proves nothing.
+// The complete search is the branch and bound of the induction's base obligations
+// (joint_induction.h: every admissible control from the whole initial set, k − 1 steps
+// deep, then up to InductionOptions::bounded_steps when the set is not proved); its
+// counterexamples become witnesses through WitnessFromControlFractions. A reported witness
+// is real: every control is certainly inside the admissible interval of the state reached
+// (interval replay from the exact initial state), and the final emptiness is certain in
+// interval arithmetic.
 #pragma once
 
 #include <array>
