@@ -360,12 +360,9 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
     // The base case's counterexample is a point (σ0, θ_0 … θ_{m−1}) where every hypothesis
     // holds in interval arithmetic: its path is a witness once replayed.
     const reachability::BnbOutcome& f = ind.last_failure;
-    reachability::JointState start{};
-    size_t v = 0;
-    for (int d = 0; d < reachability::kNumStateDims; ++d)
-      start[static_cast<size_t>(d)] = system.tracked[static_cast<size_t>(d)] && v < f.point.size()
-                                          ? f.point[v++]
-                                          : initial.box[static_cast<size_t>(d)].mid();
+    const reachability::JointState start = reachability::StartOfPoint(
+        system, f.point, {initial.box[0].mid(), initial.box[1].mid(), initial.box[2].mid()});
+    const auto v = std::min(f.point.size(), static_cast<size_t>(system.num_tracked()));
     const std::vector<double> thetas(f.point.begin() + static_cast<std::ptrdiff_t>(v),
                                      f.point.end());
     reachability::JointWitness w;

@@ -1311,14 +1311,23 @@ InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
   return result;
 }
 
+std::array<double, kNumStateDims> StartOfPoint(const JointSystem& system,
+                                               const std::vector<double>& point,
+                                               const std::array<double, kNumStateDims>& untracked) {
+  std::array<double, kNumStateDims> s = untracked;
+  size_t v = 0;
+  for (int d = 0; d < kNumStateDims; ++d)
+    if (system.tracked[static_cast<size_t>(d)] && v < point.size())
+      s[static_cast<size_t>(d)] = point[v++];
+  return s;
+}
+
 PointPath PathOfPoint(const constraints::ConstraintSet& set, const JointSystem& system, int m,
                       const std::vector<double>& point) {
   PointPath path;
   JointRowEvaluator<double> rows(set, system);
-  std::array<double, kNumStateDims> s{0.0, 0.0, 0.0};
-  size_t v = 0;
-  for (int d = 0; d < kNumStateDims; ++d)
-    if (system.tracked[static_cast<size_t>(d)]) s[static_cast<size_t>(d)] = point[v++];
+  std::array<double, kNumStateDims> s = StartOfPoint(system, point);
+  const auto v = static_cast<size_t>(system.num_tracked());
   path.states.push_back(s);
   for (int i = 0; i < m; ++i) {
     const AdmissibleInterval ai = PointAdmissibleInterval(system, rows.Evaluate(s));

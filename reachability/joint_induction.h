@@ -178,6 +178,13 @@ InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
                                         const JointSystem& system, const JointInitialBox& initial,
                                         const InductionOptions& options);
 
+/// The start state σ0 of a point of an obligation's box: its first system.num_tracked()
+/// coordinates are σ0's tracked dimensions (in the order q, q̇, q̈), θ_0 … follow; the
+/// dimensions not tracked take `untracked`'s values.
+std::array<double, kNumStateDims> StartOfPoint(
+    const JointSystem& system, const std::vector<double>& point,
+    const std::array<double, kNumStateDims>& untracked = {0.0, 0.0, 0.0});
+
 /// The path of a point of an obligation's box in double precision: the states σ_0 … σ_m
 /// and the controls u_0 … u_{m−1} the θ map gives. For turning counterexamples into
 /// witnesses and for reports.
