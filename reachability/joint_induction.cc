@@ -417,6 +417,35 @@ int CandidateMultipliers(const IntervalJet& c, const IntervalJet& g, const Coord
   return count;
 }
 
+// The best first-order lower bound of a smooth conclusion c ≥ 0 over the box: its natural
+// extension, its mean-value form, and its Lagrangian relaxation with each smooth hypothesis
+// at that one's candidate multipliers (gap_centres: the hypotheses at the centre). With
+// `until_proved`, stops at the first non-negative bound. `lambda` and `gap` name the
+// relaxation that gave it (0 and −1: none did).
+struct FirstOrderBound {
+  double lower = -kInf;
+  double lambda = 0.0;
+  int gap = -1;
+};
+FirstOrderBound BestFirstOrderBound(const IntervalJet& c, const Interval& c_centre,
+                                    const std::vector<IntervalJet>& gaps,
+                                    const std::vector<Interval>& gap_centres, const Coords& box,
+                                    const Point& centre, int n, bool until_proved) {
+  FirstOrderBound best;
+  best.lower = std::max(c.lower(), MeanValueLower(c, c_centre, box, centre, n));
+  for (size_t i = 0; i < gaps.size() && !(until_proved && best.lower >= 0.0); ++i) {
+    if (!gaps[i].smooth()) continue;
+    double lambdas[kMaxJetDims];
+    const int count = CandidateMultipliers(c, gaps[i], box, n, lambdas);
+    for (int j = 0; j < count && !(until_proved && best.lower >= 0.0); ++j) {
+      const double lower =
+          RelaxedMeanValueLower(c, c_centre, gaps[i], gap_centres[i], lambdas[j], box, centre, n);
+      if (lower > best.lower) best = {lower, lambdas[j], static_cast<int>(i)};
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::string DescribeConclusion(const constraints::ConstraintSet& set, const ConclusionId& id) {
@@ -704,15 +733,7 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
       if (lower < 0.0 && c.smooth() && cs[k].id.kind != ConclusionId::kIndeterminate) {
         ensure_centre();
         if (pcs.size() == cs.size() && pcs[k].id == cs[k].id && pgaps.size() == gaps.size()) {
-          lower = std::max(lower, MeanValueLower(c, pcs[k].value, box.x, centre, n));
-          for (size_t i = 0; lower < 0.0 && i < gaps.size(); ++i) {
-            if (!gaps[i].smooth()) continue;
-            double lambdas[kMaxJetDims];
-            const int count = CandidateMultipliers(c, gaps[i], box.x, n, lambdas);
-            for (int j = 0; j < count && lower < 0.0; ++j)
-              lower = std::max(lower, RelaxedMeanValueLower(c, pcs[k].value, gaps[i], pgaps[i],
-                                                            lambdas[j], box.x, centre, n));
-          }
+          lower = BestFirstOrderBound(c, pcs[k].value, gaps, pgaps, box.x, centre, n, true).lower;
         }
       }
       lowers[k] = lower;
@@ -777,26 +798,12 @@ BnbOutcome RunObligation(const constraints::ConstraintSet& set, const JointSyste
     const auto& jet_gaps = engine.jet.gaps();
     const auto& point_gaps = engine.point.gaps();
     if (pc == nullptr || point_gaps.size() != jet_gaps.size()) return out_grad;
-    double best_lower = MeanValueLower(*c, pc->value, face.x, centre, n), best_lambda = 0.0;
-    const IntervalJet* best_gap = nullptr;
-    for (size_t i = 0; i < jet_gaps.size(); ++i) {
-      if (!jet_gaps[i].smooth()) continue;
-      double lambdas[kMaxJetDims];
-      const int count = CandidateMultipliers(*c, jet_gaps[i], face.x, n, lambdas);
-      for (int j = 0; j < count; ++j) {
-        const double lower = RelaxedMeanValueLower(*c, pc->value, jet_gaps[i], point_gaps[i],
-                                                   lambdas[j], face.x, centre, n);
-        if (lower > best_lower) {
-          best_lower = lower;
-          best_lambda = lambdas[j];
-          best_gap = &jet_gaps[i];
-        }
-      }
-    }
+    const FirstOrderBound best =
+        BestFirstOrderBound(*c, pc->value, jet_gaps, point_gaps, face.x, centre, n, false);
+    const IntervalJet* gap = best.gap >= 0 ? &jet_gaps[static_cast<size_t>(best.gap)] : nullptr;
     for (int i = 0; i < num_state; ++i) {
       Interval g = i < c->dims() ? c->grad(i) : Interval(0.0);
-      if (best_gap != nullptr && i < best_gap->dims())
-        g = g + Interval(best_lambda) * best_gap->grad(i);
+      if (gap != nullptr && i < gap->dims()) g = g + Interval(best.lambda) * gap->grad(i);
       out_grad[static_cast<size_t>(i)] = g;
     }
     return out_grad;
