@@ -28,16 +28,6 @@ std::string Vector(const Eigen::Ref<const Eigen::VectorXd>& v, bool rounded = fa
   return out + "]";
 }
 
-std::string Join(const std::vector<std::string>& names) {
-  if (names.empty()) return "(none)";
-  std::string out;
-  for (const std::string& name : names) {
-    if (!out.empty()) out += ", ";
-    out += name;
-  }
-  return out;
-}
-
 // Pose as xyz and URDF roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)).
 std::string Pose(const Eigen::Isometry3d& pose) {
   const Eigen::Matrix3d r = pose.rotation();
@@ -126,16 +116,16 @@ std::string Specs(const char* title, const std::vector<constraints::ConstraintSp
       out += " for_each " + ForEachName(spec.for_each) + ": " + spec.expression.text;
       if (!spec.when.text.empty()) out += " when " + spec.when.text;
     }
-    if (!spec.joints.empty()) out += " joints [" + Join(spec.joints) + "]";
+    if (!spec.joints.empty()) out += " joints [" + model::JoinNames(spec.joints) + "]";
     if (!spec.pairs.empty()) {
       std::vector<std::string> pairs;
       for (const auto& [link, obstacle] : spec.pairs) pairs.push_back(link + "/" + obstacle);
-      out += " pairs [" + Join(pairs) + "]";
+      out += " pairs [" + model::JoinNames(pairs) + "]";
     }
     if (!spec.params.empty()) {
       std::vector<std::string> params;
       for (const auto& [name, value] : spec.params) params.push_back(name + " = " + Number(value));
-      out += " params {" + Join(params) + "}";
+      out += " params {" + model::JoinNames(params) + "}";
     }
     out += "\n";
   }
@@ -155,14 +145,15 @@ std::string FormatLint(const Case& loaded) {
   out << "robot " << loaded.robot.name() << " from "
       << (loaded.robot_source.inline_chain ? std::string("inline chain") : loaded.robot_source.urdf)
       << "\n";
-  out << "  active joints (" << schema.num_joints() << "): " << Join(schema.joint_names) << "\n";
+  out << "  active joints (" << schema.num_joints() << "): " << model::JoinNames(schema.joint_names)
+      << "\n";
   std::vector<std::string> locked;
   for (size_t j = 0; j < loaded.robot.joints().size(); ++j) {
     const model::Joint& joint = loaded.robot.joints()[j];
     if (joint.type == model::JointType::kFixed || loaded.robot.dof_of_joint()[j] >= 0) continue;
     locked.push_back(joint.name + " = " + Number(loaded.robot.locked_positions()[j]));
   }
-  out << "  locked joints: " << Join(locked) << "\n";
+  out << "  locked joints: " << model::JoinNames(locked) << "\n";
 
   out << "control: level " << constraints::ControlLevelName(loaded.control.level) << ", dt "
       << Number(loaded.control.dt) << " s, execution "
@@ -188,7 +179,7 @@ std::string FormatLint(const Case& loaded) {
         << Pose(obstacle.origin) << "\n";
   }
   out << "links with collision geometry (" << schema.link_names.size()
-      << "): " << Join(schema.link_names) << "\n";
+      << "): " << model::JoinNames(schema.link_names) << "\n";
   out << "pairs: " << schema.num_pairs() << "\n";
   out << "envelopes: joint e_j " << Number(loaded.envelopes.joint) << " rad, cartesian e_c "
       << Number(loaded.envelopes.cartesian) << " m\n";
@@ -196,7 +187,7 @@ std::string FormatLint(const Case& loaded) {
   std::vector<std::string> params;
   for (const constraints::Parameter& p : schema.params)
     params.push_back(p.name + " = " + Number(p.value));
-  out << "params: " << Join(params) << "\n";
+  out << "params: " << model::JoinNames(params) << "\n";
 
   const constraints::InitialSet& initial = loaded.initial;
   if (initial.IsPoint()) {

@@ -82,19 +82,10 @@ using internal::ReadString;
 using internal::ReadStrings;
 using internal::Value;
 using internal::YamlSource;
+using model::JoinNames;
 namespace fs = std::filesystem;
 
 std::string Quoted(const std::string& name) { return "'" + name + "'"; }
-
-std::string JoinNames(const std::vector<std::string>& names) {
-  if (names.empty()) return "(none)";
-  std::string out;
-  for (const std::string& name : names) {
-    if (!out.empty()) out += ", ";
-    out += name;
-  }
-  return out;
-}
 
 std::optional<std::string> ReadFileBytes(const std::string& path) {
   std::error_code error;

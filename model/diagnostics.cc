@@ -26,6 +26,16 @@ std::string FormatShortest(double value) {
   return std::string(buffer, result.ptr);
 }
 
+std::string JoinNames(const std::vector<std::string>& names) {
+  if (names.empty()) return "(none)";
+  std::string out;
+  for (const std::string& name : names) {
+    if (!out.empty()) out += ", ";
+    out += name;
+  }
+  return out;
+}
+
 std::string FormatDiagnostic(const Diagnostic& diagnostic) {
   std::string out = diagnostic.where.file.empty() ? std::string("<input>") : diagnostic.where.file;
   if (diagnostic.where.line > 0) {

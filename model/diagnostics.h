@@ -33,6 +33,9 @@ struct Diagnostic {
 /// pasted back into a case file exactly.
 std::string FormatShortest(double value);
 
+/// "a, b, c" ("(none)" when empty): the one way messages and listings name several things.
+std::string JoinNames(const std::vector<std::string>& names);
+
 /// Formats one diagnostic as `FILE:LINE:COL: error: message`, followed by the source
 /// line and a caret when they are known. Ends with a newline.
 std::string FormatDiagnostic(const Diagnostic& diagnostic);

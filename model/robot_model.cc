@@ -17,15 +17,6 @@ bool IsMovable(JointType type) { return type != JointType::kFixed; }
 
 std::string Quoted(const std::string& name) { return "'" + name + "'"; }
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) {
-    if (!out.empty()) out += ", ";
-    out += name;
-  }
-  return out.empty() ? std::string("(none)") : out;
-}
-
 }  // namespace
 
 const char* JointTypeName(JointType type) {

@@ -1,10 +1,14 @@
 #include "constraints/internal/dsl_binder.h"
 
-#include <charconv>
 #include <cmath>
+
+#include "model/diagnostics.h"
 
 namespace ccert::constraints::internal {
 namespace {
+
+using model::FormatShortest;
+using model::JoinNames;
 
 constexpr int kMaxMinOverSpan = 1000;
 
@@ -52,18 +56,6 @@ bool IsFunction(const std::string& name) {
   return name == "sqrt" || name == "abs" || name == "min" || name == "max" || name == "floor" ||
          name == "ceil" || name == "min_over" || name == "distance" || name == "jab" ||
          name == "jab_u";
-}
-
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string s;
-  for (size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + names[i];
-  return s.empty() ? std::string("(none)") : s;
-}
-
-std::string FormatNumber(double v) {
-  char buffer[64];
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  return ec == std::errc() ? std::string(buffer, ptr) : std::string("nan");
 }
 
 class Binder {
@@ -138,11 +130,11 @@ class Binder {
     if (index.kind == Ast::Kind::kNumber) {
       const double v = index.number;
       if (v != std::floor(v)) {
-        Error(index.begin, "expected an integer joint index, got " + FormatNumber(v));
+        Error(index.begin, "expected an integer joint index, got " + FormatShortest(v));
         return -1;
       }
       if (v < 0 || v >= schema_.num_joints()) {
-        Error(index.begin, "joint index " + FormatNumber(v) + " is out of range; expected 0 to " +
+        Error(index.begin, "joint index " + FormatShortest(v) + " is out of range; expected 0 to " +
                                std::to_string(schema_.num_joints() - 1));
         return -1;
       }
@@ -468,7 +460,7 @@ class Printer {
       if (k >= 0) return std::to_string(k);
       return index.name;
     }
-    return FormatNumber(index.number);
+    return FormatShortest(index.number);
   }
 
   std::string PairNames() const {
@@ -481,7 +473,7 @@ class Printer {
   std::string Print(const Ast& a) const {
     switch (a.kind) {
       case Ast::Kind::kNumber:
-        return FormatNumber(a.number);
+        return FormatShortest(a.number);
       case Ast::Kind::kName:
         return a.name;
       case Ast::Kind::kIndexed:
