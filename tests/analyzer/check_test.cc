@@ -10,40 +10,12 @@
 #include <string>
 
 #include "constraints/case_file.h"
+#include "tests/analyzer/one_joint_case.h"
 
 namespace ccert::analyzer {
 namespace {
 
-std::string OneJointCase(const std::string& position_constraint, const std::string& initial) {
-  return R"yaml(ccert: 1
-name: one_joint
-robot:
-  chain:
-    name: one_link
-    joints:
-      - name: j0
-        link: l0
-        type: revolute
-        axis: [0, 0, 1]
-control:
-  level: velocity
-  dt: 0.002
-  execution: exact
-limits:
-  position: {min: -1, max: 1}
-  velocity: 1.5
-  acceleration: 2
-estate_constraints:
-  - builtin: f_P
-control_constraints:
-  - builtin: ")yaml" +
-         position_constraint + R"yaml("
-  - builtin: F_V
-  - builtin: F_A
-initial:
-)yaml" + initial +
-         "asb: none\n";
-}
+using testing::OneJointCase;
 
 CheckReport Analyze(const std::string& text) {
   auto loaded = constraints::LoadCaseString(text, "one_joint.yaml");

@@ -12,38 +12,12 @@
 
 #include "analyzer/check.h"
 #include "analyzer/verdict.h"
+#include "tests/analyzer/one_joint_case.h"
 
 namespace ccert::analyzer {
 namespace {
 
-std::string Case(double velocity) {
-  return R"yaml(ccert: 1
-name: one_joint_fp_prime
-robot:
-  chain:
-    name: one_link
-    joints:
-      - {name: j0, link: l0, type: revolute, axis: [0, 0, 1]}
-control:
-  level: velocity
-  dt: 0.002
-  execution: exact
-limits:
-  position: {min: -1, max: 1}
-  velocity: )yaml" +
-         std::to_string(velocity) + R"yaml(
-  acceleration: 2
-estate_constraints:
-  - builtin: f_P
-control_constraints:
-  - builtin: "F_P'"
-  - builtin: F_V
-  - builtin: F_A
-initial:
-  q: [0]
-asb: none
-)yaml";
-}
+std::string Case(double velocity) { return testing::OneJointCase("F_P'", "  q: [0]\n", velocity); }
 
 void Write(const std::filesystem::path& path, const std::string& text) {
   std::ofstream f(path);
