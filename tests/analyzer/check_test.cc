@@ -17,11 +17,22 @@ namespace {
 
 using testing::OneJointCase;
 
-CheckReport Analyze(const std::string& text) {
+// The F_P' case with one more user row, "notch" (for each joint).
+std::string NotchCase(const std::string& initial, const std::string& notch) {
+  std::string text = OneJointCase("F_P'", initial);
+  text.replace(
+      text.find("initial:\n"), 9,
+      "  - name: notch\n    for_each: joint\n    expression: \"" + notch + "\"\ninitial:\n");
+  return text;
+}
+
+// `bmc_depth` 0: the default depth of the heuristic witness search.
+CheckReport Analyze(const std::string& text, int bmc_depth = 0) {
   auto loaded = constraints::LoadCaseString(text, "one_joint.yaml");
   if (!loaded.ok()) throw std::runtime_error(loaded.diagnostics.Format());
   CheckOptions options;
   options.progress = false;
+  if (bmc_depth > 0) options.bmc_depth = bmc_depth;
   std::ostringstream err;
   return AnalyzeCase(*loaded.value, options, err);
 }
@@ -99,20 +110,8 @@ TEST(Check, AViolationInsideTheInitialSetIsAReplayedWitnessFromTheProofsBaseCase
   // The user's "notch" row empties the admissible set only near q = 0.35, inside the initial
   // box but at none of its corners or its centre: the heuristic search (one step deep here)
   // misses it, the base case of the induction covers every initial state and finds it.
-  std::string text = OneJointCase("F_P'", "  q: {min: [0.2], max: [0.8]}\n");
-  const std::string extra = R"yaml(  - name: notch
-    for_each: joint
-    expression: "u[j] <= 10 * abs(q[j] - 0.35) - 0.1"
-initial:
-)yaml";
-  text.replace(text.find("initial:\n"), 9, extra);
-  auto loaded = constraints::LoadCaseString(text, "notch.yaml");
-  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
-  CheckOptions options;
-  options.progress = false;
-  options.bmc_depth = 1;
-  std::ostringstream err;
-  const CheckReport r = AnalyzeCase(*loaded.value, options, err);
+  const CheckReport r = Analyze(
+      NotchCase("  q: {min: [0.2], max: [0.8]}\n", "u[j] <= 10 * abs(q[j] - 0.35) - 0.1"), 1);
   ASSERT_EQ(r.analyses.size(), 1u);
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.evidence, Evidence::kFalsified) << a.reason;
@@ -132,20 +131,8 @@ TEST(Check, AViolationThreeStepsAwayIsFoundByTheCompleteBoundedCheck) {
   // controls inside the admissible interval (full acceleration overshoots it). The
   // heuristic search is one step deep here and the induction (k ≤ 2) finds only
   // counterexamples to induction; the bounded check from the initial state finds it.
-  std::string text = OneJointCase("F_P'", "  q: [0]\n");
-  const std::string extra = R"yaml(  - name: notch
-    for_each: joint
-    expression: "u[j] <= 100 * abs(qd[j] - 0.01) - 0.1"
-initial:
-)yaml";
-  text.replace(text.find("initial:\n"), 9, extra);
-  auto loaded = constraints::LoadCaseString(text, "notch.yaml");
-  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
-  CheckOptions options;
-  options.progress = false;
-  options.bmc_depth = 1;
-  std::ostringstream err;
-  const CheckReport r = AnalyzeCase(*loaded.value, options, err);
+  const CheckReport r =
+      Analyze(NotchCase("  q: [0]\n", "u[j] <= 100 * abs(qd[j] - 0.01) - 0.1"), 1);
   ASSERT_EQ(r.analyses.size(), 1u);
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.evidence, Evidence::kFalsified) << a.reason;
