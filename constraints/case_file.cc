@@ -83,9 +83,8 @@ using internal::ReadStrings;
 using internal::Value;
 using internal::YamlSource;
 using model::JoinNames;
+using model::Quoted;
 namespace fs = std::filesystem;
-
-std::string Quoted(const std::string& name) { return "'" + name + "'"; }
 
 std::optional<std::string> ReadFileBytes(const std::string& path) {
   std::error_code error;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 
 namespace ccert::model {
 namespace {
@@ -25,6 +26,14 @@ std::string FormatShortest(double value) {
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
   return std::string(buffer, result.ptr);
 }
+
+std::string FormatNineDigits(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string Quoted(const std::string& name) { return "'" + name + "'"; }
 
 std::string JoinNames(const std::vector<std::string>& names) {
   if (names.empty()) return "(none)";

@@ -33,6 +33,13 @@ struct Diagnostic {
 /// pasted back into a case file exactly.
 std::string FormatShortest(double value);
 
+/// `%.9g`: the one fixed-precision number format of reports and summaries (nine significant
+/// digits, deterministic across runs; "inf", "-inf", "nan" for those).
+std::string FormatNineDigits(double value);
+
+/// 'name' in single quotes: how messages quote a user's name.
+std::string Quoted(const std::string& name);
+
 /// "a, b, c" ("(none)" when empty): the one way messages and listings name several things.
 std::string JoinNames(const std::vector<std::string>& names);
 

@@ -26,8 +26,6 @@
 namespace ccert::model {
 namespace {
 
-std::string Quoted(const std::string& name) { return "'" + name + "'"; }
-
 // Collects urdfdom's console_bridge messages while it parses.
 class CapturingOutputHandler : public console_bridge::OutputHandler {
  public:
