@@ -15,8 +15,6 @@ namespace {
 
 bool IsMovable(JointType type) { return type != JointType::kFixed; }
 
-std::string Quoted(const std::string& name) { return "'" + name + "'"; }
-
 }  // namespace
 
 const char* JointTypeName(JointType type) {
