@@ -1,6 +1,6 @@
-# ccert: constraint compatibility certifier. One library per folder (DESIGN.md §5),
-# dependencies pointing down the list model → constraints → reachability → analyzer →
-# reports → controller. Third-party libraries are private to the folder that uses them.
+# ccert: constraint compatibility certifier. One library per folder (DESIGN.md §5):
+# cli → reports → analyzer → reachability → constraints → model, dependencies pointing down.
+# Third-party libraries are private to the folder that uses them.
 cmake_minimum_required(VERSION 3.22)
 project(ccert VERSION 0.1.0 LANGUAGES CXX)
 
@@ -26,12 +26,8 @@ add_subdirectory(constraints)
 add_subdirectory(reachability)
 add_subdirectory(analyzer)
 add_subdirectory(reports)
-
-# The command line composes every library; CLI11 only here (~7 s per including file).
-find_package(CLI11 REQUIRED)
-add_executable(ccert analyzer/main.cc)
-target_link_libraries(ccert PRIVATE ccert::reports CLI11::CLI11)
-set_target_properties(ccert PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The command line composes every library: the `ccert` executable.
+add_subdirectory(cli)
 
 if(CCERT_BUILD_TESTS)
   enable_testing()

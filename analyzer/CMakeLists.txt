@@ -1,13 +1,10 @@
-# ccert::analyzer — the analyses, verdicts, recommendations, and the `ccert` command line.
+# ccert::analyzer — the analyses behind one seam (analysis.h, the list in analyses.cc),
+# verdict combination, recommendations, certificates.
 
 file(GLOB analyzer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cc)
-list(REMOVE_ITEM analyzer_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 find_package(Threads REQUIRED)
 ccert_add_library(analyzer
   SOURCES ${analyzer_sources}
   PUBLIC_DEPS ccert::reachability
   PRIVATE_DEPS Threads::Threads)
-
-# The `ccert` executable (analyzer/main.cc) is defined in the root CMakeLists.txt, after
-# reports/, because it composes every library.

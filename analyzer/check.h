@@ -1,58 +1,34 @@
-// `ccert check CASE.yaml [--report-dir DIR]`: loads a case and runs the decoupled joint
-// compatibility analysis on every joint (DESIGN.md §3.2), prints a summary, and hands the
-// CheckReport to a writer (reports/json_report.h writes DIR/report.json; analyzer/ cannot
-// include reports/, so main wires it). Exit codes of DESIGN.md §6. No CLI library here.
+// The analysis half of `ccert check` (DESIGN.md §3, §6): runs every analysis of the list
+// (analyzer/analysis.h) on a loaded case, combines their verdicts, lists the rows no analysis
+// covers, and gathers the certificate sections; and the human summary the command prints.
+// The command itself (options, report directory, exit code) is cli/check.cc.
 #pragma once
 
-#include <functional>
-#include <iosfwd>
-#include <optional>
 #include <string>
-#include <vector>
 
+#include "analyzer/analysis.h"
+#include "analyzer/certificate_file.h"
 #include "analyzer/verdict.h"
 #include "constraints/case_file.h"
-#include "reachability/certificate.h"
 
 namespace ccert::analyzer {
 
-struct CheckOptions {
-  std::string case_path;
-  std::string report_dir;        // empty: no report is written
-  double time_budget_s = 600.0;  // wall-clock budget [s]; exhausted ⇒ inconclusive
-  int max_k = 2;                 // largest k of the k-induction
-  /// Boxes per proof obligation; exhausted ⇒ inconclusive. Unlike the time budget it gives
-  /// the same verdict on every machine.
-  long max_boxes = 4'000'000;
-  int bmc_depth = 4000;  // longest witness searched [steps]
-  /// Progress lines on the error stream: only when it is a terminal (isatty(2)) if unset.
-  std::optional<bool> progress;
-  /// Writes the report into report_dir; returns false with a message on failure. When unset
-  /// and report_dir is given, RunCheck fails with exit code 4 (reports::RunCheckCommand wires
-  /// reports::WriteReports).
-  std::function<bool(const CheckReport&, const std::string& dir, std::string* error)> write_report;
-  /// Overall verdicts that give their exit code (ExitCodeOf); any other verdict exits 0.
-  /// Bad input (2) and internal errors (4) are not verdicts and always give their code.
-  std::vector<Verdict> fail_on = {Verdict::kIncompatible, Verdict::kAsbRequired, Verdict::kInvalid,
-                                  Verdict::kInconclusive};
+/// Everything a check found: the report and the proofs behind it.
+struct CheckResult {
+  CheckReport report;
+  CertificateFile certificate;  // the case hash and one section per analysis that proved
+  /// True when the certificate holds at least one proof.
+  bool has_certificate() const;
 };
 
-/// Runs the analyses on a loaded case. Never throws for analysis outcomes. When `certificate`
-/// is given, it receives the case hash and the proof of every proved joint (a joint whose
-/// proof tree was too large to keep is left out).
-CheckReport AnalyzeCase(const constraints::Case& loaded, const CheckOptions& options,
-                        std::ostream& err, reachability::Certificate* certificate = nullptr);
+/// Runs every analysis on a loaded case. Never throws for analysis outcomes (an exception is
+/// an internal error). `progress` (may be empty) receives progress lines, one call at a time.
+/// Precondition: options.IsValid().
+CheckResult AnalyzeCase(const constraints::Case& loaded, const AnalysisOptions& options,
+                        const ProgressSink& progress = {});
 
 /// The human summary `ccert check` prints: one line per analysis, the verdict, witnesses and
 /// recommendations. Deterministic.
 std::string FormatCheckSummary(const CheckReport& report);
-
-/// Loads options.case_path; bad input: every diagnostic on `err`, exit 2. Otherwise runs
-/// AnalyzeCase, prints FormatCheckSummary on `out`, writes the report when report_dir is
-/// given (and DIR/certificate.txt, reachability/certificate.h, when a joint is proved), and
-/// returns the exit code of the overall verdict (0 certified, 1 finding,
-/// 3 inconclusive; 0 when the verdict is not in options.fail_on; 4 when the report cannot be
-/// written).
-int RunCheck(const CheckOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace ccert::analyzer

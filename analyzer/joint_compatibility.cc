@@ -2,108 +2,84 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <optional>
 
+#include "analyzer/reformulation.h"
+#include "model/diagnostics.h"
+#include "reachability/certificate.h"
 #include "reachability/joint_bmc.h"
+#include "reachability/parallel.h"
 
 namespace ccert::analyzer {
 namespace {
 
+using model::FormatNineDigits;
 using reachability::InductionStatus;
-
-std::string Format(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return buf;
-}
 
 std::string Where(const constraints::RowInfo& info) {
   if (info.where.file.empty()) return "";
   return info.where.file + ":" + std::to_string(info.where.line);
 }
 
+const constraints::RowInfo& RowOf(const constraints::ConstraintSet& set, int row) {
+  return set.rows()[static_cast<size_t>(row)];
+}
+
 std::vector<std::string> Labels(const constraints::ConstraintSet& set,
                                 const reachability::JointSystem& system) {
   std::vector<std::string> out;
-  for (int r : system.rows) out.push_back(set.rows()[static_cast<size_t>(r)].label);
+  for (int r : system.rows) out.push_back(RowOf(set, r).label);
   return out;
 }
 
 bool UsesBuiltin(const constraints::ConstraintSet& set, const reachability::JointSystem& system,
                  const std::string& builtin) {
   for (int r : system.rows)
-    if (set.rows()[static_cast<size_t>(r)].builtin == builtin) return true;
+    if (RowOf(set, r).builtin == builtin) return true;
   return false;
 }
 
-WitnessReport ToReport(const constraints::ConstraintSet& set,
-                       const reachability::JointSystem& system,
-                       const reachability::JointWitness& w) {
-  WitnessReport r;
-  r.joint = system.joint_name;
-  for (const auto& s : w.states) r.states.push_back({s[0], s[1], s[2]});
-  r.controls = w.controls;
-  for (const auto& ai : w.intervals) r.intervals.push_back({ai.lower, ai.upper});
-  if (w.lower_row >= 0) {
-    r.lower_constraint = set.rows()[static_cast<size_t>(w.lower_row)].label;
-    r.lower_where = Where(set.rows()[static_cast<size_t>(w.lower_row)]);
-  }
-  if (w.upper_row >= 0) {
-    r.upper_constraint = set.rows()[static_cast<size_t>(w.upper_row)].label;
-    r.upper_where = Where(set.rows()[static_cast<size_t>(w.upper_row)]);
-  }
-  r.crossing = w.crossing;
-  r.overshoot = w.overshoot;
-  r.best_effort_steps = w.best_effort_steps;
-  r.strategy = w.strategy;
-  r.initial_state_empty = w.controls.empty();
-  return r;
+// |q̈| δt² / 8: the asymptotic range F_P' gives up at each limit (eq 30) [rad].
+double RangeLost(const reachability::JointSystem& system) {
+  return std::max(std::fabs(system.limit_lower[2]), std::fabs(system.limit_upper[2])) * system.dt *
+         system.dt / 8.0;
 }
 
-// The case's control specs with every F_P replaced by `replacement`; empty when F_P is absent.
-std::vector<constraints::ConstraintSpec> Reformulate(
-    const std::vector<constraints::ConstraintSpec>& specs, const std::string& replacement) {
-  std::vector<constraints::ConstraintSpec> out = specs;
-  bool changed = false;
-  for (auto& s : out) {
-    if (s.builtin != "F_P") continue;
-    if (s.name == "F_P" || s.name.empty()) s.name = replacement;
-    s.builtin = replacement;
-    changed = true;
-  }
-  if (!changed) out.clear();
-  return out;
+reachability::InductionOptions InductionOptionsOf(const AnalysisContext& context,
+                                                  reachability::ProofCache* cache) {
+  reachability::InductionOptions io;
+  io.max_k = context.options.max_k;
+  io.max_boxes = context.options.max_boxes;
+  io.deadline = context.deadline;
+  io.cache = cache;
+  return io;
 }
+
+// ---- Reformulations of a falsified F_P --------------------------------------------------
 
 struct Reformulated {
-  bool compiled = false;
   constraints::ConstraintSet set;
   reachability::JointSystem system;
   reachability::InductionResult induction;
 };
 
-Reformulated AnalyseReformulation(const constraints::EStateSchema& schema,
-                                  const std::vector<constraints::ConstraintSpec>& control_specs,
-                                  const std::vector<constraints::ConstraintSpec>& estate_specs,
-                                  const std::string& replacement, int joint,
-                                  const reachability::JointInitialBox& initial,
-                                  const JointAnalysisOptions& options, bool prove) {
-  Reformulated r;
-  const auto specs = Reformulate(control_specs, replacement);
-  if (specs.empty()) return r;
-  auto compiled = constraints::CompileConstraints(schema, specs, estate_specs);
-  if (!compiled.ok()) return r;
-  r.compiled = true;
-  r.set = std::move(*compiled.value);
-  r.system = reachability::ExtractJointSystems(r.set, schema).joints[static_cast<size_t>(joint)];
+std::optional<Reformulated> AnalyseReformulation(const constraints::Case& loaded,
+                                                 const std::string& from, const std::string& to,
+                                                 int joint, const AnalysisContext& context,
+                                                 reachability::ProofCache* cache, bool prove) {
+  std::optional<constraints::ConstraintSet> set =
+      Reformulate(loaded.schema, loaded.control_constraints, loaded.estate_constraints, from, to);
+  if (!set) return std::nullopt;
+  Reformulated r{std::move(*set), {}, {}};
+  r.system =
+      reachability::ExtractJointSystems(r.set, loaded.schema).joints[static_cast<size_t>(joint)];
   if (!prove) return r;
-  reachability::InductionOptions io;
-  io.max_k = options.max_k;
-  io.max_boxes = options.max_boxes;
-  io.deadline = options.deadline;
+  reachability::InductionOptions io = InductionOptionsOf(context, cache);
   io.keep_tree = false;
-  io.cache = options.proof_cache;
-  r.induction = reachability::ProveJointCompatibility(r.set, r.system, initial, io);
+  r.induction =
+      reachability::ProveJointCompatibility(r.set, r.system, InitialBoxOf(loaded, joint), io);
   return r;
 }
 
@@ -122,6 +98,178 @@ double UpperPositionBound(const constraints::ConstraintSet& set,
   return best;
 }
 
+// Speed lost near the limit [rad/s]: `exact` (F_P*) minus `braking` (F_P') at the distances
+// where the joint can still stop from full speed.
+double SpeedLost(const Reformulated& braking, const Reformulated& exact,
+                 const reachability::JointSystem& system) {
+  const double d_stop =
+      system.limit_upper[1] * system.limit_upper[1] / (2.0 * std::fabs(system.limit_lower[2]));
+  double lost = 0.0;
+  for (int i = 1; i <= 400; ++i) {
+    const double q = system.limit_upper[0] - d_stop * i / 400.0;
+    lost = std::max(lost, UpperPositionBound(exact.set, exact.system, q) -
+                              UpperPositionBound(braking.set, braking.system, q));
+  }
+  return lost;
+}
+
+// F_P → F_P' re-analysed (proved or not, and what it costs), and F_P* as the tight
+// alternative: the metrics and recommendations of a falsified F_P.
+void RecommendBrakingBounds(const constraints::Case& loaded,
+                            const reachability::JointSystem& system, const AnalysisContext& context,
+                            reachability::ProofCache* cache, AnalysisReport& rep) {
+  const std::vector<std::string>& to = ReformulationsOf("F_P");
+  const std::optional<Reformulated> p1 =
+      AnalyseReformulation(loaded, "F_P", to[0], system.joint, context, cache, true);
+  if (!p1) return;
+  rep.remedy = Remedy::kReformulation;
+  const double range_lost = RangeLost(system);
+  const bool proved = p1->induction.status == InductionStatus::kProved;
+  rep.metrics.push_back({"reformulated_F_P'_proved", proved ? 1.0 : 0.0});
+  rep.metrics.push_back({"range_lost_rad", range_lost});
+  if (proved) {
+    rep.metrics.push_back({"reformulated_F_P'_k", static_cast<double>(p1->induction.k)});
+    rep.metrics.push_back(
+        {"reformulated_F_P'_min_margin_sampled_rad_per_s", p1->induction.step.min_width_sampled});
+  }
+  std::string speed_text;
+  const std::optional<Reformulated> p2 =
+      AnalyseReformulation(loaded, "F_P", to[1], system.joint, context, cache, false);
+  if (p2 && std::isfinite(system.limit_upper[0])) {
+    const double lost = SpeedLost(*p1, *p2, system);
+    rep.metrics.push_back({"speed_lost_rad_per_s", lost});
+    speed_text = ", and up to " + FormatNineDigits(lost) +
+                 " rad/s of approach speed near the limit compared with the exact bound F_P*";
+  }
+  rep.recommendations.push_back(
+      std::string("replace F_P by F_P' (eq 26-29): re-analysed, ") +
+      (proved ? "proved compatible by k-induction (k = " + std::to_string(p1->induction.k) +
+                    ", smallest admissible-interval width " +
+                    FormatNineDigits(p1->induction.step.min_width_sampled) + " rad/s)"
+              : std::string("not proved: ") + p1->induction.reason) +
+      "; it costs " + FormatNineDigits(range_lost) +
+      " rad of range at each limit (|qdd| dt^2 / 8)" + speed_text);
+  rep.recommendations.push_back(
+      "or replace F_P by F_P* (exact discrete braking bound): least conservative, but tight "
+      "(the admissible interval is a single point on the fastest approach), so a "
+      "double-precision controller can find it empty by rounding; add a slack");
+}
+
+// ---- Outcomes ---------------------------------------------------------------------------
+
+std::string WitnessReason(const reachability::JointWitness& w, const WitnessReport& trace) {
+  const ConflictRow& lower = *trace.Conflict("lower_bound");
+  const ConflictRow& upper = *trace.Conflict("upper_bound");
+  std::string reason;
+  if (trace.initial_state_empty) {
+    reason =
+        "the initial state is already an inevitable-violation state: its admissible "
+        "set is empty (" +
+        lower.constraint + " needs u >= " + FormatNineDigits(w.intervals.back().lower) +
+        " rad/s, " + upper.constraint +
+        " allows u <= " + FormatNineDigits(w.intervals.back().upper) + " rad/s)";
+  } else {
+    reason = "after " + std::to_string(w.controls.size()) + " admissible steps (" + w.strategy +
+             ") " + lower.constraint + (lower.where.empty() ? "" : " (" + lower.where + ")") +
+             " and " + upper.constraint + (upper.where.empty() ? "" : " (" + upper.where + ")") +
+             " admit no common control: they cross by " + FormatNineDigits(w.crossing) + " rad/s";
+  }
+  if (w.overshoot > 0.0)
+    reason += "; braking at full rate from there, the joint passes its position limit by " +
+              FormatNineDigits(w.overshoot) + " rad";
+  return reason;
+}
+
+// A confirmed witness: the finding, the violation it leads to, and the reformulations of the
+// crossing rows where one is known.
+void ReportFalsified(const constraints::Case& loaded, const reachability::JointSystem& system,
+                     const reachability::JointWitness& w, const AnalysisContext& context,
+                     reachability::ProofCache* cache, JointAnalysis& out) {
+  const constraints::ConstraintSet& set = loaded.constraints;
+  AnalysisReport& rep = out.report;
+  out.falsified = true;
+  rep.verdict = Verdict::kIncompatible;
+  rep.evidence = Evidence::kFalsified;
+  rep.witness = JointWitnessTrace(set, system, w);
+  rep.metrics.push_back({"witness_steps", static_cast<double>(w.controls.size())});
+  rep.metrics.push_back({"crossing_rad_per_s", w.crossing});
+  rep.metrics.push_back({"max_overshoot_rad", w.overshoot});
+  rep.reason = WitnessReason(w, *rep.witness);
+  const bool reformulable =
+      (w.upper_row >= 0 && !ReformulationsOf(RowOf(set, w.upper_row).builtin).empty()) ||
+      (w.lower_row >= 0 && !ReformulationsOf(RowOf(set, w.lower_row).builtin).empty());
+  if (reformulable && context.options.analyse_reformulations &&
+      !loaded.control_constraints.empty()) {
+    RecommendBrakingBounds(loaded, system, context, cache, rep);
+  } else {
+    rep.recommendations.push_back("no reformulation is known for " +
+                                  rep.witness->Conflict("lower_bound")->constraint + " against " +
+                                  rep.witness->Conflict("upper_bound")->constraint +
+                                  ": reformulate the constraints or guarantee an ASB");
+  }
+}
+
+void ReportProved(const constraints::ConstraintSet& set, const reachability::JointSystem& system,
+                  const reachability::InductionResult& ind, JointAnalysis& out) {
+  AnalysisReport& rep = out.report;
+  out.proved = true;
+  rep.verdict = Verdict::kCertified;
+  rep.evidence = Evidence::kProved;
+  rep.metrics.push_back({"k", static_cast<double>(ind.k)});
+  // The smallest admissible-interval width met while proving (sampled at box points: the
+  // proved bound is the next metric).
+  rep.metrics.push_back({"min_margin_sampled_rad_per_s", ind.step.min_width_sampled});
+  rep.metrics.push_back({"min_margin_proved_lower_bound_rad_per_s", ind.step.min_margin_proved});
+  rep.metrics.push_back({"proof_leaves", static_cast<double>(ind.step.leaves)});
+  if (UsesBuiltin(set, system, "F_P'"))
+    rep.metrics.push_back({"range_lost_rad", RangeLost(system)});
+  rep.reason = "proved by " + std::to_string(ind.k) +
+               "-induction over the joint's e-state limits: every admissible step from a state "
+               "with a non-empty admissible set reaches one";
+}
+
+// Neither proved nor falsified: why, and what is proved all the same.
+void ReportUnproved(const reachability::InductionResult& ind, const reachability::BmcResult& bmc,
+                    AnalysisReport& rep) {
+  rep.verdict = Verdict::kInconclusive;
+  rep.evidence = Evidence::kSampled;
+  rep.reason = ind.reason;
+  if (ind.status != InductionStatus::kBaseViolation && ind.bounded_steps >= 0) {
+    // The base obligations cover every admissible control from the whole initial set: a
+    // proved bound on how soon a violation can occur, whatever the verdict.
+    rep.metrics.push_back({"bounded_check_steps", static_cast<double>(ind.bounded_steps)});
+    rep.reason += "; proved for every admissible control: no state reachable within " +
+                  std::to_string(ind.bounded_steps) + " steps has an empty admissible set";
+  }
+  rep.reason += "; no witness in " + bmc.description;
+  if (ind.status == InductionStatus::kTight) {
+    rep.metrics.push_back({"min_margin_rad_per_s", 0.0});
+    rep.warnings.push_back(
+        "the admissible interval shrinks to a single point (margin 0 within rounding): a "
+        "double-precision controller can find it empty; add a slack to the position bound or "
+        "use F_P'");
+  }
+}
+
+// The base case's counterexample is a point (σ0, θ_0 … θ_{m−1}) where every hypothesis holds
+// in interval arithmetic: its path is a witness once replayed.
+std::optional<reachability::JointWitness> BaseCaseWitness(
+    const constraints::ConstraintSet& set, const reachability::JointSystem& system,
+    const reachability::JointInitialBox& initial, const reachability::BnbOutcome& f) {
+  const reachability::JointState start = reachability::StartOfPoint(
+      system, f.point, {initial.box[0].mid(), initial.box[1].mid(), initial.box[2].mid()});
+  const auto v = std::min(f.point.size(), static_cast<size_t>(system.num_tracked()));
+  const std::vector<double> thetas(f.point.begin() + static_cast<std::ptrdiff_t>(v), f.point.end());
+  reachability::JointWitness w;
+  if (!reachability::WitnessFromControlFractions(
+          set, system, start, thetas,
+          "found by the complete bounded check of the proof's base case (" +
+              std::to_string(f.steps) + " steps, every admissible control)",
+          &w))
+    return std::nullopt;
+  return w;
+}
+
 JointInfo InfoOf(const constraints::EStateSchema& schema, const reachability::JointSystem& system) {
   const constraints::JointParameters& lim = schema.joint_limits[static_cast<size_t>(system.joint)];
   JointInfo info;
@@ -138,10 +286,9 @@ std::optional<PhasePlane> SamplePhasePlane(const constraints::ConstraintSet& set
                                            const reachability::JointSystem& system,
                                            const JointInfo& info) {
   constexpr int kPositions = 201, kVelocities = 401;
-  for (int d = 0; d < 2; ++d)
-    if (!std::isfinite(info.lower[static_cast<size_t>(d)]) ||
-        !std::isfinite(info.upper[static_cast<size_t>(d)]) ||
-        !(info.lower[static_cast<size_t>(d)] < info.upper[static_cast<size_t>(d)]))
+  for (size_t d = 0; d < 2; ++d)
+    if (!std::isfinite(info.lower[d]) || !std::isfinite(info.upper[d]) ||
+        !(info.lower[d] < info.upper[d]))
       return std::nullopt;
   reachability::JointRowEvaluator<double> rows(set, system);
   PhasePlane plane;
@@ -167,7 +314,106 @@ std::optional<PhasePlane> SamplePhasePlane(const constraints::ConstraintSet& set
   return plane;
 }
 
+// ---- The analysis behind the seam -------------------------------------------------------
+
+class JointCompatibility final : public Analysis {
+ public:
+  AnalysisKind kind() const override { return AnalysisKind::kJointCompatibility; }
+
+  RowClaims Claim(const constraints::Case& loaded) const override {
+    const reachability::JointExtraction ex =
+        reachability::ExtractJointSystems(loaded.constraints, loaded.schema);
+    RowClaims claims;
+    for (const reachability::JointSystem& s : ex.joints)
+      claims.rows.insert(claims.rows.end(), s.rows.begin(), s.rows.end());
+    for (const reachability::CoupledRow& c : ex.coupled)
+      claims.declined.emplace_back(c.row, c.reason);
+    return claims;
+  }
+
+  AnalysisOutcome Run(const constraints::Case& loaded,
+                      const AnalysisContext& context) const override;
+
+  VerifyOutcome Verify(const constraints::Case& loaded, const CertificateSection& section,
+                       const std::string& file) const override;
+};
+
+AnalysisOutcome JointCompatibility::Run(const constraints::Case& loaded,
+                                        const AnalysisContext& context) const {
+  const reachability::JointExtraction ex =
+      reachability::ExtractJointSystems(loaded.constraints, loaded.schema);
+  // Joints with the same problem (equal limits and constraints) share proofs: one searches,
+  // the others re-check its tree.
+  reachability::ProofCache proof_cache;
+  // Joints are independent problems: analysed on every core, reported in joint order. An
+  // exception in a worker is rethrown here: it must not terminate the process from another
+  // thread.
+  std::vector<JointAnalysis> results(ex.joints.size());
+  reachability::ParallelFor(ex.joints.size(), [&](size_t j) {
+    results[j] = AnalyzeJoint(loaded, ex.joints[j], context, &proof_cache);
+  });
+  AnalysisOutcome outcome;
+  std::vector<reachability::JointCertificate> proofs;
+  for (size_t j = 0; j < ex.joints.size(); ++j) {
+    const reachability::JointSystem& system = ex.joints[j];
+    JointAnalysis& a = results[j];
+    if (std::chrono::steady_clock::now() > context.deadline && !a.proved && !a.falsified)
+      a.report.reason = "time budget of " + FormatNineDigits(context.options.time_budget_s) +
+                        " s exhausted: " + a.report.reason;
+    if (a.proved && !system.rows.empty()) {
+      if (auto proof = reachability::CertificateOf(system, a.induction))
+        proofs.push_back(std::move(*proof));
+      else
+        a.report.warnings.push_back(
+            "the proof tree was too large to keep: no certificate for this joint");
+    }
+    outcome.reports.push_back(std::move(a.report));
+  }
+  outcome.certificate.kind = kind();
+  if (!proofs.empty()) outcome.certificate.body = reachability::FormatJointProofs(proofs);
+  return outcome;
+}
+
+VerifyOutcome JointCompatibility::Verify(const constraints::Case& loaded,
+                                         const CertificateSection& section,
+                                         const std::string& file) const {
+  VerifyOutcome out;
+  const model::LoadResult<std::vector<reachability::JointCertificate>> parsed =
+      reachability::ParseJointProofs(section.body, file, section.first_line);
+  if (!parsed.ok()) {
+    out.ok = false;
+    out.error = parsed.diagnostics.Format();
+    return out;
+  }
+  const auto checks =
+      reachability::CheckCertificate(*parsed.value, loaded.constraints, loaded.schema,
+                                     [&loaded](int joint) { return InitialBoxOf(loaded, joint); });
+  std::vector<std::string> covered;
+  for (const reachability::JointCertificateCheck& check : checks) {
+    const std::string name = "  joint_compatibility(" + check.joint_name + "): ";
+    if (check.ok) {
+      out.lines.push_back(name + "proof re-checked (k = " + std::to_string(check.k) + ", " +
+                          std::to_string(check.leaves) + " leaves, admissible-interval width >= " +
+                          FormatNineDigits(check.min_margin) + " rad/s)");
+      covered.push_back(check.joint_name);
+    } else {
+      out.lines.push_back(name + "NOT re-proved: " + check.error);
+      out.ok = false;
+    }
+  }
+  const reachability::JointExtraction ex =
+      reachability::ExtractJointSystems(loaded.constraints, loaded.schema);
+  for (const reachability::JointSystem& s : ex.joints)
+    if (!s.rows.empty() && std::find(covered.begin(), covered.end(), s.joint_name) == covered.end())
+      out.missing.push_back("joint " + s.joint_name + " has no proof");
+  return out;
+}
+
 }  // namespace
+
+std::unique_ptr<Analysis> MakeJointCompatibilityAnalysis() {
+  return std::make_unique<JointCompatibility>();
+}
 
 reachability::JointInitialBox InitialBoxOf(const constraints::Case& c, int joint) {
   reachability::JointInitialBox b;
@@ -179,21 +425,45 @@ reachability::JointInitialBox InitialBoxOf(const constraints::Case& c, int joint
   return b;
 }
 
-JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
-                           const constraints::EStateSchema& schema,
-                           const reachability::JointSystem& system,
-                           const reachability::JointInitialBox& initial,
-                           const std::vector<constraints::ConstraintSpec>& control_specs,
-                           const std::vector<constraints::ConstraintSpec>& estate_specs,
-                           const JointAnalysisOptions& options) {
+WitnessReport JointWitnessTrace(const constraints::ConstraintSet& set,
+                                const reachability::JointSystem& system,
+                                const reachability::JointWitness& w) {
+  WitnessReport r;
+  r.subject = system.joint_name;
+  r.states = {{"q_rad", {}}, {"qd_rad_per_s", {}}, {"qdd_rad_per_s2", {}}};
+  for (const auto& s : w.states)
+    for (size_t d = 0; d < 3; ++d) r.states[d].values.push_back(s[d]);
+  r.annotations = {{"admissible_lower_rad_per_s", {}}, {"admissible_upper_rad_per_s", {}}};
+  for (const auto& ai : w.intervals) {
+    r.annotations[0].values.push_back(ai.lower);
+    r.annotations[1].values.push_back(ai.upper);
+  }
+  r.controls = {{"u_rad_per_s", w.controls}};
+  r.conflict = {{"lower_bound", "", ""}, {"upper_bound", "", ""}};
+  if (w.lower_row >= 0)
+    r.conflict[0] = {"lower_bound", RowOf(set, w.lower_row).label, Where(RowOf(set, w.lower_row))};
+  if (w.upper_row >= 0)
+    r.conflict[1] = {"upper_bound", RowOf(set, w.upper_row).label, Where(RowOf(set, w.upper_row))};
+  r.crossing = {"crossing_rad_per_s", w.crossing};
+  r.strategy = w.strategy;
+  r.best_effort = "brake at full rate within the velocity, acceleration and jerk limits";
+  r.best_effort_metrics = {{"max_overshoot_rad", w.overshoot},
+                           {"steps", static_cast<double>(w.best_effort_steps)}};
+  r.initial_state_empty = w.controls.empty();
+  return r;
+}
+
+JointAnalysis AnalyzeJoint(const constraints::Case& loaded, const reachability::JointSystem& system,
+                           const AnalysisContext& context, reachability::ProofCache* cache) {
+  const constraints::ConstraintSet& set = loaded.constraints;
+  const reachability::JointInitialBox initial = InitialBoxOf(loaded, system.joint);
   JointAnalysis out;
   AnalysisReport& rep = out.report;
-  rep.kind = "joint_compatibility";
+  rep.kind = AnalysisKind::kJointCompatibility;
   rep.name = "joint_compatibility(" + system.joint_name + ")";
   rep.constraints = Labels(set, system);
-  rep.joint = InfoOf(schema, system);
+  rep.joint = InfoOf(loaded.schema, system);
   rep.phase_plane = SamplePhasePlane(set, system, *rep.joint);
-  const double dt = system.dt;
   if (system.rows.empty()) {
     rep.verdict = Verdict::kCertified;
     rep.evidence = Evidence::kProved;
@@ -201,112 +471,21 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
     out.proved = true;
     return out;
   }
-
-  // A confirmed witness: the finding, the violation it leads to, and the reformulations.
-  auto report_falsified = [&](const reachability::JointWitness& w) {
-    out.falsified = true;
-    rep.verdict = Verdict::kIncompatible;
-    rep.evidence = Evidence::kFalsified;
-    rep.witness = ToReport(set, system, w);
-    const WitnessReport& wr = *rep.witness;
-    rep.metrics.push_back({"witness_steps", static_cast<double>(w.controls.size())});
-    rep.metrics.push_back({"crossing_rad_per_s", w.crossing});
-    rep.metrics.push_back({"max_overshoot_rad", w.overshoot});
-    if (wr.initial_state_empty) {
-      rep.reason =
-          "the initial state is already an inevitable-violation state: its admissible "
-          "set is empty (" +
-          wr.lower_constraint + " needs u >= " + Format(w.intervals.back().lower) + " rad/s, " +
-          wr.upper_constraint + " allows u <= " + Format(w.intervals.back().upper) + " rad/s)";
-    } else {
-      rep.reason = "after " + std::to_string(w.controls.size()) + " admissible steps (" +
-                   w.strategy + ") " + wr.lower_constraint +
-                   (wr.lower_where.empty() ? "" : " (" + wr.lower_where + ")") + " and " +
-                   wr.upper_constraint +
-                   (wr.upper_where.empty() ? "" : " (" + wr.upper_where + ")") +
-                   " admit no common control: they cross by " + Format(w.crossing) + " rad/s";
-    }
-    if (w.overshoot > 0.0)
-      rep.reason += "; braking at full rate from there, the joint passes its position limit by " +
-                    Format(w.overshoot) + " rad";
-    // Reformulations of F_P.
-    const bool fp_involved =
-        (w.upper_row >= 0 && set.rows()[static_cast<size_t>(w.upper_row)].builtin == "F_P") ||
-        (w.lower_row >= 0 && set.rows()[static_cast<size_t>(w.lower_row)].builtin == "F_P");
-    if (fp_involved && options.analyse_reformulations && !control_specs.empty()) {
-      const double acc_up = std::fabs(system.limit_lower[2]),
-                   acc_lo = std::fabs(system.limit_upper[2]);
-      const double range_lost = std::max(acc_up, acc_lo) * dt * dt / 8.0;
-      Reformulated p1 = AnalyseReformulation(schema, control_specs, estate_specs, "F_P'",
-                                             system.joint, initial, options, true);
-      if (p1.compiled) {
-        const bool proved = p1.induction.status == InductionStatus::kProved;
-        rep.metrics.push_back({"reformulated_F_P'_proved", proved ? 1.0 : 0.0});
-        rep.metrics.push_back({"range_lost_rad", range_lost});
-        if (proved) {
-          rep.metrics.push_back({"reformulated_F_P'_k", static_cast<double>(p1.induction.k)});
-          rep.metrics.push_back({"reformulated_F_P'_min_margin_sampled_rad_per_s",
-                                 p1.induction.step.min_width_sampled});
-        }
-        // Speed lost near the limit: F_P* (exact) minus F_P' at the distance where the joint
-        // can still stop from full speed.
-        std::string speed_text;
-        Reformulated p2 = AnalyseReformulation(schema, control_specs, estate_specs, "F_P*",
-                                               system.joint, initial, options, false);
-        if (p2.compiled && std::isfinite(system.limit_upper[0])) {
-          double lost = 0.0;
-          const double d_stop = system.limit_upper[1] * system.limit_upper[1] / (2.0 * acc_up);
-          for (int i = 1; i <= 400; ++i) {
-            const double q = system.limit_upper[0] - d_stop * i / 400.0;
-            lost = std::max(lost, UpperPositionBound(p2.set, p2.system, q) -
-                                      UpperPositionBound(p1.set, p1.system, q));
-          }
-          rep.metrics.push_back({"speed_lost_rad_per_s", lost});
-          speed_text = ", and up to " + Format(lost) +
-                       " rad/s of approach speed near the limit compared with the exact bound F_P*";
-        }
-        rep.recommendations.push_back(
-            std::string("replace F_P by F_P' (eq 26-29): re-analysed, ") +
-            (proved ? "proved compatible by k-induction (k = " + std::to_string(p1.induction.k) +
-                          ", smallest admissible-interval width " +
-                          Format(p1.induction.step.min_width_sampled) + " rad/s)"
-                    : std::string("not proved: ") + p1.induction.reason) +
-            "; it costs " + Format(range_lost) + " rad of range at each limit (|qdd| dt^2 / 8)" +
-            speed_text);
-        rep.recommendations.push_back(
-            "or replace F_P by F_P* (exact discrete braking bound): least conservative, but tight "
-            "(the admissible interval is a single point on the fastest approach), so a "
-            "double-precision controller can find it empty by rounding; add a slack");
-      }
-    } else {
-      rep.recommendations.push_back("no reformulation is known for " + wr.lower_constraint +
-                                    " against " + wr.upper_constraint +
-                                    ": reformulate the constraints or guarantee an ASB");
-    }
-  };
-
   // 1. Witness search first: a falsified set needs no proof attempt.
-  if (options.progress) options.progress("joint " + system.joint_name + ": witness search");
+  if (context.progress) context.progress("joint " + system.joint_name + ": witness search");
   reachability::BmcOptions bo;
-  bo.max_depth = options.bmc_depth;
-  bo.deadline = options.deadline;
+  bo.max_depth = context.options.bmc_depth;
+  bo.deadline = context.deadline;
   const reachability::BmcResult bmc = reachability::SearchJointWitness(set, system, initial, bo);
   if (bmc.found) {
-    report_falsified(bmc.witness);
+    ReportFalsified(loaded, system, bmc.witness, context, cache, out);
     return out;
   }
-
-  // 2. k-induction.
-  reachability::InductionOptions io;
-  io.max_k = options.max_k;
-  io.max_boxes = options.max_boxes;
-  io.deadline = options.deadline;
-  io.cache = options.proof_cache;
-  if (options.progress) {
-    const std::string name = system.joint_name;
-    auto progress = options.progress;
-    io.progress = [name, progress](int k, int m, long boxes) {
-      // k = 0: the bounded check that follows an induction which did not prove the set.
+  // 2. k-induction, with the bounded check that follows an induction which does not prove.
+  reachability::InductionOptions io = InductionOptionsOf(context, cache);
+  if (context.progress) {
+    io.progress = [name = system.joint_name, progress = context.progress](int k, int m,
+                                                                          long boxes) {
       progress("joint " + name + ": " +
                (k > 0 ? "k-induction k=" + std::to_string(k) + " m=" : "bounded check m=") +
                std::to_string(m) + ", " + std::to_string(boxes) + " boxes");
@@ -317,61 +496,13 @@ JointAnalysis AnalyzeJoint(const constraints::ConstraintSet& set,
   rep.metrics.push_back({"boxes", static_cast<double>(ind.total_boxes)});
   rep.metrics.push_back({"bmc_runs", static_cast<double>(bmc.runs)});
   if (ind.status == InductionStatus::kProved) {
-    out.proved = true;
-    rep.verdict = Verdict::kCertified;
-    rep.evidence = Evidence::kProved;
-    rep.metrics.push_back({"k", static_cast<double>(ind.k)});
-    // The smallest admissible-interval width met while proving (sampled at box points: the
-    // proved bound is the next metric).
-    rep.metrics.push_back({"min_margin_sampled_rad_per_s", ind.step.min_width_sampled});
-    rep.metrics.push_back({"min_margin_proved_lower_bound_rad_per_s", ind.step.min_margin_proved});
-    rep.metrics.push_back({"proof_leaves", static_cast<double>(ind.step.leaves)});
-    if (UsesBuiltin(set, system, "F_P'")) {
-      const double range_lost =
-          std::max(std::fabs(system.limit_lower[2]), std::fabs(system.limit_upper[2])) * dt * dt /
-          8.0;
-      rep.metrics.push_back({"range_lost_rad", range_lost});
-    }
-    rep.reason = "proved by " + std::to_string(ind.k) +
-                 "-induction over the joint's e-state limits: every admissible step from a state "
-                 "with a non-empty admissible set reaches one";
+    ReportProved(set, system, ind, out);
     return out;
   }
-  rep.verdict = Verdict::kInconclusive;
-  rep.evidence = Evidence::kSampled;
-  rep.reason = ind.reason;
-  if (ind.status != InductionStatus::kBaseViolation && ind.bounded_steps >= 0) {
-    // The base obligations cover every admissible control from the whole initial set: a
-    // proved bound on how soon a violation can occur, whatever the verdict.
-    rep.metrics.push_back({"bounded_check_steps", static_cast<double>(ind.bounded_steps)});
-    rep.reason += "; proved for every admissible control: no state reachable within " +
-                  std::to_string(ind.bounded_steps) + " steps has an empty admissible set";
-  }
-  rep.reason += "; no witness in " + bmc.description;
-  if (ind.status == InductionStatus::kTight) {
-    out.tight = true;
-    rep.metrics.push_back({"min_margin_rad_per_s", 0.0});
-    rep.warnings.push_back(
-        "the admissible interval shrinks to a single point (margin 0 within rounding): a "
-        "double-precision controller can find it empty; add a slack to the position bound or "
-        "use F_P'");
-  }
+  ReportUnproved(ind, bmc, rep);
   if (ind.status == InductionStatus::kBaseViolation) {
-    // The base case's counterexample is a point (σ0, θ_0 … θ_{m−1}) where every hypothesis
-    // holds in interval arithmetic: its path is a witness once replayed.
-    const reachability::BnbOutcome& f = ind.last_failure;
-    const reachability::JointState start = reachability::StartOfPoint(
-        system, f.point, {initial.box[0].mid(), initial.box[1].mid(), initial.box[2].mid()});
-    const auto v = std::min(f.point.size(), static_cast<size_t>(system.num_tracked()));
-    const std::vector<double> thetas(f.point.begin() + static_cast<std::ptrdiff_t>(v),
-                                     f.point.end());
-    reachability::JointWitness w;
-    if (reachability::WitnessFromControlFractions(
-            set, system, start, thetas,
-            "found by the complete bounded check of the proof's base case (" +
-                std::to_string(f.steps) + " steps, every admissible control)",
-            &w)) {
-      report_falsified(w);
+    if (auto w = BaseCaseWitness(set, system, initial, ind.last_failure)) {
+      ReportFalsified(loaded, system, *w, context, cache, out);
       return out;
     }
     rep.reason = ind.reason +

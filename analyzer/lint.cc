@@ -220,16 +220,4 @@ std::string FormatLint(const Case& loaded) {
   return out.str();
 }
 
-int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err) {
-  model::LoadResult<Case> loaded = constraints::LoadCaseFile(case_path);
-  err << loaded.diagnostics.Format();
-  if (!loaded.ok()) {
-    const int errors = loaded.diagnostics.error_count();
-    err << case_path << ": " << errors << " error" << (errors == 1 ? "" : "s") << "\n";
-    return kLintBadInput;
-  }
-  out << FormatLint(*loaded.value);
-  return kLintValid;
-}
-
 }  // namespace ccert::analyzer

@@ -1,23 +1,56 @@
 #include "analyzer/verdict.h"
 
-namespace ccert::analyzer {
+#include <algorithm>
 
-const char* VerdictName(Verdict verdict) {
-  switch (verdict) {
-    case Verdict::kCertified:
-      return "certified";
-    case Verdict::kCertifiedWithAsb:
-      return "certified_with_asb";
-    case Verdict::kIncompatible:
-      return "incompatible";
-    case Verdict::kAsbRequired:
-      return "asb_required";
-    case Verdict::kInvalid:
-      return "invalid";
-    case Verdict::kInconclusive:
-      return "inconclusive";
-  }
-  return "inconclusive";
+namespace ccert::analyzer {
+namespace {
+
+struct VerdictEntry {
+  Verdict verdict;
+  const char* name;
+  int exit_code;
+};
+constexpr VerdictEntry kVerdicts[] = {
+    {Verdict::kCertified, "certified", kExitCertified},
+    {Verdict::kCertifiedWithAsb, "certified_with_asb", kExitCertified},
+    {Verdict::kIncompatible, "incompatible", kExitFinding},
+    {Verdict::kAsbRequired, "asb_required", kExitFinding},
+    {Verdict::kInvalid, "invalid", kExitFinding},
+    {Verdict::kInconclusive, "inconclusive", kExitInconclusive},
+};
+
+const VerdictEntry& EntryOf(Verdict verdict) {
+  for (const VerdictEntry& e : kVerdicts)
+    if (e.verdict == verdict) return e;
+  return kVerdicts[5];  // unreachable for a valid enum value
+}
+
+bool Any(const std::vector<AnalysisReport>& analyses, Verdict verdict) {
+  return std::any_of(analyses.begin(), analyses.end(),
+                     [verdict](const AnalysisReport& a) { return a.verdict == verdict; });
+}
+
+// What the analyses of a report are about, for the overall reason: "joint" when every
+// analysis is a joint analysis, otherwise the general word.
+bool AllJoints(const std::vector<AnalysisReport>& analyses) {
+  return std::all_of(analyses.begin(), analyses.end(), [](const AnalysisReport& a) {
+    return a.kind == AnalysisKind::kJointCompatibility;
+  });
+}
+
+}  // namespace
+
+const char* VerdictName(Verdict verdict) { return EntryOf(verdict).name; }
+
+int ExitCodeOf(Verdict verdict) { return EntryOf(verdict).exit_code; }
+
+const std::vector<Verdict>& AllVerdicts() {
+  static const std::vector<Verdict> all = [] {
+    std::vector<Verdict> v;
+    for (const VerdictEntry& e : kVerdicts) v.push_back(e.verdict);
+    return v;
+  }();
+  return all;
 }
 
 const char* EvidenceName(Evidence evidence) {
@@ -32,19 +65,62 @@ const char* EvidenceName(Evidence evidence) {
   return "sampled";
 }
 
-int ExitCodeOf(Verdict verdict) {
-  switch (verdict) {
-    case Verdict::kCertified:
-    case Verdict::kCertifiedWithAsb:
-      return kExitCertified;
-    case Verdict::kIncompatible:
-    case Verdict::kAsbRequired:
-    case Verdict::kInvalid:
-      return kExitFinding;
-    case Verdict::kInconclusive:
-      return kExitInconclusive;
+const char* AnalysisKindName(AnalysisKind kind) {
+  switch (kind) {
+    case AnalysisKind::kJointCompatibility:
+      return "joint_compatibility";
   }
-  return kExitInconclusive;
+  return "joint_compatibility";
+}
+
+const TraceColumn* WitnessReport::Column(const std::string& key) const {
+  for (const std::vector<TraceColumn>* group : {&states, &annotations, &controls})
+    for (const TraceColumn& c : *group)
+      if (c.key == key) return &c;
+  return nullptr;
+}
+
+const ConflictRow* WitnessReport::Conflict(const std::string& role) const {
+  for (const ConflictRow& c : conflict)
+    if (c.role == role) return &c;
+  return nullptr;
+}
+
+Combined CombineVerdicts(const std::vector<AnalysisReport>& analyses, size_t not_analysed) {
+  const bool joints = AllJoints(analyses);
+  const bool asb_verified = Any(analyses, Verdict::kCertifiedWithAsb) && not_analysed == 0;
+  if (Any(analyses, Verdict::kInvalid))
+    return {Verdict::kInvalid,
+            "a control constraint does not keep its e-state constraint between samples"};
+  if (Any(analyses, Verdict::kIncompatible) || Any(analyses, Verdict::kAsbRequired)) {
+    const std::string conflict = std::string(joints ? "a joint's constraints" : "the constraints") +
+                                 " admit a reachable state with an empty admissible set";
+    if (asb_verified)
+      return {Verdict::kCertifiedWithAsb, conflict + ", and the configured ASB is verified"};
+    const bool reformulable =
+        std::any_of(analyses.begin(), analyses.end(), [](const AnalysisReport& a) {
+          return (a.verdict == Verdict::kIncompatible || a.verdict == Verdict::kAsbRequired) &&
+                 a.remedy == Remedy::kReformulation;
+        });
+    return {reformulable ? Verdict::kIncompatible : Verdict::kAsbRequired, conflict};
+  }
+  if (Any(analyses, Verdict::kInconclusive) || not_analysed > 0) {
+    if (asb_verified)
+      return {Verdict::kCertifiedWithAsb,
+              "compatibility is not proved everywhere, but the configured ASB is verified"};
+    if (Any(analyses, Verdict::kInconclusive))
+      return {Verdict::kInconclusive, joints ? "compatibility of some joint could be neither "
+                                               "proved nor falsified"
+                                             : "some analysis could neither prove nor falsify "
+                                               "its constraints"};
+    return {Verdict::kInconclusive,
+            std::string(joints ? "every joint is proved" : "every analysis is proved") + ", but " +
+                std::to_string(not_analysed) +
+                (joints ? " coupled constraint rows were not analysed"
+                        : " constraint rows were not analysed")};
+  }
+  return {Verdict::kCertified, joints ? "every joint's constraint set is proved compatible"
+                                      : "every analysed constraint set is proved compatible"};
 }
 
 }  // namespace ccert::analyzer

@@ -1,8 +1,9 @@
-// Verdicts and evidence labels of ccert's analyses (DESIGN.md §3, §6), and the plain report
-// structures the analyses fill and reports/ serialises. Standard library only.
+// Verdicts and evidence labels of ccert's analyses (DESIGN.md §3, §6), the plain report
+// structures the analyses fill and reports/ renders, and the one function that combines the
+// analyses' verdicts into the overall verdict. Standard library only: reports/ includes this
+// header and nothing else of analyzer/ (no Eigen, no constraint types).
 #pragma once
 
-#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -22,11 +23,28 @@ enum class Verdict {
 /// "certified", "certified_with_asb", "incompatible", "asb_required", "invalid",
 /// "inconclusive".
 const char* VerdictName(Verdict verdict);
+/// Every verdict, in the order above.
+const std::vector<Verdict>& AllVerdicts();
 
 /// How a result is backed: a sound proof, a replayed witness, or samples (never a proof).
 enum class Evidence { kProved, kFalsified, kSampled };
 /// "proved", "falsified", "sampled".
 const char* EvidenceName(Evidence evidence);
+
+/// What an analysis is about; report.json's "kind". Adding an analysis adds a value here and
+/// its name in AnalysisKindName.
+enum class AnalysisKind {
+  kJointCompatibility,  // decoupled joint constraints, DESIGN.md §3.2
+};
+/// "joint_compatibility".
+const char* AnalysisKindName(AnalysisKind kind);
+
+/// What is known to fix a finding: it decides `incompatible` (a reformulation exists) against
+/// `asb_required` (none does) in the overall verdict (DESIGN.md §6).
+enum class Remedy {
+  kNone,           // no finding, or no known fix
+  kReformulation,  // a known reformulation (e.g. F_P → F_P') removes the conflict
+};
 
 /// Exit codes of `ccert check` and `ccert verify-cert` (DESIGN.md §6).
 inline constexpr int kExitCertified = 0;
@@ -44,19 +62,43 @@ struct Metric {
   double value = 0.0;
 };
 
-/// A replayed witness of an empty admissible set (one joint).
+/// One named column of a trace; the unit is in the key ("q_rad", "qd_rad_per_s").
+struct TraceColumn {
+  std::string key;
+  std::vector<double> values;
+};
+
+/// A constraint row that takes part in a conflict, with its role ("lower_bound",
+/// "upper_bound") and where the case file writes it ("case.yaml:14", or empty).
+struct ConflictRow {
+  std::string role;
+  std::string constraint;
+  std::string where;
+};
+
+/// A replayed witness of an empty admissible set, as a generic trace: renderers need no
+/// knowledge of what the columns mean.
 struct WitnessReport {
-  std::string joint;
-  std::vector<std::array<double, 3>> states;  // σ_0 … σ_N: q [rad], q̇ [rad/s], q̈ [rad/s²]
-  std::vector<double> controls;               // u_0 … u_{N−1} [rad/s]
-  std::vector<std::pair<double, double>> intervals;  // [L, U] at σ_0 … σ_N [rad/s]
-  std::string lower_constraint, upper_constraint;    // labels of the crossing rows
-  std::string lower_where, upper_where;              // "case.yaml:14"
-  double crossing = 0.0;                             // L − U at σ_N [rad/s]
-  double overshoot = 0.0;                            // best-effort position violation [rad]
-  int best_effort_steps = 0;
-  std::string strategy;
+  std::string subject;  // what the trace is about, e.g. a joint name
+  /// The e-state σ_0 … σ_N (N + 1 values per column) and, beside it at the same instants,
+  /// quantities that are not part of σ (e.g. the admissible interval [L, U]).
+  std::vector<TraceColumn> states, annotations;
+  /// The controls u_0 … u_{N−1} (N values per column); the key names the control and unit.
+  std::vector<TraceColumn> controls;
+  std::vector<ConflictRow> conflict;  // the rows whose bounds cross at σ_N
+  Metric crossing;                    // by how much, e.g. {"crossing_rad_per_s", L − U}
+  std::string strategy;               // how the witness was found
+  /// What happens if the robot does its best from σ_N: a description and its numbers.
+  std::string best_effort;
+  std::vector<Metric> best_effort_metrics;
   bool initial_state_empty = false;  // σ_0 itself has an empty set
+
+  size_t num_states() const { return states.empty() ? 0 : states.front().values.size(); }
+  size_t num_controls() const { return controls.empty() ? 0 : controls.front().values.size(); }
+  /// The column `key` of states, annotations or controls, or null.
+  const TraceColumn* Column(const std::string& key) const;
+  /// The conflicting row of `role`, or null.
+  const ConflictRow* Conflict(const std::string& role) const;
 };
 
 /// The joint an analysis is about, for reports and plots.
@@ -64,12 +106,13 @@ struct JointInfo {
   std::string name;
   double dt = 0.0;  // control period [s]
   /// Limits of q [rad], q̇ [rad/s], q̈ [rad/s²], q⃛ [rad/s³]; ±∞ where the case gives none.
-  std::array<double, 4> lower{}, upper{};
+  std::vector<double> lower = std::vector<double>(4), upper = std::vector<double>(4);
 };
 
 /// The (q, q̇) states at q̈ = `qdd` where the admissible interval is non-empty and the e-state
 /// limits hold, sampled on a grid: for each q[i], the smallest and largest such q̇ of the
 /// grid (nullopt where there is none). An illustration (evidence: sampled), not a proof.
+/// The joint analysis' own optional payload.
 struct PhasePlane {
   double qdd = 0.0;
   std::vector<double> q;
@@ -78,10 +121,11 @@ struct PhasePlane {
 
 /// One analysis (e.g. the decoupled compatibility of one joint).
 struct AnalysisReport {
-  std::string kind;  // "joint_compatibility"
+  AnalysisKind kind = AnalysisKind::kJointCompatibility;
   std::string name;
   Verdict verdict = Verdict::kInconclusive;
   Evidence evidence = Evidence::kSampled;
+  Remedy remedy = Remedy::kNone;         // for a finding: is a reformulation known?
   std::vector<std::string> constraints;  // labels of the rows involved
   std::vector<Metric> metrics;
   std::optional<WitnessReport> witness;
@@ -104,5 +148,21 @@ struct CheckReport {
   /// The certificate file written beside the report (relative to it), or empty.
   std::string certificate_file;
 };
+
+/// The overall verdict and its reason, from the analyses' verdicts and how many constraint
+/// rows no analysis covers (DESIGN.md §6). Pure; in order of precedence:
+/// - `invalid` when any analysis is invalid;
+/// - with a finding (an analysis `incompatible` or `asb_required`): `certified_with_asb`
+///   when an analysis verified the configured ASB and every row is covered, else
+///   `incompatible` when some finding has a known reformulation (Remedy::kReformulation),
+///   else `asb_required`;
+/// - `inconclusive` when any analysis is, or when rows were not analysed (unless the ASB is
+///   verified and every row covered: `certified_with_asb`);
+/// - `certified` when every analysis is certified and every row is covered.
+struct Combined {
+  Verdict verdict = Verdict::kInconclusive;
+  std::string reason;
+};
+Combined CombineVerdicts(const std::vector<AnalysisReport>& analyses, size_t not_analysed);
 
 }  // namespace ccert::analyzer

@@ -1,40 +1,18 @@
 #include "analyzer/verify_cert.h"
 
-#include <cstdio>
-#include <fstream>
 #include <ostream>
-#include <set>
-#include <sstream>
+#include <vector>
 
-#include "analyzer/joint_compatibility.h"
+#include "analyzer/analysis.h"
+#include "analyzer/certificate_file.h"
 #include "analyzer/verdict.h"
 #include "constraints/case_file.h"
-#include "reachability/certificate.h"
 
 namespace ccert::analyzer {
 
-int RunVerifyCert(const std::string& case_path, const std::string& certificate_path,
-                  std::ostream& out, std::ostream& err) {
-  model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(case_path);
-  if (!loaded.ok()) {
-    err << loaded.diagnostics.Format();
-    return kExitBadInput;
-  }
-  std::ifstream f(certificate_path, std::ios::binary);
-  if (!f) {
-    err << certificate_path << ":1:1: error: cannot open the certificate file\n";
-    return kExitBadInput;
-  }
-  std::ostringstream text;
-  text << f.rdbuf();
-  const model::LoadResult<reachability::Certificate> parsed =
-      reachability::ParseCertificate(text.str(), certificate_path);
-  if (!parsed.ok()) {
-    err << parsed.diagnostics.Format();
-    return kExitBadInput;
-  }
-  const constraints::Case& c = *loaded.value;
-  const reachability::Certificate& cert = *parsed.value;
+int VerifyCertificate(const constraints::Case& c, const std::string& case_path,
+                      const CertificateFile& cert, const std::string& certificate_path,
+                      std::ostream& out, std::ostream& err) {
   const std::string hash = constraints::FormatContentHash(c.content_hash);
   if (cert.case_hash != hash) {
     out << "certificate " << certificate_path << " is for case content " << cert.case_hash
@@ -42,39 +20,34 @@ int RunVerifyCert(const std::string& case_path, const std::string& certificate_p
         << ": it proves nothing about this case; re-run ccert check\n";
     return kExitFinding;
   }
-  const auto checks = reachability::CheckCertificate(
-      cert, c.constraints, c.schema, [&c](int joint) { return InitialBoxOf(c, joint); });
+  // Every analysis re-checks its section; one without a section says what it leaves unproved.
   bool all_ok = true;
-  std::set<std::string> covered;
-  for (const auto& check : checks) {
-    if (check.ok) {
-      char margin[64];
-      std::snprintf(margin, sizeof margin, "%.9g", check.min_margin);
-      out << "  joint_compatibility(" << check.joint_name << "): proof re-checked (k = " << check.k
-          << ", " << check.leaves << " leaves, admissible-interval width >= " << margin
-          << " rad/s)\n";
-      covered.insert(check.joint_name);
-    } else {
-      out << "  joint_compatibility(" << check.joint_name << "): NOT re-proved: " << check.error
-          << "\n";
-      all_ok = false;
+  std::vector<std::string> missing;
+  for (const auto& analysis : AllAnalyses()) {
+    CertificateSection section{analysis->kind(), "", 0};
+    for (const CertificateSection& s : cert.sections)
+      if (s.kind == analysis->kind()) section = s;
+    const VerifyOutcome v = analysis->Verify(c, section, certificate_path);
+    if (!v.error.empty()) {
+      err << v.error;
+      return kExitBadInput;
     }
+    for (const std::string& line : v.lines) out << line << "\n";
+    all_ok = all_ok && v.ok;
+    missing.insert(missing.end(), v.missing.begin(), v.missing.end());
   }
   if (!all_ok) {
     out << "certificate " << certificate_path << ": invalid\n";
     return kExitFinding;
   }
-  const reachability::JointExtraction ex =
-      reachability::ExtractJointSystems(c.constraints, c.schema);
-  std::vector<std::string> missing;
-  for (const reachability::JointSystem& s : ex.joints)
-    if (!s.rows.empty() && covered.count(s.joint_name) == 0) missing.push_back(s.joint_name);
-  if (!missing.empty() || !ex.coupled.empty()) {
+  const Coverage coverage = CoverageOf(c);
+  if (!missing.empty() || !coverage.not_analysed.empty()) {
     out << "certificate " << certificate_path << ": every proof in it re-checks, but it does "
         << "not cover the whole case:";
-    for (const std::string& m : missing) out << " joint " << m << " has no proof;";
-    if (!ex.coupled.empty())
-      out << " " << ex.coupled.size() << " coupled constraint rows are outside joint proofs;";
+    for (const std::string& m : missing) out << " " << m << ";";
+    if (!coverage.not_analysed.empty())
+      out << " " << coverage.not_analysed.size()
+          << " coupled constraint rows are outside joint proofs;";
     out << " not certified\n";
     return kExitInconclusive;
   }

@@ -12,8 +12,6 @@
 namespace ccert::reachability {
 namespace {
 
-constexpr const char* kMagic = "ccert-certificate 1";
-
 // Exact text of a double: C99 hex float ("0x1.8p+0"), read back by strtod.
 std::string Hex(double x) {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
@@ -77,15 +75,13 @@ std::optional<JointCertificate> CertificateOf(const JointSystem& system,
   return c;
 }
 
-std::string FormatCertificate(const Certificate& certificate) {
+std::string FormatJointProofs(const std::vector<JointCertificate>& joints) {
   std::ostringstream o;
-  o << kMagic << "\n";
-  o << "# Proof of the decoupled joint compatibility by k-induction; re-check it with\n"
-       "# `ccert verify-cert CASE CERTIFICATE`. Obligation m < k: from the initial set;\n"
-       "# m = k: the induction step over the e-state limits. Nodes in preorder: S dim at\n"
-       "# (split), C step side rows… (binding-row cases), P margin (proved), X (pruned).\n";
-  o << "case_hash " << certificate.case_hash << "\n";
-  for (const JointCertificate& j : certificate.joints) {
+  o << "# Proof of the decoupled joint compatibility by k-induction. Obligation m < k: from\n"
+       "# the initial set; m = k: the induction step over the e-state limits. Nodes in\n"
+       "# preorder: S dim at (split), C step side rows… (binding-row cases), P margin\n"
+       "# (proved), X (pruned).\n";
+  for (const JointCertificate& j : joints) {
     o << "joint " << j.joint << " " << j.joint_name << "\n";
     o << "k " << j.k << "\n";
     for (size_t m = 0; m < j.obligations.size(); ++m) {
@@ -114,17 +110,18 @@ std::string FormatCertificate(const Certificate& certificate) {
   return o.str();
 }
 
-model::LoadResult<Certificate> ParseCertificate(const std::string& text, const std::string& file) {
-  model::LoadResult<Certificate> result;
-  Certificate cert;
+model::LoadResult<std::vector<JointCertificate>> ParseJointProofs(const std::string& text,
+                                                                  const std::string& file,
+                                                                  int first_line) {
+  model::LoadResult<std::vector<JointCertificate>> result;
+  std::vector<JointCertificate> joints;
   std::istringstream in(text);
   std::string line;
-  int line_no = 0;
+  int line_no = first_line - 1;
   auto fail = [&](int column, const std::string& message) {
     result.diagnostics.Error({file, line_no, column}, message, line);
     return result;
   };
-  bool have_magic = false, have_hash = false;
   JointCertificate* joint = nullptr;
   long nodes_left = 0;
   std::vector<ProofNode>* tree = nullptr;
@@ -132,11 +129,6 @@ model::LoadResult<Certificate> ParseCertificate(const std::string& text, const s
     ++line_no;
     const std::vector<Word> w = Split(line);
     if (w.empty() || w[0].text[0] == '#') continue;
-    if (!have_magic) {
-      if (line != kMagic) return fail(1, std::string("expected `") + kMagic + "`");
-      have_magic = true;
-      continue;
-    }
     const std::string& key = w[0].text;
     if (nodes_left > 0) {
       ProofNode n;
@@ -168,12 +160,9 @@ model::LoadResult<Certificate> ParseCertificate(const std::string& text, const s
       --nodes_left;
       continue;
     }
-    if (key == "case_hash" && w.size() == 2 && !have_hash) {
-      cert.case_hash = w[1].text;
-      have_hash = true;
-    } else if (key == "joint" && w.size() == 3 && have_hash && joint == nullptr) {
-      cert.joints.emplace_back();
-      joint = &cert.joints.back();
+    if (key == "joint" && w.size() == 3 && joint == nullptr) {
+      joints.emplace_back();
+      joint = &joints.back();
       if (!ParseInt(w[1].text, &joint->joint) || joint->joint < 0)
         return fail(w[1].column, "expected a joint index");
       joint->joint_name = w[2].text;
@@ -200,16 +189,14 @@ model::LoadResult<Certificate> ParseCertificate(const std::string& text, const s
       return fail(w[0].column, "unexpected `" + key + "` here");
     }
   }
-  if (!have_magic) return fail(1, std::string("empty file: expected `") + kMagic + "`");
   if (nodes_left > 0 || joint != nullptr)
-    return fail(1, "the file ends inside a proof (truncated certificate)");
-  if (!have_hash) return fail(1, "no case_hash line");
-  result.value = std::move(cert);
+    return fail(1, "the section ends inside a proof (truncated certificate)");
+  result.value = std::move(joints);
   return result;
 }
 
 std::vector<JointCertificateCheck> CheckCertificate(
-    const Certificate& certificate, const constraints::ConstraintSet& set,
+    const std::vector<JointCertificate>& joints, const constraints::ConstraintSet& set,
     const constraints::EStateSchema& schema,
     const std::function<JointInitialBox(int joint)>& initial) {
   const JointExtraction ex = ExtractJointSystems(set, schema);
@@ -249,8 +236,8 @@ std::vector<JointCertificateCheck> CheckCertificate(
     return c;
   };
   // The joints' proofs are independent: checked on every core, reported in file order.
-  std::vector<JointCertificateCheck> checks(certificate.joints.size());
-  ParallelFor(checks.size(), [&](size_t i) { checks[i] = check_joint(certificate.joints[i]); });
+  std::vector<JointCertificateCheck> checks(joints.size());
+  ParallelFor(checks.size(), [&](size_t i) { checks[i] = check_joint(joints[i]); });
   return checks;
 }
 

@@ -1,9 +1,10 @@
 // Proof certificates of the decoupled joint compatibility (DESIGN.md §3.2): for each proved
 // joint, the k of the k-induction and the branch-and-bound proof tree of every obligation
-// (base m = 0 … k − 1 over the initial set, step m = k over the domain D), bound to the case
-// by its content hash. A line-based text file (`ccert-certificate 1`); split points are hex
-// floats so that they read back exactly. CheckCertificate re-checks it through
-// CheckProofTree (reachability/joint_induction.h), trusting nothing the search computed.
+// (base m = 0 … k − 1 over the initial set, step m = k over the domain D). This is the body
+// of the joint analysis' section of the certificate file (analyzer/certificate_file.h, which
+// binds it to the case by its content hash): line-based text, split points as hex floats so
+// that they read back exactly. CheckCertificate re-checks it through CheckProofTree
+// (reachability/joint_induction.h), trusting nothing the search computed.
 // Standard library, constraints/ and reachability/ only.
 #pragma once
 
@@ -28,20 +29,18 @@ struct JointCertificate {
   std::vector<std::vector<ProofNode>> obligations;
 };
 
-struct Certificate {
-  std::string case_hash;  // 16 hex digits (constraints::FormatContentHash)
-  std::vector<JointCertificate> joints;
-};
-
 /// The proof of a proved InductionResult, or nullopt when a tree was not kept completely.
 std::optional<JointCertificate> CertificateOf(const JointSystem& system,
                                               const InductionResult& result);
 
-/// The certificate as text.
-std::string FormatCertificate(const Certificate& certificate);
+/// The joints' proofs as text (a `joint` … `end` block each, after a comment on the format).
+std::string FormatJointProofs(const std::vector<JointCertificate>& joints);
 
-/// Parses FormatCertificate's text; every error at FILE:LINE:COL. `file` names the source.
-model::LoadResult<Certificate> ParseCertificate(const std::string& text, const std::string& file);
+/// Parses FormatJointProofs's text; every error at FILE:LINE:COL, where `first_line` is the
+/// line of `file` on which `text` starts (1 when it is the whole file). Empty text is no joint.
+model::LoadResult<std::vector<JointCertificate>> ParseJointProofs(const std::string& text,
+                                                                  const std::string& file,
+                                                                  int first_line = 1);
 
 /// The re-check of one joint's proof.
 struct JointCertificateCheck {
@@ -53,12 +52,12 @@ struct JointCertificateCheck {
   double min_margin = 0.0;  // re-computed lower bound of the admissible-interval width [rad/s]
 };
 
-/// Re-checks every joint of `certificate` against the compiled case: the joint exists with
+/// Re-checks every joint of `joints` against the compiled case: the joint exists with
 /// that name and a bounded domain, there is one tree per obligation m = 0 … k, and each tree
 /// proves its obligation (CheckProofTree) from the initial box `initial(joint)` (base) or the
 /// domain D (step). The caller compares the case hash.
 std::vector<JointCertificateCheck> CheckCertificate(
-    const Certificate& certificate, const constraints::ConstraintSet& set,
+    const std::vector<JointCertificate>& joints, const constraints::ConstraintSet& set,
     const constraints::EStateSchema& schema,
     const std::function<JointInitialBox(int joint)>& initial);
 

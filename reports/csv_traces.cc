@@ -1,8 +1,11 @@
 #include "reports/csv_traces.h"
 
+#include <algorithm>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "reports/internal/report_view.h"
 
@@ -17,24 +20,49 @@ using internal::Number;
 
 std::string Cell(const std::optional<double>& v) { return v ? Exact(*v) : ""; }
 
+// The columns of a witness trace, generically: the e-state (the keys of initial_state), then
+// every control array "controls_<rest>" as the column "u_<rest>", then what the states list
+// holds beside the e-state (e.g. the admissible interval).
+struct Columns {
+  std::vector<std::string> state, annotation;
+  std::vector<std::pair<std::string, const Json*>> controls;  // column name, array
+};
+
+Columns ColumnsOf(const Json& witness) {
+  Columns c;
+  if (const Json* s0 = Find(witness, "initial_state"); s0 != nullptr && s0->is_object())
+    for (const auto& item : s0->items()) c.state.push_back(item.key());
+  for (const auto& item : witness.items())
+    if (item.key().rfind("controls_", 0) == 0 && item.value().is_array())
+      c.controls.emplace_back("u" + item.key().substr(8), &item.value());
+  const Json& states = Array(witness, "states");
+  if (!states.empty() && states[0].is_object())
+    for (const auto& item : states[0].items())
+      if (std::find(c.state.begin(), c.state.end(), item.key()) == c.state.end())
+        c.annotation.push_back(item.key());
+  return c;
+}
+
 std::string Trace(const Json& analysis, const Json& witness) {
   std::optional<double> dt;
   if (const Json* joint = Find(analysis, "joint")) dt = Number(*joint, "dt_s");
   const Json& states = Array(witness, "states");
-  const Json& controls = Array(witness, "controls_rad_per_s");
-  std::string out =
-      "step,t_s,q_rad,qd_rad_per_s,qdd_rad_per_s2,u_rad_per_s,admissible_lower_rad_per_s,"
-      "admissible_upper_rad_per_s\n";
+  const Columns columns = ColumnsOf(witness);
+  std::string out = "step,t_s";
+  for (const std::string& key : columns.state) out += "," + key;
+  for (const auto& control : columns.controls) out += "," + control.first;
+  for (const std::string& key : columns.annotation) out += "," + key;
+  out += '\n';
   for (size_t k = 0; k < states.size(); ++k) {
     const Json& s = states[k];
     out += std::to_string(k);
     out += ',' + Cell(dt ? std::optional(static_cast<double>(k) * *dt) : std::nullopt);
-    out += ',' + Cell(Number(s, "q_rad"));
-    out += ',' + Cell(Number(s, "qd_rad_per_s"));
-    out += ',' + Cell(Number(s, "qdd_rad_per_s2"));
-    out += ',' + Cell(k < controls.size() ? internal::NumberOf(controls[k]) : std::nullopt);
-    out += ',' + Cell(Number(s, "admissible_lower_rad_per_s"));
-    out += ',' + Cell(Number(s, "admissible_upper_rad_per_s"));
+    for (const std::string& key : columns.state) out += ',' + Cell(Number(s, key));
+    for (const auto& control : columns.controls) {
+      const Json& values = *control.second;
+      out += ',' + Cell(k < values.size() ? internal::NumberOf(values[k]) : std::nullopt);
+    }
+    for (const std::string& key : columns.annotation) out += ',' + Cell(Number(s, key));
     out += '\n';
   }
   return out;

@@ -1,10 +1,11 @@
 #include "reports/json_report.h"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "reports/internal/report_view.h"
 
 namespace ccert::reports {
 namespace {
@@ -14,9 +15,7 @@ using ordered_json = nlohmann::ordered_json;
 // %.9g as a JSON number (non-finite values become strings, which JSON cannot hold as numbers).
 ordered_json Number(double x) {
   if (!std::isfinite(x)) return x > 0 ? "inf" : x < 0 ? "-inf" : "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return ordered_json::parse(buf);
+  return ordered_json::parse(internal::Short(x));
 }
 
 // The shortest text that reads back to the same double (nlohmann's dump), for the values a
@@ -27,43 +26,48 @@ ordered_json ExactNumber(double x) {
   return ordered_json(x);
 }
 
-ordered_json State(const std::array<double, 3>& s) {
+// The state columns of a trace at instant k, as an object.
+ordered_json StateAt(const std::vector<analyzer::TraceColumn>& columns, size_t k) {
   ordered_json j = ordered_json::object();
-  j["q_rad"] = ExactNumber(s[0]);
-  j["qd_rad_per_s"] = ExactNumber(s[1]);
-  j["qdd_rad_per_s2"] = ExactNumber(s[2]);
+  for (const analyzer::TraceColumn& c : columns) j[c.key] = ExactNumber(c.values[k]);
   return j;
+}
+
+// A control column "u_<rest>" is written as the array "controls_<rest>".
+std::string ControlsKey(const std::string& key) {
+  return "controls" + (key.rfind("u_", 0) == 0 ? key.substr(1) : "_" + key);
 }
 
 ordered_json Witness(const analyzer::WitnessReport& w) {
   ordered_json j = ordered_json::object();
-  j["joint"] = w.joint;
-  j["initial_state"] = State(w.states.front());
+  const size_t n = w.num_states();
+  j["joint"] = w.subject;
+  j["initial_state"] = StateAt(w.states, 0);
   j["initial_state_is_ivs"] = w.initial_state_empty;
-  ordered_json controls = ordered_json::array();
-  for (double u : w.controls) controls.push_back(ExactNumber(u));
-  j["controls_rad_per_s"] = controls;
+  for (const analyzer::TraceColumn& c : w.controls) {
+    ordered_json values = ordered_json::array();
+    for (double u : c.values) values.push_back(ExactNumber(u));
+    j[ControlsKey(c.key)] = values;
+  }
   ordered_json states = ordered_json::array();
-  for (size_t k = 0; k < w.states.size(); ++k) {
-    ordered_json s = State(w.states[k]);
-    s["admissible_lower_rad_per_s"] = ExactNumber(w.intervals[k].first);
-    s["admissible_upper_rad_per_s"] = ExactNumber(w.intervals[k].second);
+  for (size_t k = 0; k < n; ++k) {
+    ordered_json s = StateAt(w.states, k);
+    for (const analyzer::TraceColumn& c : w.annotations) s[c.key] = ExactNumber(c.values[k]);
     states.push_back(s);
   }
   j["states"] = states;
-  j["final_state"] = State(w.states.back());
+  j["final_state"] = StateAt(w.states, n - 1);
   ordered_json crossing = ordered_json::object();
-  crossing["lower_bound_constraint"] = w.lower_constraint;
-  crossing["lower_bound_where"] = w.lower_where;
-  crossing["upper_bound_constraint"] = w.upper_constraint;
-  crossing["upper_bound_where"] = w.upper_where;
-  crossing["crossing_rad_per_s"] = Number(w.crossing);
+  for (const analyzer::ConflictRow& r : w.conflict) {
+    crossing[r.role + "_constraint"] = r.constraint;
+    crossing[r.role + "_where"] = r.where;
+  }
+  crossing[w.crossing.key] = Number(w.crossing.value);
   j["crossing"] = crossing;
   j["strategy"] = w.strategy;
   ordered_json best = ordered_json::object();
-  best["description"] = "brake at full rate within the velocity, acceleration and jerk limits";
-  best["max_overshoot_rad"] = Number(w.overshoot);
-  best["steps"] = w.best_effort_steps;
+  best["description"] = w.best_effort;
+  for (const analyzer::Metric& m : w.best_effort_metrics) best[m.key] = Number(m.value);
   j["best_effort"] = best;
   j["replayed"] = true;
   return j;
@@ -118,7 +122,7 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
   ordered_json analyses = ordered_json::array();
   for (const analyzer::AnalysisReport& a : report.analyses) {
     ordered_json x = ordered_json::object();
-    x["kind"] = a.kind;
+    x["kind"] = analyzer::AnalysisKindName(a.kind);
     x["name"] = a.name;
     x["verdict"] = analyzer::VerdictName(a.verdict);
     x["evidence"] = analyzer::EvidenceName(a.evidence);
@@ -138,15 +142,6 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
   j["not_analysed"] = report.not_analysed;
   if (!report.certificate_file.empty()) j["certificate"] = report.certificate_file;
   return j.dump(2) + "\n";
-}
-
-int RunCheckCommand(analyzer::CheckOptions options, std::ostream& out, std::ostream& err,
-                    const std::vector<ReportFormat>& formats) {
-  options.write_report = [formats](const analyzer::CheckReport& report, const std::string& dir,
-                                   std::string* error) {
-    return WriteReports(report, dir, formats, error);
-  };
-  return analyzer::RunCheck(options, out, err);
 }
 
 }  // namespace ccert::reports

@@ -19,12 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr analyzer::Verdict kVerdicts[] = {
-    analyzer::Verdict::kCertified,    analyzer::Verdict::kCertifiedWithAsb,
-    analyzer::Verdict::kIncompatible, analyzer::Verdict::kAsbRequired,
-    analyzer::Verdict::kInvalid,      analyzer::Verdict::kInconclusive,
-};
-
 std::vector<std::string_view> SplitCommas(std::string_view list) {
   std::vector<std::string_view> items;
   while (true) {
@@ -39,6 +33,7 @@ std::vector<std::string_view> SplitCommas(std::string_view list) {
 bool IsReportFile(const std::string& name) {
   for (ReportFormat f : AllReportFormats())
     if (name == ReportFileName(f)) return true;
+  if (name == kCertificateFileName) return true;
   return name.size() > 12 && name.rfind("witness_", 0) == 0 &&
          name.compare(name.size() - 4, 4, ".csv") == 0;
 }
@@ -132,30 +127,9 @@ bool ParseReportFormats(std::string_view list, std::vector<ReportFormat>* format
   return true;
 }
 
-bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts,
-                 std::string* error) {
-  if (list == "none") {
-    verdicts->clear();
-    return true;
-  }
-  std::vector<analyzer::Verdict> chosen;
-  for (std::string_view item : SplitCommas(list)) {
-    const auto* it = std::find_if(std::begin(kVerdicts), std::end(kVerdicts),
-                                  [&](auto v) { return item == analyzer::VerdictName(v); });
-    if (it == std::end(kVerdicts)) {
-      *error = "--fail-on: unknown verdict '" + std::string(item) +
-               "'; valid verdicts: certified, certified_with_asb, incompatible, asb_required, "
-               "invalid, inconclusive (comma-separated), or none";
-      return false;
-    }
-    if (std::find(chosen.begin(), chosen.end(), *it) == chosen.end()) chosen.push_back(*it);
-  }
-  *verdicts = std::move(chosen);
-  return true;
-}
-
-bool WriteReports(const analyzer::CheckReport& report, const std::string& dir,
-                  const std::vector<ReportFormat>& formats, std::string* error) {
+bool WriteReports(const analyzer::CheckReport& report, const std::string& certificate,
+                  const std::string& dir, const std::vector<ReportFormat>& formats,
+                  std::string* error) {
   const fs::path root(dir);
   std::error_code ec;
   fs::create_directories(root, ec);
@@ -184,6 +158,7 @@ bool WriteReports(const analyzer::CheckReport& report, const std::string& dir,
   }
   for (CsvTrace& t : RenderWitnessCsvs(json))
     files.emplace_back(std::move(t.file_name), std::move(t.text));
+  if (!report.certificate_file.empty()) files.emplace_back(report.certificate_file, certificate);
 
   std::vector<fs::path> temporaries;
   const auto fail = [&] {

@@ -1,16 +1,19 @@
-// Writes the report directory of `ccert check --report-dir DIR`: report.json (canonical) and
-// the files rendered from it, report.md, report.html, junit.xml and witness_<joint>.csv, each
-// complete or absent. Also parses the --format and --fail-on lists. Standard library only here.
+// Writes the report directory of `ccert check --report-dir DIR`: report.json (canonical), the
+// files rendered from it (report.md, report.html, junit.xml, witness_<subject>.csv) and the
+// certificate, each complete or absent: the one writer of the directory. Also parses the
+// --format list. Standard library and analyzer/verdict.h only here.
 #pragma once
 
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "analyzer/check.h"
 #include "analyzer/verdict.h"
 
 namespace ccert::reports {
+
+/// The certificate's file name in the report directory.
+inline constexpr const char* kCertificateFileName = "certificate.txt";
 
 /// The formats of --format; witness CSVs are not one of them (they are written whenever a
 /// witness exists).
@@ -31,20 +34,16 @@ const char* ReportFileName(ReportFormat format);
 bool ParseReportFormats(std::string_view list, std::vector<ReportFormat>* formats,
                         std::string* error);
 
-/// Parses a comma-separated --fail-on list of verdict names ("incompatible,asb_required"), or
-/// "none" for the empty list. On an empty list or an unknown name returns false with `error`
-/// naming the valid ones.
-bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts,
-                 std::string* error);
-
-/// Writes `formats` of `report` and every witness CSV into `dir` (created when missing).
-/// Every file is first written under a temporary name (".NAME.tmp") and renamed once all are
+/// Writes `formats` of `report`, every witness CSV and, when report.certificate_file names
+/// one, `certificate` (the certificate file's text) into `dir` (created when missing). Every
+/// file is first written under a temporary name (".NAME.tmp") and renamed once all are
 /// written, and report files of an earlier run that this run does not write are removed, so
 /// DIR never mixes runs. On failure returns false with `error` set ("PATH: what failed"),
 /// and removes the temporary files and every report file of this name set (report.json,
-/// report.md, report.html, junit.xml, witness_*.csv): nothing incomplete or stale is left
-/// to look like this run's report. Other files in `dir` are never touched.
-bool WriteReports(const analyzer::CheckReport& report, const std::string& dir,
-                  const std::vector<ReportFormat>& formats, std::string* error);
+/// report.md, report.html, junit.xml, witness_*.csv, certificate.txt): nothing incomplete or
+/// stale is left to look like this run's report. Other files in `dir` are never touched.
+bool WriteReports(const analyzer::CheckReport& report, const std::string& certificate,
+                  const std::string& dir, const std::vector<ReportFormat>& formats,
+                  std::string* error);
 
 }  // namespace ccert::reports

@@ -28,9 +28,11 @@ ccert_add_folder_tests(reachability gmpxx gmp Ceres::ceres)
 ccert_add_folder_tests(analyzer)
 find_package(nlohmann_json REQUIRED)
 ccert_add_folder_tests(reports nlohmann_json::nlohmann_json)  # the test parses report.json
+ccert_add_folder_tests(cli)
 
 # Golden reports: one ctest per bundled case, so that ctest -j runs them side by side. They
-# are labelled `golden` (minutes in Release; the sanitizer pass of .ci/run leaves them out).
+# run the `ccert` binary and are labelled `golden` (the sanitizer pass of .ci/run leaves them
+# out: they run the same analyses as the Release pass at a third of the speed).
 add_executable(reports_golden_cases reports/golden_cases.cc)
 target_link_libraries(reports_golden_cases PRIVATE ccert::reports nlohmann_json::nlohmann_json
                       GTest::gtest_main)
@@ -44,7 +46,9 @@ foreach(case_file ${golden_cases})
   set_tests_properties(reports.golden.${stem} PROPERTIES LABELS golden)
 endforeach()
 
-# Include-layering lint: a folder may include only folders below it in DESIGN.md §5.
+add_dependencies(reports_golden_cases ccert)
+
+# Include-layering lint: the map of allowed dependencies of DESIGN.md §5.
 add_executable(layering_test layering_test.cc)
 target_link_libraries(layering_test PRIVATE ccert::options GTest::gtest_main)
 target_compile_definitions(layering_test PRIVATE CCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -55,6 +59,6 @@ if(CCERT_BUILD_FUZZERS)
 endif()
 
 # The lint test runs the built `ccert` binary.
-if(TARGET analyzer_lint_test AND TARGET ccert)
-  add_dependencies(analyzer_lint_test ccert)
+if(TARGET cli_lint_test AND TARGET ccert)
+  add_dependencies(cli_lint_test ccert)
 endif()

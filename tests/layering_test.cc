@@ -1,11 +1,12 @@
-// Include lint (like Drake's library lint): a folder includes only folders below it in
-// DESIGN.md §5, and a public header includes no third-party header but Eigen's.
+// Include lint (like Drake's library lint): a folder includes only the folders the map of
+// DESIGN.md §5 allows it, and a public header includes no third-party header but Eigen's.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -13,14 +14,32 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Dependency order, bottom first: a folder may include itself and folders before it.
-const std::vector<std::string> kLayers = {"model",    "constraints", "reachability",
-                                          "analyzer", "reports",     "controller"};
+// The folders of the house and, for each, the folders it may include besides itself
+// (DESIGN.md §5): cli → everything; reports → analyzer (its report types only, checked
+// below); analyzer → reachability, controller, constraints, model; controller →
+// constraints, model; reachability → constraints, model; constraints → model.
+const std::map<std::string, std::set<std::string>> kAllowed = {
+    {"model", {}},
+    {"constraints", {"model"}},
+    {"reachability", {"constraints", "model"}},
+    {"controller", {"constraints", "model"}},
+    {"analyzer", {"reachability", "controller", "constraints", "model"}},
+    {"reports", {"analyzer"}},
+    {"cli", {"reports", "analyzer", "controller", "reachability", "constraints", "model"}},
+};
 
-int Rank(const std::string& folder) {
-  for (size_t i = 0; i < kLayers.size(); ++i)
-    if (kLayers[i] == folder) return static_cast<int>(i);
-  return -1;
+// The one header of analyzer/ that reports/ may include: the report types.
+constexpr const char* kReportTypes = "analyzer/verdict.h";
+
+// Why `folder` may not include `target` (a path from the repository root), or empty.
+std::string Violation(const std::string& folder, const std::string& target) {
+  const std::string top = target.substr(0, target.find('/'));
+  if (top == folder || kAllowed.count(top) == 0) return "";
+  if (kAllowed.at(folder).count(top) == 0)
+    return "the map does not let " + folder + " include " + top;
+  if (folder == "reports" && top == "analyzer" && target != kReportTypes)
+    return "reports may include analyzer's report types only (" + std::string(kReportTypes) + ")";
+  return "";
 }
 
 struct Include {
@@ -53,10 +72,6 @@ std::vector<fs::path> SourcesOf(const fs::path& folder) {
   return out;
 }
 
-// The `ccert` executable's entry point composes every library; it is the one file of a
-// folder allowed to reach above it.
-bool IsEntryPoint(const fs::path& relative) { return relative == fs::path("analyzer/main.cc"); }
-
 bool IsPublicHeader(const fs::path& relative) {
   if (relative.extension() != ".h") return false;
   for (const auto& part : relative)
@@ -70,21 +85,32 @@ bool AllowedInPublicHeader(const std::string& target) {
   return target.find('/') == std::string::npos && target.find('.') == std::string::npos;
 }
 
-TEST(Layering, NoFolderIncludesAFolderAboveIt) {
+TEST(Layering, TheMapAllowsTheArrowsOfTheDesignAndNoOther) {
+  EXPECT_EQ(Violation("cli", "reports/report_writer.h"), "");
+  EXPECT_EQ(Violation("analyzer", "controller/qp.h"), "");
+  EXPECT_EQ(Violation("reports", "analyzer/verdict.h"), "");
+  EXPECT_NE(Violation("reports", "analyzer/check.h"), "");
+  EXPECT_NE(Violation("reports", "model/diagnostics.h").find("does not let reports"),
+            std::string::npos);
+  EXPECT_NE(Violation("analyzer", "reports/json_report.h"), "");
+  EXPECT_NE(Violation("analyzer", "cli/commands.h"), "");
+  EXPECT_NE(Violation("controller", "reachability/interval.h"), "");
+  EXPECT_NE(Violation("model", "constraints/case_file.h"), "");
+  EXPECT_EQ(Violation("model", "model/internal/fcl_geometry.h"), "");
+}
+
+TEST(Layering, EveryIncludeFollowsTheMap) {
   const fs::path root = CCERT_SOURCE_DIR;
   std::vector<std::string> violations;
-  for (const std::string& folder : kLayers) {
+  for (const auto& [folder, allowed] : kAllowed) {
     for (const fs::path& file : SourcesOf(root / folder)) {
       const fs::path relative = fs::relative(file, root);
-      if (IsEntryPoint(relative)) continue;
       for (const Include& inc : IncludesOf(file)) {
         if (inc.angled) continue;
-        const std::string top = inc.target.substr(0, inc.target.find('/'));
-        const int rank = Rank(top);
-        if (rank > Rank(folder)) {
-          violations.push_back(relative.string() + ":" + std::to_string(inc.line) +
-                               ": includes \"" + inc.target + "\" from a folder above " + folder);
-        }
+        const std::string why = Violation(folder, inc.target);
+        if (!why.empty())
+          violations.push_back(relative.string() + ":" + std::to_string(inc.line) + ": \"" +
+                               inc.target + "\": " + why);
       }
     }
   }
@@ -94,8 +120,8 @@ TEST(Layering, NoFolderIncludesAFolderAboveIt) {
 TEST(Layering, PublicHeadersIncludeNoThirdPartyHeaderButEigen) {
   const fs::path root = CCERT_SOURCE_DIR;
   std::vector<std::string> violations;
-  for (const std::string& folder : kLayers) {
-    for (const fs::path& file : SourcesOf(root / folder)) {
+  for (const auto& entry : kAllowed) {
+    for (const fs::path& file : SourcesOf(root / entry.first)) {
       const fs::path relative = fs::relative(file, root);
       if (!IsPublicHeader(relative)) continue;
       for (const Include& inc : IncludesOf(file)) {
@@ -112,8 +138,8 @@ TEST(Layering, PublicHeadersIncludeNoThirdPartyHeaderButEigen) {
 TEST(Layering, EveryIncludeStartsAtTheRepositoryRoot) {
   const fs::path root = CCERT_SOURCE_DIR;
   std::vector<std::string> violations;
-  for (const std::string& folder : kLayers) {
-    for (const fs::path& file : SourcesOf(root / folder)) {
+  for (const auto& entry : kAllowed) {
+    for (const fs::path& file : SourcesOf(root / entry.first)) {
       for (const Include& inc : IncludesOf(file)) {
         if (inc.angled) continue;
         if (!fs::exists(root / inc.target)) {

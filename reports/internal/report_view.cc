@@ -1,11 +1,10 @@
 #include "reports/internal/report_view.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
-
-#include "model/diagnostics.h"
 
 namespace ccert::reports::internal {
 
@@ -67,6 +66,12 @@ std::string Short(double x) {
   return buf;
 }
 
-std::string Exact(double x) { return model::FormatShortest(x); }
+// The shortest round-trip text (std::to_chars, as model::FormatShortest, which reports/ may
+// not include: it sees analyzer's report types only).
+std::string Exact(double x) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
+}
 
 }  // namespace ccert::reports::internal

@@ -1,7 +1,7 @@
 // `ccert check` on one-joint cases of the paper's case study 2 (±1 rad, ±1.5 rad/s,
 // ±2 rad/s², 500 Hz): F_P is incompatible with a replayed witness from rest and the F_P'
 // recommendation; F_P' is certified with evidence "proved"; F_P* is inconclusive (tight),
-// never incompatible; a bad case file exits 2.
+// never incompatible.
 #include "analyzer/check.h"
 
 #include <gtest/gtest.h>
@@ -30,11 +30,21 @@ std::string NotchCase(const std::string& initial, const std::string& notch) {
 CheckReport Analyze(const std::string& text, int bmc_depth = 0) {
   auto loaded = constraints::LoadCaseString(text, "one_joint.yaml");
   if (!loaded.ok()) throw std::runtime_error(loaded.diagnostics.Format());
-  CheckOptions options;
-  options.progress = false;
+  AnalysisOptions options;
   if (bmc_depth > 0) options.bmc_depth = bmc_depth;
-  std::ostringstream err;
-  return AnalyzeCase(*loaded.value, options, err);
+  return AnalyzeCase(*loaded.value, options).report;
+}
+
+double First(const WitnessReport& w, const std::string& column) {
+  return w.Column(column)->values.front();
+}
+
+double Last(const WitnessReport& w, const std::string& column) {
+  return w.Column(column)->values.back();
+}
+
+const std::string& Conflicting(const WitnessReport& w, const std::string& role) {
+  return w.Conflict(role)->constraint;
 }
 
 const Metric* Find(const AnalysisReport& a, const std::string& key) {
@@ -51,10 +61,10 @@ TEST(Check, NaivePositionLimitIsIncompatibleWithAWitnessFromRest) {
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.evidence, Evidence::kFalsified);
   ASSERT_TRUE(a.witness.has_value());
-  EXPECT_EQ(a.witness->states.front()[0], 0.0);
-  EXPECT_EQ(a.witness->states.front()[1], 0.0);
-  EXPECT_EQ(a.witness->upper_constraint, "F_P(j0, upper)");
-  EXPECT_EQ(a.witness->lower_constraint, "F_A(j0, lower)");
+  EXPECT_EQ(First(*a.witness, "q_rad"), 0.0);
+  EXPECT_EQ(First(*a.witness, "qd_rad_per_s"), 0.0);
+  EXPECT_EQ(Conflicting(*a.witness, "upper_bound"), "F_P(j0, upper)");
+  EXPECT_EQ(Conflicting(*a.witness, "lower_bound"), "F_A(j0, lower)");
   const Metric* overshoot = Find(a, "max_overshoot_rad");
   ASSERT_NE(overshoot, nullptr);
   EXPECT_GE(overshoot->value, 0.560);
@@ -116,12 +126,12 @@ TEST(Check, AViolationInsideTheInitialSetIsAReplayedWitnessFromTheProofsBaseCase
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.evidence, Evidence::kFalsified) << a.reason;
   ASSERT_TRUE(a.witness.has_value());
-  const double q0 = a.witness->states.front()[0];
+  const double q0 = First(*a.witness, "q_rad");
   EXPECT_GT(q0, 0.35 - 0.0096);
   EXPECT_LT(q0, 0.35 + 0.0096);
-  EXPECT_EQ(a.witness->upper_constraint, "notch(j0)");
-  EXPECT_EQ(a.witness->lower_constraint, "F_A(j0, lower)");
-  EXPECT_GT(a.witness->crossing, 0.0);
+  EXPECT_EQ(Conflicting(*a.witness, "upper_bound"), "notch(j0)");
+  EXPECT_EQ(Conflicting(*a.witness, "lower_bound"), "F_A(j0, lower)");
+  EXPECT_GT(a.witness->crossing.value, 0.0);
   EXPECT_EQ(r.verdict, Verdict::kAsbRequired);
 }
 
@@ -137,10 +147,10 @@ TEST(Check, AViolationThreeStepsAwayIsFoundByTheCompleteBoundedCheck) {
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.evidence, Evidence::kFalsified) << a.reason;
   ASSERT_TRUE(a.witness.has_value());
-  EXPECT_EQ(a.witness->controls.size(), 3u);
-  EXPECT_NEAR(a.witness->states.back()[1], 0.01, 0.0011);
-  EXPECT_EQ(a.witness->upper_constraint, "notch(j0)");
-  EXPECT_GT(a.witness->crossing, 0.0);
+  EXPECT_EQ(a.witness->num_controls(), 3u);
+  EXPECT_NEAR(Last(*a.witness, "qd_rad_per_s"), 0.01, 0.0011);
+  EXPECT_EQ(Conflicting(*a.witness, "upper_bound"), "notch(j0)");
+  EXPECT_GT(a.witness->crossing.value, 0.0);
 }
 
 TEST(Check, AnUnprovedSetReportsHowFarTheBoundedCheckProvedIt) {
@@ -155,15 +165,6 @@ TEST(Check, AnUnprovedSetReportsHowFarTheBoundedCheckProvedIt) {
   EXPECT_NE(a.reason.find("no state reachable within 4 steps has an empty admissible set"),
             std::string::npos)
       << a.reason;
-}
-
-TEST(Check, BadCaseFileExitsWithTwo) {
-  CheckOptions options;
-  options.case_path = "/nonexistent/case.yaml";
-  options.progress = false;
-  std::ostringstream out, err;
-  EXPECT_EQ(RunCheck(options, out, err), kExitBadInput);
-  EXPECT_FALSE(err.str().empty());
 }
 
 }  // namespace

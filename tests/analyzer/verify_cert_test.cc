@@ -1,6 +1,7 @@
-// `ccert check` writes a certificate for a proved case and `ccert verify-cert` re-checks it:
+// The certificate of a proved case re-checks (VerifyCertificate, behind `ccert verify-cert`):
 // the paper's case study 2 with F_P' for one joint (500 Hz). The certificate of other case
-// content, a tampered one and a malformed one are refused with their exit codes.
+// content, a tampered one, a malformed one and one of the old format are refused with their
+// exit codes.
 #include "analyzer/verify_cert.h"
 
 #include <gtest/gtest.h>
@@ -10,8 +11,10 @@
 #include <sstream>
 #include <string>
 
+#include "analyzer/certificate_file.h"
 #include "analyzer/check.h"
 #include "analyzer/verdict.h"
+#include "constraints/case_file.h"
 #include "tests/analyzer/one_joint_case.h"
 
 namespace ccert::analyzer {
@@ -31,6 +34,33 @@ std::string Read(const std::filesystem::path& path) {
   return s.str();
 }
 
+// What `ccert check --report-dir` does for the certificate: analyse, then write the file.
+CheckReport CheckAndWriteCertificate(const std::filesystem::path& case_path,
+                                     const std::filesystem::path& certificate_path) {
+  auto loaded = constraints::LoadCaseFile(case_path.string());
+  if (!loaded.ok()) throw std::runtime_error(loaded.diagnostics.Format());
+  const CheckResult result = AnalyzeCase(*loaded.value, AnalysisOptions());
+  if (result.has_certificate()) {
+    std::filesystem::create_directories(certificate_path.parent_path());
+    Write(certificate_path, FormatCertificateFile(result.certificate));
+  }
+  return result.report;
+}
+
+// What `ccert verify-cert` does: load both files, then re-check.
+int Verify(const std::filesystem::path& case_path, const std::filesystem::path& certificate_path,
+           std::ostream& out, std::ostream& err) {
+  auto loaded = constraints::LoadCaseFile(case_path.string());
+  if (!loaded.ok()) throw std::runtime_error(loaded.diagnostics.Format());
+  const auto parsed = ParseCertificateFile(Read(certificate_path), certificate_path.string());
+  if (!parsed.ok()) {
+    err << parsed.diagnostics.Format();
+    return kExitBadInput;
+  }
+  return VerifyCertificate(*loaded.value, case_path.string(), *parsed.value,
+                           certificate_path.string(), out, err);
+}
+
 TEST(VerifyCert, ReChecksTheCertificateOfAProvedCase) {
   const auto dir = std::filesystem::path(CCERT_BINARY_DIR) / "verify_cert_test";
   std::filesystem::remove_all(dir);
@@ -38,20 +68,12 @@ TEST(VerifyCert, ReChecksTheCertificateOfAProvedCase) {
   const auto case_path = dir / "case.yaml";
   Write(case_path, Case(1.5));
 
-  CheckOptions options;
-  options.case_path = case_path.string();
-  options.report_dir = (dir / "report").string();
-  options.progress = false;
-  options.write_report = [](const CheckReport&, const std::string&, std::string*) { return true; };
-  std::ostringstream out, err;
-  ASSERT_EQ(RunCheck(options, out, err), kExitCertified) << out.str() << err.str();
   const auto cert = dir / "report" / "certificate.txt";
+  ASSERT_EQ(CheckAndWriteCertificate(case_path, cert).verdict, Verdict::kCertified);
   ASSERT_TRUE(std::filesystem::exists(cert));
-  EXPECT_FALSE(std::filesystem::exists(dir / "report" / "certificate.txt.tmp"));
 
   std::ostringstream vout, verr;
-  EXPECT_EQ(RunVerifyCert(case_path.string(), cert.string(), vout, verr), kExitCertified)
-      << vout.str() << verr.str();
+  EXPECT_EQ(Verify(case_path, cert, vout, verr), kExitCertified) << vout.str() << verr.str();
   EXPECT_NE(vout.str().find("joint_compatibility(j0): proof re-checked (k = 1"), std::string::npos)
       << vout.str();
   EXPECT_NE(vout.str().find("valid"), std::string::npos);
@@ -60,7 +82,7 @@ TEST(VerifyCert, ReChecksTheCertificateOfAProvedCase) {
   const auto other = dir / "other.yaml";
   Write(other, Case(1.6));
   std::ostringstream oout, oerr;
-  EXPECT_EQ(RunVerifyCert(other.string(), cert.string(), oout, oerr), kExitFinding);
+  EXPECT_EQ(Verify(other, cert, oout, oerr), kExitFinding);
   EXPECT_NE(oout.str().find("proves nothing about this case"), std::string::npos) << oout.str();
 
   // A tampered proof: the first proved leaf of the step claimed pruned.
@@ -73,16 +95,28 @@ TEST(VerifyCert, ReChecksTheCertificateOfAProvedCase) {
   const auto tampered = dir / "tampered.txt";
   Write(tampered, text);
   std::ostringstream tout, terr;
-  EXPECT_EQ(RunVerifyCert(case_path.string(), tampered.string(), tout, terr), kExitFinding);
+  EXPECT_EQ(Verify(case_path, tampered, tout, terr), kExitFinding);
   EXPECT_NE(tout.str().find("NOT re-proved"), std::string::npos) << tout.str();
 
-  // A malformed file: bad input with file and line.
+  // A malformed section: bad input with the file's line and column.
   const auto garbage = dir / "garbage.txt";
-  Write(garbage, "ccert-certificate 1\ncase_hash 0\njoint zero j0\n");
+  const size_t hash = Read(cert).find("case_hash ");
+  Write(garbage, "ccert-certificate 2\n" + Read(cert).substr(hash, 27) +
+                     "section joint_compatibility\njoint zero j0\nend_section "
+                     "joint_compatibility\n");
   std::ostringstream gout, gerr;
-  EXPECT_EQ(RunVerifyCert(case_path.string(), garbage.string(), gout, gerr), kExitBadInput);
-  EXPECT_NE(gerr.str().find("garbage.txt:3:7: error: expected a joint index"), std::string::npos)
+  EXPECT_EQ(Verify(case_path, garbage, gout, gerr), kExitBadInput);
+  EXPECT_NE(gerr.str().find("garbage.txt:4:7: error: expected a joint index"), std::string::npos)
       << gerr.str();
+
+  // The format of an earlier version: bad input that says what to do.
+  const auto old = dir / "old.txt";
+  Write(old, "ccert-certificate 1\ncase_hash 0\n");
+  std::ostringstream vout1, verr1;
+  EXPECT_EQ(Verify(case_path, old, vout1, verr1), kExitBadInput);
+  EXPECT_NE(verr1.str().find("old.txt:1:1: error: expected `ccert-certificate 2`"),
+            std::string::npos)
+      << verr1.str();
 }
 
 TEST(VerifyCert, JointsWithTheSameProblemShareAProofThatIsValidForEach) {
@@ -99,17 +133,9 @@ TEST(VerifyCert, JointsWithTheSameProblemShareAProofThatIsValidForEach) {
   std::filesystem::create_directories(dir);
   const auto case_path = dir / "case.yaml";
   Write(case_path, text);
-  CheckOptions options;
-  options.case_path = case_path.string();
-  options.report_dir = (dir / "report").string();
-  options.progress = false;
-  CheckReport report;
-  options.write_report = [&report](const CheckReport& r, const std::string&, std::string*) {
-    report = r;
-    return true;
-  };
-  std::ostringstream out, err;
-  ASSERT_EQ(RunCheck(options, out, err), kExitCertified) << out.str() << err.str();
+  const CheckReport report =
+      CheckAndWriteCertificate(case_path, dir / "report" / "certificate.txt");
+  ASSERT_EQ(report.verdict, Verdict::kCertified);
   ASSERT_EQ(report.analyses.size(), 2u);
   ASSERT_EQ(report.analyses[0].metrics.size(), report.analyses[1].metrics.size());
   for (size_t i = 0; i < report.analyses[0].metrics.size(); ++i) {
@@ -118,9 +144,7 @@ TEST(VerifyCert, JointsWithTheSameProblemShareAProofThatIsValidForEach) {
         << report.analyses[0].metrics[i].key;
   }
   std::ostringstream vout, verr;
-  EXPECT_EQ(
-      RunVerifyCert(case_path.string(), (dir / "report" / "certificate.txt").string(), vout, verr),
-      kExitCertified)
+  EXPECT_EQ(Verify(case_path, dir / "report" / "certificate.txt", vout, verr), kExitCertified)
       << vout.str() << verr.str();
   EXPECT_NE(vout.str().find("joint_compatibility(j0): proof re-checked"), std::string::npos);
   EXPECT_NE(vout.str().find("joint_compatibility(j1): proof re-checked"), std::string::npos);

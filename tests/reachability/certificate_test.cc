@@ -26,7 +26,7 @@ JointInitialBox Rest(int) {
 struct Proof {
   constraints::EStateSchema schema;
   constraints::ConstraintSet set;
-  Certificate certificate;
+  std::vector<JointCertificate> certificate;
 };
 Proof Prove() {
   JointLimits limits;
@@ -40,8 +40,7 @@ Proof Prove() {
   EXPECT_EQ(r.status, InductionStatus::kProved) << r.reason;
   auto joint = CertificateOf(ex.joints[0], r);
   EXPECT_TRUE(joint.has_value());
-  p.certificate.case_hash = "0123456789abcdef";
-  if (joint) p.certificate.joints.push_back(*joint);
+  if (joint) p.certificate.push_back(*joint);
   return p;
 }
 
@@ -52,7 +51,7 @@ const Proof& MakeProof() {
 }
 
 std::vector<JointCertificateCheck> Check(const Proof& p, const std::string& text) {
-  const auto parsed = ParseCertificate(text, "cert.txt");
+  const auto parsed = ParseJointProofs(text, "cert.txt");
   EXPECT_TRUE(parsed.ok()) << parsed.diagnostics.Format();
   if (!parsed.ok()) return {};
   return CheckCertificate(*parsed.value, p.set, p.schema, Rest);
@@ -75,10 +74,10 @@ std::string ReplaceLine(const std::string& text, const std::string& prefix, int 
 
 TEST(Certificate, RoundTripsAndReChecks) {
   const Proof& p = MakeProof();
-  const std::string text = FormatCertificate(p.certificate);
-  const auto parsed = ParseCertificate(text, "cert.txt");
+  const std::string text = FormatJointProofs(p.certificate);
+  const auto parsed = ParseJointProofs(text, "cert.txt");
   ASSERT_TRUE(parsed.ok()) << parsed.diagnostics.Format();
-  EXPECT_EQ(FormatCertificate(*parsed.value), text);
+  EXPECT_EQ(FormatJointProofs(*parsed.value), text);
   const auto checks = CheckCertificate(*parsed.value, p.set, p.schema, Rest);
   ASSERT_EQ(checks.size(), 1u);
   EXPECT_TRUE(checks[0].ok) << checks[0].error;
@@ -88,7 +87,7 @@ TEST(Certificate, RoundTripsAndReChecks) {
 
 TEST(Certificate, TamperedProofsAreRejected) {
   const Proof& p = MakeProof();
-  const std::string text = FormatCertificate(p.certificate);
+  const std::string text = FormatJointProofs(p.certificate);
   ASSERT_NE(text.find("\nX\n"), std::string::npos);
   ASSERT_NE(text.find("\nS "), std::string::npos);
   ASSERT_NE(text.find("\nC "), std::string::npos);
@@ -134,16 +133,19 @@ TEST(Certificate, AProofOfAnotherConstraintSetDoesNotCheck) {
 
 TEST(Certificate, MalformedFilesGiveLineAndColumn) {
   const Proof& p = MakeProof();
-  const std::string text = FormatCertificate(p.certificate);
-  auto error_of = [](const std::string& t) {
-    const auto r = ParseCertificate(t, "cert.txt");
+  const std::string text = FormatJointProofs(p.certificate);
+  auto error_of = [](const std::string& t, int first_line = 1) {
+    const auto r = ParseJointProofs(t, "cert.txt", first_line);
     EXPECT_FALSE(r.ok());
     return r.diagnostics.Format();
   };
-  EXPECT_NE(error_of("").find("cert.txt:"), std::string::npos);
-  EXPECT_NE(error_of("not a certificate\n").find("cert.txt:1:1: error"), std::string::npos);
+  EXPECT_TRUE(ParseJointProofs("", "cert.txt").ok());  // a section without proofs
+  EXPECT_NE(error_of("not a proof\n").find("cert.txt:1:1: error"), std::string::npos);
+  // Lines count from where the section starts in the file.
+  EXPECT_NE(error_of("\nnot a proof\n", 7).find("cert.txt:8:1: error"), std::string::npos);
   // Truncated in the middle of a tree.
-  EXPECT_NE(error_of(text.substr(0, text.size() / 2)).find("truncated"), std::string::npos);
+  EXPECT_NE(error_of(text.substr(0, text.rfind('\n', text.size() / 2) + 1)).find("truncated"),
+            std::string::npos);
   // A split point that is not a number, with its column.
   const std::string bad = ReplaceLine(text, "S ", 0, "S 0 zero");
   const std::string message = error_of(bad);

@@ -45,20 +45,21 @@ TEST(CsvTraces, OneRowPerWitnessStateThatReadsBackExactly) {
   EXPECT_EQ(traces[0].file_name, "witness_j0.csv");
   const auto rows = Rows(traces[0].text);
   const analyzer::WitnessReport& w = *report.analyses[0].witness;
-  ASSERT_EQ(rows.size(), w.states.size() + 1);
+  ASSERT_EQ(rows.size(), w.num_states() + 1);
   EXPECT_EQ(traces[0].text.substr(0, traces[0].text.find('\n')), kHeader);
-  for (size_t k = 0; k < w.states.size(); ++k) {
+  for (size_t k = 0; k < w.num_states(); ++k) {
     const std::vector<std::string>& r = rows[k + 1];
     ASSERT_EQ(r.size(), 8u) << k;
     EXPECT_EQ(r[0], std::to_string(k));
     EXPECT_EQ(r[1], "");  // no "joint": {"dt_s"} in this report
-    for (int i = 0; i < 3; ++i) EXPECT_EQ(Read(r[2 + i]), w.states[k][i]) << k << " " << i;
-    if (k < w.controls.size())
-      EXPECT_EQ(Read(r[5]), w.controls[k]);
+    for (size_t i = 0; i < 3; ++i)
+      EXPECT_EQ(Read(r[2 + i]), w.states[i].values[k]) << k << " " << i;
+    if (k < w.num_controls())
+      EXPECT_EQ(Read(r[5]), w.controls[0].values[k]);
     else
       EXPECT_EQ(r[5], "");
-    EXPECT_EQ(Read(r[6]), w.intervals[k].first);
-    EXPECT_EQ(Read(r[7]), w.intervals[k].second);
+    EXPECT_EQ(Read(r[6]), w.annotations[0].values[k]);
+    EXPECT_EQ(Read(r[7]), w.annotations[1].values[k]);
   }
   // The values 9 digits would round: 0.1 + 0.2 and a control nudged 1e-12 inside its bound.
   EXPECT_EQ(rows[2][2], "0.30000000000000004");
@@ -84,8 +85,8 @@ TEST(CsvTraces, FileNamesStayInsideTheDirectoryAndDoNotCollide) {
   analyzer::CheckReport r = Falsified();
   r.analyses.push_back(r.analyses[0]);
   r.analyses.push_back(r.analyses[0]);
-  r.analyses[1].witness->joint = "j0";
-  r.analyses[2].witness->joint = "j/0";  // sanitises to j_0, still unique
+  r.analyses[1].witness->subject = "j0";
+  r.analyses[2].witness->subject = "j/0";  // sanitises to j_0, still unique
   const auto traces = RenderWitnessCsvs(FormatJsonReport(r));
   ASSERT_EQ(traces.size(), 3u);
   EXPECT_EQ(traces[0].file_name, "witness_j0.csv");
@@ -93,9 +94,25 @@ TEST(CsvTraces, FileNamesStayInsideTheDirectoryAndDoNotCollide) {
   EXPECT_EQ(traces[2].file_name, "witness_j_0.csv");
 }
 
+TEST(CsvTraces, TheColumnsAreThoseOfTheTraceWhateverTheyAre) {
+  // A trace of another analysis: two joints' positions, two controls, one annotation.
+  analyzer::CheckReport r = Falsified();
+  analyzer::WitnessReport& w = *r.analyses[0].witness;
+  w.states = {{"q_j0_rad", {0.0, 0.5}}, {"q_j1_rad", {1.0, 1.5}}};
+  w.controls = {{"u_j0_rad_per_s", {0.25}}, {"u_j1_rad_per_s", {-0.25}}};
+  w.annotations = {{"margin_rad_per_s", {0.125, -0.5}}};
+  const auto rows = Rows(RenderWitnessCsvs(FormatJsonReport(r))[0].text);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0],
+            (std::vector<std::string>{"step", "t_s", "q_j0_rad", "q_j1_rad", "u_j0_rad_per_s",
+                                      "u_j1_rad_per_s", "margin_rad_per_s"}));
+  EXPECT_EQ(rows[1], (std::vector<std::string>{"0", "", "0", "1", "0.25", "-0.25", "0.125"}));
+  EXPECT_EQ(rows[2], (std::vector<std::string>{"1", "", "0.5", "1.5", "", "", "-0.5"}));
+}
+
 TEST(CsvTraces, NonFiniteValuesAreSpelledOut) {
   analyzer::CheckReport r = Falsified();
-  r.analyses[0].witness->intervals[2].second = -std::numeric_limits<double>::infinity();
+  r.analyses[0].witness->annotations[1].values[2] = -std::numeric_limits<double>::infinity();
   const auto rows = Rows(RenderWitnessCsvs(FormatJsonReport(r))[0].text);
   EXPECT_EQ(rows[3][7], "-inf");
 }

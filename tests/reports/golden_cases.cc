@@ -1,9 +1,12 @@
-// Golden reports: every case in cases/ is analysed with a deterministic budget (boxes, never
-// wall-clock time) and its report.json must match tests/reports/golden/<case>.json: the same
-// keys in the same order, the same strings, numbers equal to 1e-9 relative, and validate
-// against reports/report.schema.json. One ctest per
-// case (registered in tests/CMakeLists.txt with --gtest_filter). After an intended change,
-// regenerate with CCERT_UPDATE_GOLDEN=1 and review the diff like code.
+// Golden reports, end to end: the `ccert` binary checks every case in cases/ with a
+// deterministic budget (boxes, never wall-clock time) into a report directory. Its report.json
+// must match tests/reports/golden/<case>.json (the same keys in the same order, the same
+// strings, numbers equal to 1e-9 relative) and validate against reports/report.schema.json;
+// the exit code must be the verdict's; the directory must hold exactly the files the report
+// announces, each rendered from that report.json; and a certificate must re-check with
+// `ccert verify-cert` (exit 0 when certified, 3 when its proofs leave part of the case out).
+// One ctest per case (registered in tests/CMakeLists.txt with --gtest_filter). After an
+// intended change, regenerate with CCERT_UPDATE_GOLDEN=1 and review the diff like code.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,9 +21,15 @@
 #include <string>
 #include <vector>
 
-#include "analyzer/check.h"
-#include "constraints/case_file.h"
-#include "reports/json_report.h"
+#include <set>
+
+#include "analyzer/verdict.h"
+#include "reports/csv_traces.h"
+#include "reports/html_report.h"
+#include "reports/junit_report.h"
+#include "reports/markdown_report.h"
+#include "reports/report_writer.h"
+#include "tests/reports/report_samples.h"
 
 namespace ccert::reports {
 namespace {
@@ -81,29 +90,80 @@ std::vector<std::string> CaseStems() {
   return stems;
 }
 
+// Runs `ccert ARGS` in the source tree (paths in the report as a user in the repository root
+// writes them); returns the exit code, stdout and stderr in `out`, `err`.
+int RunCcert(const std::string& args, const fs::path& out, const fs::path& err) {
+  const std::string command = "cd '" CCERT_SOURCE_DIR "' && '" CCERT_BINARY_DIR "/bin/ccert' " +
+                              args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+analyzer::Verdict VerdictNamed(const std::string& name) {
+  for (analyzer::Verdict v : analyzer::AllVerdicts())
+    if (name == analyzer::VerdictName(v)) return v;
+  ADD_FAILURE() << "unknown verdict " << name;
+  return analyzer::Verdict::kInconclusive;
+}
+
+std::set<std::string> FilesIn(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+// Every file of the report directory is the one the report announces, rendered from it.
+void ExpectConsistentDirectory(const fs::path& dir, const std::string& json,
+                               const ordered_json& report) {
+  std::set<std::string> expected = {"report.json", "report.md", "report.html", "junit.xml"};
+  EXPECT_EQ(Read(dir / "report.md"), RenderMarkdownReport(json));
+  EXPECT_EQ(Read(dir / "report.html"), RenderHtmlReport(json));
+  EXPECT_EQ(Read(dir / "junit.xml"), RenderJunitReport(json));
+  for (const CsvTrace& t : RenderWitnessCsvs(json)) {
+    expected.insert(t.file_name);
+    EXPECT_EQ(Read(dir / t.file_name), t.text) << t.file_name;
+  }
+  if (report.contains("certificate")) expected.insert(report["certificate"].get<std::string>());
+  EXPECT_EQ(FilesIn(dir), expected);
+}
+
 class GoldenReport : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(GoldenReport, MatchesTheCheckedInReport) {
   const std::string stem = GetParam();
-  // Case paths as a user in the repository root writes them, so that the report is the same
-  // wherever the tree is checked out.
   const fs::path root(CCERT_SOURCE_DIR);
-  const fs::path previous = fs::current_path();
-  fs::current_path(root);
-  auto loaded = constraints::LoadCaseFile("cases/" + stem + ".yaml");
-  fs::current_path(previous);
-  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
-  analyzer::CheckOptions options;
-  options.progress = false;
-  options.time_budget_s = 1e9;
-  options.max_boxes = kGoldenMaxBoxes;
-  std::ostringstream err;
-  const std::string text = FormatJsonReport(analyzer::AnalyzeCase(*loaded.value, options, err));
+  const fs::path run = fs::path(CCERT_BINARY_DIR) / "golden" / stem;
+  fs::remove_all(run);
+  fs::create_directories(run);
+  const fs::path dir = run / "report";
+  const int exit_code =
+      RunCcert("check cases/" + stem + ".yaml --report-dir '" + dir.string() +
+                   "' --time-budget 1e9 --max-boxes " + std::to_string(kGoldenMaxBoxes),
+               run / "stdout.txt", run / "stderr.txt");
+  ASSERT_TRUE(fs::exists(dir / "report.json")) << Read(run / "stderr.txt");
+  const std::string text = Read(dir / "report.json");
+  const ordered_json report = ordered_json::parse(text);
+  const std::string verdict = report["verdict"].get<std::string>();
+  EXPECT_EQ(exit_code, analyzer::ExitCodeOf(VerdictNamed(verdict))) << Read(run / "stderr.txt");
+  EXPECT_EQ(Read(run / "stdout.txt")
+                .rfind("case " + report["case"].get<std::string>() + " (" +
+                           report["case_hash"].get<std::string>() + "): " + verdict + "\n",
+                       0),
+            0u)
+      << Read(run / "stdout.txt");
+  ExpectConsistentDirectory(dir, text, report);
+  if (report.contains("certificate")) {
+    const int verified =
+        RunCcert("verify-cert cases/" + stem + ".yaml '" +
+                     (dir / report["certificate"].get<std::string>()).string() + "'",
+                 run / "verify.txt", run / "verify_err.txt");
+    EXPECT_EQ(verified,
+              verdict == "certified" ? analyzer::kExitCertified : analyzer::kExitInconclusive)
+        << Read(run / "verify.txt") << Read(run / "verify_err.txt");
+  }
 
   const fs::path golden = root / "tests" / "reports" / "golden" / (stem + ".json");
-  const fs::path actual = fs::path(CCERT_BINARY_DIR) / "golden" / (stem + ".json");
-  fs::create_directories(actual.parent_path());
-  std::ofstream(actual, std::ios::binary) << text;
+  const fs::path actual = dir / "report.json";
   if (const char* update = std::getenv("CCERT_UPDATE_GOLDEN"); update && *update == '1') {
     std::ofstream(golden, std::ios::binary) << text;
     GTEST_SKIP() << "wrote " << golden;

@@ -28,14 +28,14 @@ analyzer::CheckReport Sample() {
   a.constraints = {"F_P(j0, upper)", "F_A(j0, lower)"};
   a.metrics = {{"max_overshoot_rad", 0.56}, {"range_lost_rad", 1e-6}};
   analyzer::WitnessReport w;
-  w.joint = "j0";
-  w.states = {{0.0, 0.0, 0.0}, {0.999, 1.5, 0.0}};
-  w.controls = {1.5};
-  w.intervals = {{-0.004, 0.004}, {1.496, 0.5}};
-  w.lower_constraint = "F_A(j0, lower)";
-  w.upper_constraint = "F_P(j0, upper)";
-  w.crossing = 0.996;
-  w.overshoot = 0.56;
+  w.subject = "j0";
+  w.states = {{"q_rad", {0.0, 0.999}}, {"qd_rad_per_s", {0.0, 1.5}}, {"qdd_rad_per_s2", {0, 0}}};
+  w.controls = {{"u_rad_per_s", {1.5}}};
+  w.annotations = {{"admissible_lower_rad_per_s", {-0.004, 1.496}},
+                   {"admissible_upper_rad_per_s", {0.004, 0.5}}};
+  w.conflict = {{"lower_bound", "F_A(j0, lower)", ""}, {"upper_bound", "F_P(j0, upper)", ""}};
+  w.crossing = {"crossing_rad_per_s", 0.996};
+  w.best_effort_metrics = {{"max_overshoot_rad", 0.56}};
   a.witness = w;
   a.recommendations = {"replace F_P by F_P'"};
   r.analyses.push_back(a);
@@ -69,8 +69,8 @@ TEST(JsonReport, WitnessStatesAndControlsReadBackBitForBit) {
   // round it onto (or past) the bound.
   const double nudged = 1.5 - 1e-12;
   const double state = 0.1 + 0.2;  // 0.30000000000000004
-  r.analyses[0].witness->controls = {nudged};
-  r.analyses[0].witness->states[1][0] = state;
+  r.analyses[0].witness->controls[0].values = {nudged};
+  r.analyses[0].witness->states[0].values[1] = state;
   const auto j = nlohmann::ordered_json::parse(FormatJsonReport(r));
   const auto& w = j["analyses"][0]["witness"];
   EXPECT_EQ(w["controls_rad_per_s"][0].get<double>(), nudged);
@@ -82,20 +82,11 @@ TEST(JsonReport, IsDeterministicAndWritesReportJson) {
   EXPECT_EQ(FormatJsonReport(Sample()), FormatJsonReport(Sample()));
   const std::string dir = std::string(CCERT_BINARY_DIR) + "/json_report_test_out";
   std::string error;
-  ASSERT_TRUE(WriteReports(Sample(), dir, {ReportFormat::kJson}, &error)) << error;
+  ASSERT_TRUE(WriteReports(Sample(), "", dir, {ReportFormat::kJson}, &error)) << error;
   std::ifstream f(dir + "/report.json");
   std::stringstream text;
   text << f.rdbuf();
   EXPECT_EQ(text.str(), FormatJsonReport(Sample()));
-}
-
-TEST(JsonReport, CheckCommandOnBadInputExitsWithTwo) {
-  analyzer::CheckOptions options;
-  options.case_path = "/nonexistent/case.yaml";
-  options.report_dir = std::string(CCERT_BINARY_DIR) + "/json_report_test_bad";
-  options.progress = false;
-  std::ostringstream out, err;
-  EXPECT_EQ(RunCheckCommand(options, out, err), analyzer::kExitBadInput);
 }
 
 }  // namespace

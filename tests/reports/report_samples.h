@@ -26,7 +26,7 @@ inline analyzer::CheckReport Falsified() {
   r.verdict = analyzer::Verdict::kIncompatible;
   r.reason = "a joint's constraints admit a reachable state with an empty admissible set";
   analyzer::AnalysisReport a;
-  a.kind = "joint_compatibility";
+  a.kind = analyzer::AnalysisKind::kJointCompatibility;
   a.name = "joint_compatibility(j0)";
   a.verdict = analyzer::Verdict::kIncompatible;
   a.evidence = analyzer::Evidence::kFalsified;
@@ -34,17 +34,18 @@ inline analyzer::CheckReport Falsified() {
   a.constraints = {"F_P(j0, upper)", "F_A(j0, lower)"};
   a.metrics = {{"witness_steps", 2}, {"crossing_rad_per_s", 0.996}, {"max_overshoot_rad", 0.56}};
   analyzer::WitnessReport w;
-  w.joint = "j0";
-  w.states = {{0.0, 0.0, 0.0}, {0.1 + 0.2, 1.5 - 1e-12, 150.0}, {0.999, 1.5, 0.0}};
-  w.controls = {1.5 - 1e-12, 1.5};
-  w.intervals = {{-0.004, 0.004}, {1.46, 1.5}, {1.496, 0.5}};
-  w.lower_constraint = "F_A(j0, lower)";
-  w.lower_where = "cases/one_joint.yaml:16";
-  w.upper_constraint = "F_P(j0, upper)";
-  w.upper_where = "cases/one_joint.yaml:14";
-  w.crossing = 0.996;
-  w.overshoot = 0.56;
-  w.best_effort_steps = 375;
+  w.subject = "j0";
+  w.states = {{"q_rad", {0.0, 0.1 + 0.2, 0.999}},
+              {"qd_rad_per_s", {0.0, 1.5 - 1e-12, 1.5}},
+              {"qdd_rad_per_s2", {0.0, 150.0, 0.0}}};
+  w.annotations = {{"admissible_lower_rad_per_s", {-0.004, 1.46, 1.496}},
+                   {"admissible_upper_rad_per_s", {0.004, 1.5, 0.5}}};
+  w.controls = {{"u_rad_per_s", {1.5 - 1e-12, 1.5}}};
+  w.conflict = {{"lower_bound", "F_A(j0, lower)", "cases/one_joint.yaml:16"},
+                {"upper_bound", "F_P(j0, upper)", "cases/one_joint.yaml:14"}};
+  w.crossing = {"crossing_rad_per_s", 0.996};
+  w.best_effort = "brake at full rate within the velocity, acceleration and jerk limits";
+  w.best_effort_metrics = {{"max_overshoot_rad", 0.56}, {"steps", 375}};
   w.strategy = "always the upper bound";
   a.witness = w;
   a.recommendations = {"replace F_P by F_P' (eq 26-29)"};
@@ -62,7 +63,7 @@ inline analyzer::CheckReport Proved() {
   r.reason = "every joint's constraint set is proved compatible";
   r.certificate_file = "certificate.txt";
   analyzer::AnalysisReport a;
-  a.kind = "joint_compatibility";
+  a.kind = analyzer::AnalysisKind::kJointCompatibility;
   a.name = "joint_compatibility(j0)";
   a.verdict = analyzer::Verdict::kCertified;
   a.evidence = analyzer::Evidence::kProved;
@@ -81,7 +82,7 @@ inline analyzer::CheckReport Incomplete() {
   r.verdict = analyzer::Verdict::kInconclusive;
   r.reason = "compatibility of some joint could be neither proved nor falsified";
   analyzer::AnalysisReport a;
-  a.kind = "joint_compatibility";
+  a.kind = analyzer::AnalysisKind::kJointCompatibility;
   a.name = "joint_compatibility(j1)";
   a.verdict = analyzer::Verdict::kInconclusive;
   a.evidence = analyzer::Evidence::kSampled;

@@ -1,12 +1,11 @@
-// The report directory: format selection, complete-or-absent files, no stale files from an
-// earlier run, and the exit codes of --fail-on through RunCheckCommand on two fast cases.
+// The report directory: format selection, complete-or-absent files (the certificate among
+// them), no stale files from an earlier run.
 #include "reports/report_writer.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include "reports/csv_traces.h"
@@ -54,30 +53,10 @@ TEST(ReportFormats, AnUnknownNameIsAnErrorNamingTheValidOnes) {
   EXPECT_FALSE(ParseReportFormats("JSON", &formats, &error));
 }
 
-TEST(FailOn, ParsesVerdictNamesOrNone) {
-  std::vector<Verdict> verdicts;
-  std::string error;
-  ASSERT_TRUE(ParseFailOn("incompatible,asb_required", &verdicts, &error));
-  EXPECT_EQ(verdicts, (std::vector<Verdict>{Verdict::kIncompatible, Verdict::kAsbRequired}));
-  ASSERT_TRUE(ParseFailOn("none", &verdicts, &error));
-  EXPECT_TRUE(verdicts.empty());
-  EXPECT_FALSE(ParseFailOn("incompatible,unsafe", &verdicts, &error));
-  EXPECT_EQ(error,
-            "--fail-on: unknown verdict 'unsafe'; valid verdicts: certified, certified_with_asb, "
-            "incompatible, asb_required, invalid, inconclusive (comma-separated), or none");
-  EXPECT_FALSE(ParseFailOn("", &verdicts, &error));
-}
-
-TEST(FailOn, TheDefaultIsEveryVerdictButTheCertifiedOnes) {
-  EXPECT_EQ(analyzer::CheckOptions().fail_on,
-            (std::vector<Verdict>{Verdict::kIncompatible, Verdict::kAsbRequired, Verdict::kInvalid,
-                                  Verdict::kInconclusive}));
-}
-
 TEST(WriteReports, WritesEveryFormatRenderedFromTheJson) {
   const std::string dir = FreshDir("writer_all");
   std::string error;
-  ASSERT_TRUE(WriteReports(Falsified(), dir, AllReportFormats(), &error)) << error;
+  ASSERT_TRUE(WriteReports(Falsified(), "", dir, AllReportFormats(), &error)) << error;
   EXPECT_EQ(Files(dir), (std::set<std::string>{"report.json", "report.md", "report.html",
                                                "junit.xml", "witness_j0.csv"}));
   const std::string json = FormatJsonReport(Falsified());
@@ -94,10 +73,15 @@ TEST(WriteReports, WritesOnlyTheChosenFormatsAndRemovesThoseOfAnEarlierRun) {
   WriteText(dir + "/witness_old_joint.csv", "earlier run");
   WriteText(dir + "/notes.txt", "not ours");
   std::string error;
-  ASSERT_TRUE(WriteReports(Falsified(), dir, {ReportFormat::kJunit}, &error)) << error;
+  ASSERT_TRUE(WriteReports(Falsified(), "", dir, {ReportFormat::kJunit}, &error)) << error;
   EXPECT_EQ(Files(dir), (std::set<std::string>{"junit.xml", "witness_j0.csv", "notes.txt"}));
-  ASSERT_TRUE(WriteReports(testing::Proved(), dir, {ReportFormat::kJson}, &error)) << error;
-  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.json", "notes.txt"}));
+  ASSERT_TRUE(WriteReports(testing::Proved(), "the proof\n", dir, {ReportFormat::kJson}, &error))
+      << error;
+  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.json", "certificate.txt", "notes.txt"}));
+  EXPECT_EQ(ReadText(dir + "/certificate.txt"), "the proof\n");
+  // A report without a certificate removes the one of an earlier run.
+  ASSERT_TRUE(WriteReports(Falsified(), "", dir, {ReportFormat::kJson}, &error)) << error;
+  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.json", "witness_j0.csv", "notes.txt"}));
 }
 
 TEST(WriteReports, AFailedWriteLeavesNoReportThatLooksComplete) {
@@ -108,7 +92,7 @@ TEST(WriteReports, AFailedWriteLeavesNoReportThatLooksComplete) {
   // by then and must not be renamed into place.
   fs::create_directories(dir + "/.report.md.tmp/blocker");
   std::string error;
-  EXPECT_FALSE(WriteReports(Falsified(), dir, AllReportFormats(), &error));
+  EXPECT_FALSE(WriteReports(Falsified(), "", dir, AllReportFormats(), &error));
   EXPECT_EQ(error.rfind(dir + "/.report.md.tmp: cannot open for writing: ", 0), 0u) << error;
   EXPECT_EQ(Files(dir), (std::set<std::string>{".report.md.tmp", "notes.txt"}));
 }
@@ -117,64 +101,8 @@ TEST(WriteReports, AnUnusableDirectoryIsAnError) {
   const std::string dir = FreshDir("writer_not_a_dir");
   WriteText(dir + "/file", "");
   std::string error;
-  EXPECT_FALSE(WriteReports(Falsified(), dir + "/file/sub", {ReportFormat::kJson}, &error));
+  EXPECT_FALSE(WriteReports(Falsified(), "", dir + "/file/sub", {ReportFormat::kJson}, &error));
   EXPECT_EQ(error.rfind(dir + "/file/sub: ", 0), 0u) << error;
-}
-
-class CheckCommand : public ::testing::Test {
- protected:
-  // Runs `ccert check` on `case_text`; returns the exit code.
-  int Check(const char* case_text, std::vector<Verdict> fail_on,
-            std::vector<ReportFormat> formats = AllReportFormats(), std::string report_dir = "") {
-    const std::string dir = FreshDir("check_command_case");
-    WriteText(dir + "/case.yaml", case_text);
-    analyzer::CheckOptions options;
-    options.case_path = dir + "/case.yaml";
-    options.report_dir = report_dir;
-    options.time_budget_s = 0.5;  // the falsification does not need it; the re-analysis stops
-    options.progress = false;
-    options.fail_on = std::move(fail_on);
-    return RunCheckCommand(options, out_, err_, formats);
-  }
-  std::ostringstream out_, err_;
-};
-
-TEST_F(CheckCommand, AFindingExitsOneOnlyWhenItsVerdictIsListed) {
-  const std::vector<Verdict> defaults = analyzer::CheckOptions().fail_on;
-  EXPECT_EQ(Check(testing::kIncompatibleCase, defaults), analyzer::kExitFinding) << err_.str();
-  EXPECT_NE(out_.str().find("one_joint_naive ("), std::string::npos);
-  EXPECT_NE(out_.str().find("): incompatible\n"), std::string::npos) << out_.str();
-  EXPECT_EQ(Check(testing::kIncompatibleCase, {Verdict::kIncompatible}), analyzer::kExitFinding);
-  EXPECT_EQ(Check(testing::kIncompatibleCase, {Verdict::kAsbRequired, Verdict::kInconclusive}),
-            analyzer::kExitCertified);
-  EXPECT_EQ(Check(testing::kIncompatibleCase, {}), analyzer::kExitCertified);
-}
-
-TEST_F(CheckCommand, ACertifiedCaseExitsZeroWhateverTheList) {
-  EXPECT_EQ(Check(testing::kCompatibleCase, {Verdict::kCertified, Verdict::kInconclusive}),
-            analyzer::kExitCertified)
-      << out_.str();
-  EXPECT_NE(out_.str().find("): certified\n"), std::string::npos) << out_.str();
-}
-
-TEST_F(CheckCommand, BadInputAndWriteFailuresIgnoreTheList) {
-  EXPECT_EQ(Check("ccert: 1\nname: [\n", {}), analyzer::kExitBadInput);
-  const std::string dir = FreshDir("check_command_unwritable");
-  WriteText(dir + "/file", "");
-  // The incompatible case: no certificate is written before the report.
-  EXPECT_EQ(Check(testing::kIncompatibleCase, {}, AllReportFormats(), dir + "/file/sub"),
-            analyzer::kExitInternalError);
-  EXPECT_NE(err_.str().find("ccert: error: cannot write the report: " + dir + "/file/sub: "),
-            std::string::npos)
-      << err_.str();
-}
-
-TEST_F(CheckCommand, WritesTheChosenFormatsAndTheWitnessTrace) {
-  const std::string dir = FreshDir("check_command_md");
-  EXPECT_EQ(Check(testing::kIncompatibleCase, {}, {ReportFormat::kMarkdown}, dir),
-            analyzer::kExitCertified);
-  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.md", "witness_j0.csv"}));
-  EXPECT_EQ(ReadText(dir + "/report.md").rfind("## ❌ Do not deploy: incompatible.", 0), 0u);
 }
 
 }  // namespace

@@ -11,7 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analyzer/check.h"
+#include "constraints/case_file.h"
 #include "reports/json_report.h"
+#include "reports/report_writer.h"
 #include "tests/reports/report_samples.h"
 
 namespace ccert::reports {
@@ -52,23 +55,19 @@ TEST(ReportSchema, AcceptsRealReports) {
       << output;
 }
 
-// What the analyzer writes today, through the command: kind, joint, phase plane, witness,
-// certificate. A field added without the schema fails here.
+// What the analyzer writes today, as `ccert check` renders it: kind, joint, phase plane,
+// witness, certificate. A field added without the schema fails here.
 TEST(ReportSchema, AcceptsWhatCcertCheckWrites) {
   std::vector<std::pair<std::string, std::string>> reports;
   for (const auto& [stem, text] : {std::pair{"compatible", testing::kCompatibleCase},
                                    std::pair{"incompatible", testing::kIncompatibleCase}}) {
-    const std::string dir = FreshDir(std::string("schema_test_check_") + stem);
-    WriteText(dir + "/case.yaml", text);
-    analyzer::CheckOptions options;
-    options.case_path = dir + "/case.yaml";
-    options.report_dir = dir;
+    auto loaded = constraints::LoadCaseString(text, std::string(stem) + ".yaml");
+    ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
+    analyzer::AnalysisOptions options;
     options.time_budget_s = 0.5;
-    options.progress = false;
-    std::ostringstream out, err;
-    RunCheckCommand(options, out, err, {ReportFormat::kJson});
-    ASSERT_EQ(err.str(), "");
-    reports.emplace_back(stem, testing::ReadText(dir + "/report.json"));
+    analyzer::CheckResult result = analyzer::AnalyzeCase(*loaded.value, options);
+    if (result.has_certificate()) result.report.certificate_file = kCertificateFileName;
+    reports.emplace_back(stem, FormatJsonReport(result.report));
   }
   std::string output;
   EXPECT_EQ(Validate(reports, &output), 0) << output;

@@ -1,8 +1,8 @@
-// The `ccert` command line. CLI11 is used here only (it costs ~7 s per including file).
-// Exit codes (DESIGN.md §6): 0 valid / certified, 1 a finding, 2 bad input or usage,
-// 3 inconclusive, 4 internal error. It composes every library (the one file exempt from the
-// layering rule): `check` runs the analyzer and writes the report through reports/.
-// This is the one place that catches: an exception escaping a library is an internal error.
+// The `ccert` command line: parses it (CLI11, used here only: it costs ~7 s per including
+// file) into the option structs of cli/commands.h and runs the subcommand. Exit codes
+// (DESIGN.md §6): 0 valid / certified, 1 a finding, 2 bad input or usage, 3 inconclusive,
+// 4 internal error. This is the one place that catches: an exception escaping a library is
+// an internal error.
 #include <exception>
 #include <iostream>
 #include <string>
@@ -14,10 +14,7 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
 
-#include "analyzer/check.h"
-#include "analyzer/lint.h"
-#include "analyzer/verify_cert.h"
-#include "reports/json_report.h"
+#include "cli/commands.h"
 #include "reports/report_writer.h"
 
 namespace {
@@ -36,7 +33,7 @@ int Run(int argc, char** argv) {
       "lint", "Load and validate a case file, then print the normalised problem");
   lint->add_option("CASE", lint_case, "case file (YAML, ccert: 1)")->required();
 
-  ccert::analyzer::CheckOptions check_options;
+  ccert::cli::CheckCommand check_options;
   CLI::App* check = app.add_subcommand(
       "check", "Run every analysis the case asks for and write the report (exit code: verdict)");
   check->add_option("CASE", check_options.case_path, "case file (YAML, ccert: 1)")->required();
@@ -58,17 +55,19 @@ int Run(int argc, char** argv) {
                    "other verdicts exit 0")
       ->capture_default_str();
   check
-      ->add_option("--time-budget", check_options.time_budget_s,
+      ->add_option("--time-budget", check_options.analysis.time_budget_s,
                    "wall-clock budget [s]; when exhausted the verdict is inconclusive")
       ->check(CLI::PositiveNumber);
   check
-      ->add_option("--max-boxes", check_options.max_boxes,
+      ->add_option("--max-boxes", check_options.analysis.max_boxes,
                    "boxes per proof obligation; when exhausted the verdict is inconclusive (the "
                    "same on every machine, unlike --time-budget)")
       ->check(CLI::Range(1L, 1'000'000'000L));
-  check->add_option("--max-k", check_options.max_k, "largest k of the k-induction")
-      ->check(CLI::Range(1, 8));
-  check->add_option("--bmc-depth", check_options.bmc_depth, "longest witness searched [steps]")
+  check->add_option("--max-k", check_options.analysis.max_k, "largest k of the k-induction")
+      ->check(CLI::Range(1, ccert::analyzer::AnalysisOptions::kMaxK));
+  check
+      ->add_option("--bmc-depth", check_options.analysis.bmc_depth,
+                   "longest witness searched [steps]")
       ->check(CLI::Range(1, 1000000));
 
   std::string verify_case, verify_certificate;
@@ -87,18 +86,17 @@ int Run(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kUsageError;
   }
-  if (lint->parsed()) return ccert::analyzer::RunLint(lint_case, std::cout, std::cerr);
+  if (lint->parsed()) return ccert::cli::RunLint(lint_case, std::cout, std::cerr);
   if (verify->parsed())
-    return ccert::analyzer::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr);
+    return ccert::cli::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr);
   if (check->parsed()) {
-    std::vector<ccert::reports::ReportFormat> chosen;
     std::string error;
-    if (!ccert::reports::ParseReportFormats(formats, &chosen, &error) ||
-        !ccert::reports::ParseFailOn(fail_on, &check_options.fail_on, &error)) {
+    if (!ccert::reports::ParseReportFormats(formats, &check_options.formats, &error) ||
+        !ccert::cli::ParseFailOn(fail_on, &check_options.fail_on, &error)) {
       std::cerr << "ccert check: error: " << error << "\n";
       return kUsageError;
     }
-    return ccert::reports::RunCheckCommand(check_options, std::cout, std::cerr, chosen);
+    return ccert::cli::RunCheck(check_options, std::cout, std::cerr);
   }
   return kUsageError;
 }

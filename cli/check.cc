@@ -1,0 +1,94 @@
+// `ccert check CASE`: loads the case, runs every analysis (analyzer/check.h), prints the
+// summary, writes the report directory (reports/report_writer.h) with the certificate, and
+// turns the overall verdict into the exit code.
+#include <unistd.h>
+
+#include <algorithm>
+#include <ostream>
+
+#include "analyzer/certificate_file.h"
+#include "analyzer/check.h"
+#include "cli/commands.h"
+#include "constraints/case_file.h"
+
+namespace ccert::cli {
+namespace {
+
+std::vector<std::string_view> SplitCommas(std::string_view list) {
+  std::vector<std::string_view> items;
+  while (true) {
+    const size_t comma = list.find(',');
+    items.push_back(list.substr(0, comma));
+    if (comma == std::string_view::npos) return items;
+    list.remove_prefix(comma + 1);
+  }
+}
+
+}  // namespace
+
+std::vector<analyzer::Verdict> CheckCommand::DefaultFailOn() {
+  return {analyzer::Verdict::kIncompatible, analyzer::Verdict::kAsbRequired,
+          analyzer::Verdict::kInvalid, analyzer::Verdict::kInconclusive};
+}
+
+bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts,
+                 std::string* error) {
+  if (list == "none") {
+    verdicts->clear();
+    return true;
+  }
+  const std::vector<analyzer::Verdict>& all = analyzer::AllVerdicts();
+  std::vector<analyzer::Verdict> chosen;
+  for (std::string_view item : SplitCommas(list)) {
+    const auto it = std::find_if(all.begin(), all.end(),
+                                 [&](auto v) { return item == analyzer::VerdictName(v); });
+    if (it == all.end()) {
+      std::string names;
+      for (analyzer::Verdict v : all) names += std::string(analyzer::VerdictName(v)) + ", ";
+      *error = "--fail-on: unknown verdict '" + std::string(item) +
+               "'; valid verdicts: " + names.substr(0, names.size() - 2) +
+               " (comma-separated), or none";
+      return false;
+    }
+    if (std::find(chosen.begin(), chosen.end(), *it) == chosen.end()) chosen.push_back(*it);
+  }
+  *verdicts = std::move(chosen);
+  return true;
+}
+
+int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) {
+  std::string invalid;
+  if (!command.analysis.IsValid(&invalid)) {
+    err << "ccert check: error: " << invalid << "\n";
+    return analyzer::kExitBadInput;
+  }
+  model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(command.case_path);
+  if (!loaded.ok()) {
+    err << loaded.diagnostics.Format();
+    return analyzer::kExitBadInput;
+  }
+  const bool progress = command.progress.value_or(isatty(2) != 0);
+  analyzer::ProgressSink sink;
+  if (progress)
+    sink = [&err](const std::string& line) { err << "\r" << line << "\x1b[K" << std::flush; };
+  analyzer::CheckResult result = analyzer::AnalyzeCase(*loaded.value, command.analysis, sink);
+  if (progress) err << "\r\x1b[K" << std::flush;
+  analyzer::CheckReport& report = result.report;
+  const bool write = !command.report_dir.empty();
+  if (write && result.has_certificate()) report.certificate_file = reports::kCertificateFileName;
+  out << analyzer::FormatCheckSummary(report);
+  if (write) {
+    const std::string certificate =
+        report.certificate_file.empty() ? "" : analyzer::FormatCertificateFile(result.certificate);
+    std::string error;
+    if (!reports::WriteReports(report, certificate, command.report_dir, command.formats, &error)) {
+      err << "ccert: error: cannot write the report: " << error << "\n";
+      return analyzer::kExitInternalError;
+    }
+  }
+  const bool fails = std::find(command.fail_on.begin(), command.fail_on.end(), report.verdict) !=
+                     command.fail_on.end();
+  return fails ? analyzer::ExitCodeOf(report.verdict) : analyzer::kExitCertified;
+}
+
+}  // namespace ccert::cli

@@ -1,0 +1,58 @@
+// The subcommands of `ccert`, one file each: cli/check.cc, cli/lint.cc, cli/verify_cert.cc.
+// cli/main.cc parses the command line (CLI11, only there: it costs ~7 s per including file)
+// into these option structs. cli/ is the one folder that wires analyzer/ and reports/
+// together. Exit codes (DESIGN.md §6): 0 certified / valid, 1 a finding, 2 bad input or usage,
+// 3 inconclusive, 4 internal error.
+#pragma once
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "analyzer/analysis.h"
+#include "analyzer/verdict.h"
+#include "reports/report_writer.h"
+
+namespace ccert::cli {
+
+/// `ccert check CASE [--report-dir DIR] [--format …] [--fail-on …] [budgets]`.
+struct CheckCommand {
+  std::string case_path;
+  std::string report_dir;  // empty: no report is written
+  std::vector<reports::ReportFormat> formats = reports::AllReportFormats();
+  /// Overall verdicts that give their exit code (analyzer::ExitCodeOf); any other verdict
+  /// exits 0. Bad input (2) and internal errors (4) are not verdicts and always give theirs.
+  std::vector<analyzer::Verdict> fail_on = DefaultFailOn();
+  analyzer::AnalysisOptions analysis;
+  /// Progress lines on the error stream: only when it is a terminal (isatty(2)) if unset.
+  std::optional<bool> progress;
+
+  /// incompatible, asb_required, invalid, inconclusive: every verdict that is not certified.
+  static std::vector<analyzer::Verdict> DefaultFailOn();
+};
+
+/// Parses a comma-separated --fail-on list of verdict names ("incompatible,asb_required"), or
+/// "none" for the empty list. On an empty list or an unknown name returns false with `error`
+/// naming the valid ones.
+bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts,
+                 std::string* error);
+
+/// Loads the case (bad input: every diagnostic on `err`, exit 2), runs every analysis,
+/// prints the summary on `out`, writes the report directory when one is given (every format
+/// chosen, the witness CSVs and, when something was proved, certificate.txt: all or nothing)
+/// and returns the exit code of the overall verdict narrowed by fail_on (4 when the report
+/// cannot be written).
+int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err);
+
+/// `ccert lint CASE`: loads and validates the case; valid: prints the normalised problem
+/// (analyzer/lint.h) and returns 0; otherwise every diagnostic on `err` and 2.
+int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err);
+
+/// `ccert verify-cert CASE CERTIFICATE` (analyzer/verify_cert.h): 0 valid and covering the
+/// case, 1 invalid, 2 bad input, 3 valid but partial.
+int RunVerifyCert(const std::string& case_path, const std::string& certificate_path,
+                  std::ostream& out, std::ostream& err);
+
+}  // namespace ccert::cli

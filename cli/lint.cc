@@ -1,0 +1,23 @@
+// `ccert lint CASE`: load, validate, print the normalised problem.
+#include <ostream>
+
+#include "analyzer/lint.h"
+#include "analyzer/verdict.h"
+#include "cli/commands.h"
+#include "constraints/case_file.h"
+
+namespace ccert::cli {
+
+int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err) {
+  model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(case_path);
+  err << loaded.diagnostics.Format();
+  if (!loaded.ok()) {
+    const int errors = loaded.diagnostics.error_count();
+    err << case_path << ": " << errors << " error" << (errors == 1 ? "" : "s") << "\n";
+    return analyzer::kExitBadInput;
+  }
+  out << analyzer::FormatLint(*loaded.value);
+  return analyzer::kExitCertified;
+}
+
+}  // namespace ccert::cli

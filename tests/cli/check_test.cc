@@ -1,0 +1,127 @@
+// `ccert check` as a command: --fail-on parsing and defaults, exit codes on two fast cases,
+// option validation, bad input and write failures, the chosen formats.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "tests/reports/report_samples.h"
+
+namespace ccert::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using analyzer::Verdict;
+using reports::AllReportFormats;
+using reports::ReportFormat;
+namespace testing = reports::testing;
+using testing::FreshDir;
+using testing::ReadText;
+using testing::WriteText;
+
+std::set<std::string> Files(const std::string& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+TEST(FailOn, ParsesVerdictNamesOrNone) {
+  std::vector<Verdict> verdicts;
+  std::string error;
+  ASSERT_TRUE(ParseFailOn("incompatible,asb_required", &verdicts, &error));
+  EXPECT_EQ(verdicts, (std::vector<Verdict>{Verdict::kIncompatible, Verdict::kAsbRequired}));
+  ASSERT_TRUE(ParseFailOn("none", &verdicts, &error));
+  EXPECT_TRUE(verdicts.empty());
+  EXPECT_FALSE(ParseFailOn("incompatible,unsafe", &verdicts, &error));
+  EXPECT_EQ(error,
+            "--fail-on: unknown verdict 'unsafe'; valid verdicts: certified, certified_with_asb, "
+            "incompatible, asb_required, invalid, inconclusive (comma-separated), or none");
+  EXPECT_FALSE(ParseFailOn("", &verdicts, &error));
+}
+
+TEST(FailOn, TheDefaultIsEveryVerdictButTheCertifiedOnes) {
+  EXPECT_EQ(CheckCommand().fail_on,
+            (std::vector<Verdict>{Verdict::kIncompatible, Verdict::kAsbRequired, Verdict::kInvalid,
+                                  Verdict::kInconclusive}));
+}
+
+class Check : public ::testing::Test {
+ protected:
+  // Runs `ccert check` on `case_text`; returns the exit code.
+  int Run(const char* case_text, std::vector<Verdict> fail_on,
+          std::vector<ReportFormat> formats = AllReportFormats(), std::string report_dir = "") {
+    const std::string dir = FreshDir("check_command_case");
+    WriteText(dir + "/case.yaml", case_text);
+    CheckCommand command;
+    command.case_path = dir + "/case.yaml";
+    command.report_dir = report_dir;
+    command.formats = std::move(formats);
+    // The falsification does not need it; the re-analysis stops.
+    command.analysis.time_budget_s = 0.5;
+    command.progress = false;
+    command.fail_on = std::move(fail_on);
+    return RunCheck(command, out_, err_);
+  }
+  std::ostringstream out_, err_;
+};
+
+TEST_F(Check, AFindingExitsOneOnlyWhenItsVerdictIsListed) {
+  const std::vector<Verdict> defaults = CheckCommand::DefaultFailOn();
+  EXPECT_EQ(Run(testing::kIncompatibleCase, defaults), analyzer::kExitFinding) << err_.str();
+  EXPECT_NE(out_.str().find("one_joint_naive ("), std::string::npos);
+  EXPECT_NE(out_.str().find("): incompatible\n"), std::string::npos) << out_.str();
+  EXPECT_EQ(Run(testing::kIncompatibleCase, {Verdict::kIncompatible}), analyzer::kExitFinding);
+  EXPECT_EQ(Run(testing::kIncompatibleCase, {Verdict::kAsbRequired, Verdict::kInconclusive}),
+            analyzer::kExitCertified);
+  EXPECT_EQ(Run(testing::kIncompatibleCase, {}), analyzer::kExitCertified);
+}
+
+TEST_F(Check, ACertifiedCaseExitsZeroWhateverTheList) {
+  EXPECT_EQ(Run(testing::kCompatibleCase, {Verdict::kCertified, Verdict::kInconclusive}),
+            analyzer::kExitCertified)
+      << out_.str();
+  EXPECT_NE(out_.str().find("): certified\n"), std::string::npos) << out_.str();
+}
+
+TEST_F(Check, BadInputAndWriteFailuresIgnoreTheList) {
+  EXPECT_EQ(Run("ccert: 1\nname: [\n", {}), analyzer::kExitBadInput);
+  const std::string dir = FreshDir("check_command_unwritable");
+  WriteText(dir + "/file", "");
+  // The incompatible case: no certificate is written before the report.
+  EXPECT_EQ(Run(testing::kIncompatibleCase, {}, AllReportFormats(), dir + "/file/sub"),
+            analyzer::kExitInternalError);
+  EXPECT_NE(err_.str().find("ccert: error: cannot write the report: " + dir + "/file/sub: "),
+            std::string::npos)
+      << err_.str();
+}
+
+TEST_F(Check, WritesTheChosenFormatsAndTheWitnessTrace) {
+  const std::string dir = FreshDir("check_command_md");
+  EXPECT_EQ(Run(testing::kIncompatibleCase, {}, {ReportFormat::kMarkdown}, dir),
+            analyzer::kExitCertified);
+  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.md", "witness_j0.csv"}));
+  EXPECT_EQ(ReadText(dir + "/report.md").rfind("## ❌ Do not deploy: incompatible.", 0), 0u);
+}
+
+TEST_F(Check, InvalidOptionsAreAUsageError) {
+  CheckCommand command;
+  command.case_path = "/nonexistent/case.yaml";
+  command.analysis.max_k = 0;
+  EXPECT_EQ(RunCheck(command, out_, err_), analyzer::kExitBadInput);
+  EXPECT_EQ(err_.str(), "ccert check: error: max_k must be between 1 and 8, got 0\n");
+}
+
+TEST_F(Check, AMissingCaseFileExitsWithTwo) {
+  CheckCommand command;
+  command.case_path = "/nonexistent/case.yaml";
+  command.progress = false;
+  EXPECT_EQ(RunCheck(command, out_, err_), analyzer::kExitBadInput);
+  EXPECT_NE(err_.str().find("/nonexistent/case.yaml"), std::string::npos) << err_.str();
+}
+
+}  // namespace
+}  // namespace ccert::cli
