@@ -105,8 +105,21 @@ std::shared_ptr<const ProofCache::Proof> ProofCache::Claim(const std::string& ke
   auto [it, inserted] = entries_.try_emplace(key);
   *owner = inserted;
   if (inserted) return nullptr;
-  published_.wait(lock, [&] { return !it->second.pending; });
+  if (it->second.pending) {
+    ++it->second.waiters;
+    waiting_.notify_all();
+    published_.wait(lock, [&] { return !it->second.pending; });
+    --it->second.waiters;
+  }
   return it->second.proof;
+}
+
+void ProofCache::AwaitWaiters(const std::string& key, int count) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  waiting_.wait(lock, [&] {
+    const auto it = entries_.find(key);
+    return it != entries_.end() && it->second.waiters >= count;
+  });
 }
 
 void ProofCache::Publish(const std::string& key, std::shared_ptr<const Proof> proof) {

@@ -48,13 +48,19 @@ class ProofCache {
   /// Ends the search of an owned key: `proof` is null when it was not proved.
   void Publish(const std::string& key, std::shared_ptr<const Proof> proof);
 
+  /// For tests: blocks until `count` callers are blocked in Claim waiting for `key` to be
+  /// published (a waiter counts from the moment it releases the lock to wait until it wakes).
+  void AwaitWaiters(const std::string& key, int count);
+
  private:
   struct Entry {
     bool pending = true;
+    int waiters = 0;  // callers blocked in Claim on this key
     std::shared_ptr<const Proof> proof;
   };
   std::mutex mutex_;
   std::condition_variable published_;
+  std::condition_variable waiting_;  // a caller started waiting (AwaitWaiters)
   std::map<std::string, Entry> entries_;
 };
 

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <atomic>
 #include <string>
 #include <thread>
 #include <vector>
@@ -127,11 +127,18 @@ TEST(ProofCache, ACallerWaitsForTheOneSearchingItsKey) {
   ASSERT_TRUE(owner);
   std::shared_ptr<const ProofCache::Proof> got;
   bool second_owner = true;
-  std::thread waiter([&] { got = cache.Claim("k", &second_owner); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::atomic<bool> returned{false};
+  std::thread waiter([&] {
+    got = cache.Claim("k", &second_owner);
+    returned = true;
+  });
+  // Publish only once the waiter is known to be blocked in Claim: it cannot have returned.
+  cache.AwaitWaiters("k", 1);
+  EXPECT_FALSE(returned);
   ProofNode leaf;
   cache.Publish("k", std::make_shared<const ProofCache::Proof>(ProofCache::Proof{{leaf}, {1}, {}}));
   waiter.join();
+  EXPECT_TRUE(returned);
   EXPECT_FALSE(second_owner);
   ASSERT_NE(got, nullptr);
   EXPECT_EQ(got->tree.size(), 1u);
