@@ -53,15 +53,52 @@ TEST(JointInduction, BrakingAwarePositionLimitIsOneInductive) {
   EXPECT_LE(r.step.min_margin_proved, r.step.min_width_sampled);
 }
 
-TEST(JointInduction, NaivePositionLimitIsNeverProved) {
+// "Not proved" alone is what a prover that always gives up says. With the same options the
+// prover must prove F_P' (the positive control), and on F_P it must search the step
+// obligation to its box budget after proving the bounded check from rest. The engine finds no
+// counterexample to induction for F_P within that budget, so the test builds one itself and
+// checks it with the compiled rows: "not proved" is the right answer, not a give-up.
+TEST(JointInduction, NaivePositionLimitIsNotProvedWithTheBudgetThatProvesTheBrakingAwareOne) {
   const auto schema = OneJointSchema({});
-  const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
-  const JointExtraction ex = ExtractJointSystems(set, schema);
   InductionOptions options;
   options.max_k = 1;
   options.max_boxes = 100000;
-  const InductionResult r = ProveJointCompatibility(set, ex.joints[0], Rest(), options);
+  const auto braking_set = Compile(schema, {Builtin("F_P'"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction braking = ExtractJointSystems(braking_set, schema);
+  const InductionResult proved =
+      ProveJointCompatibility(braking_set, braking.joints[0], Rest(), options);
+  ASSERT_EQ(proved.status, InductionStatus::kProved) << proved.reason;
+  EXPECT_LT(proved.step.boxes, options.max_boxes);
+
+  const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  const JointSystem& system = ex.joints[0];
+  const InductionResult r = ProveJointCompatibility(set, system, Rest(), options);
   EXPECT_NE(r.status, InductionStatus::kProved) << r.reason;
+  EXPECT_FALSE(r.failure_in_base);
+  EXPECT_EQ(r.last_failure.status, BnbStatus::kBudget) << r.reason;
+  EXPECT_GT(r.last_failure.boxes, options.max_boxes);  // it searched, it did not give up
+  EXPECT_EQ(r.bounded_steps, options.bounded_steps);   // proved from rest up to 4 steps
+
+  // A counterexample to induction at k = 1: full speed 3 mm before the limit, the control at
+  // the top of its admissible interval lands on the limit at full speed, where F_P admits
+  // u <= 0 and F_A needs u >= 1.5 - 2 δt.
+  JointRowEvaluator<double> rows(set, system);
+  const double dt = system.dt;
+  const std::array<double, kNumStateDims> before{1.0 - 1.5 * dt, 1.5, 0.0};
+  const AdmissibleInterval now = PointAdmissibleInterval(system, rows.Evaluate(before));
+  ASSERT_LE(now.lower, now.upper);  // admissible now
+  const double u = now.upper;
+  EXPECT_NEAR(u, 1.5, 1e-9);
+  const std::array<double, kNumStateDims> after{before[0] + u * dt, u, (u - before[1]) / dt};
+  for (int d = 0; d < 2; ++d) {  // both states lie in the limits (σ ∈ D)
+    EXPECT_LE(system.limit_lower[static_cast<size_t>(d)], before[static_cast<size_t>(d)]);
+    EXPECT_LE(before[static_cast<size_t>(d)], system.limit_upper[static_cast<size_t>(d)]);
+    EXPECT_LE(system.limit_lower[static_cast<size_t>(d)], after[static_cast<size_t>(d)] + 1e-12);
+    EXPECT_LE(after[static_cast<size_t>(d)], system.limit_upper[static_cast<size_t>(d)] + 1e-12);
+  }
+  const AdmissibleInterval next = PointAdmissibleInterval(system, rows.Evaluate(after));
+  EXPECT_GT(next.lower - next.upper, 1.4);  // empty after the step, by far more than rounding
 }
 
 TEST(JointInduction, NaivePositionLimitIsProvedWhenTheJointStopsInOneStep) {
