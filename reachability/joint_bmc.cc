@@ -152,128 +152,163 @@ void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem&
   w->best_effort_final = s;
 }
 
-BmcResult SearchJointWitness(const constraints::ConstraintSet& set, const JointSystem& system,
-                             const JointInitialBox& initial, const BmcOptions& options) {
-  BmcResult result;
-  result.max_depth = options.max_depth;
-  // Initial points: every corner of the initial box over the tracked dimensions, and its
-  // centre.
+namespace {
+
+// Initial points: the centre of the initial box, and every corner over the tracked dimensions
+// it does not fix (when at most three).
+std::vector<JointState> StartPoints(const JointSystem& system, const JointInitialBox& initial) {
   std::vector<JointState> starts;
-  {
-    std::vector<int> dims;
-    for (int d = 0; d < kNumStateDims; ++d)
-      if (system.tracked[static_cast<size_t>(d)] && !initial.box[static_cast<size_t>(d)].IsPoint())
-        dims.push_back(d);
-    JointState centre;
-    for (int d = 0; d < kNumStateDims; ++d)
-      centre[static_cast<size_t>(d)] = initial.box[static_cast<size_t>(d)].mid();
-    starts.push_back(centre);
-    for (int mask = 0; mask < (1 << dims.size()) && dims.size() <= 3; ++mask) {
-      JointState c = centre;
-      for (size_t i = 0; i < dims.size(); ++i) {
-        const Interval& x = initial.box[static_cast<size_t>(dims[i])];
-        c[static_cast<size_t>(dims[i])] = (mask >> i) & 1 ? x.upper() : x.lower();
-      }
-      starts.push_back(c);
+  std::vector<int> dims;
+  for (int d = 0; d < kNumStateDims; ++d)
+    if (system.tracked[static_cast<size_t>(d)] && !initial.box[static_cast<size_t>(d)].IsPoint())
+      dims.push_back(d);
+  JointState centre;
+  for (int d = 0; d < kNumStateDims; ++d)
+    centre[static_cast<size_t>(d)] = initial.box[static_cast<size_t>(d)].mid();
+  starts.push_back(centre);
+  for (int mask = 0; mask < (1 << dims.size()) && dims.size() <= 3; ++mask) {
+    JointState c = centre;
+    for (size_t i = 0; i < dims.size(); ++i) {
+      const Interval& x = initial.box[static_cast<size_t>(dims[i])];
+      c[static_cast<size_t>(dims[i])] = (mask >> i) & 1 ? x.upper() : x.lower();
+    }
+    starts.push_back(c);
+  }
+  return starts;
+}
+
+// The simulated control strategies from each start, keeping the confirmed witness with the
+// largest overshoot (then the shortest).
+class WitnessSearch {
+ public:
+  WitnessSearch(const constraints::ConstraintSet& set, const JointSystem& system,
+                const BmcOptions& options, BmcResult* result)
+      : set_(set),
+        system_(system),
+        options_(options),
+        result_(result),
+        rows_(set, system),
+        rng_(options.seed) {}
+
+  // The extremal runs from s0, each with its bang-bang variations, then the random runs.
+  void SearchFrom(const JointState& s0) {
+    for (Strategy::Kind kind : {Strategy::kUpper, Strategy::kLower}) {
+      Strategy st;
+      st.kind = kind;
+      const int n = Try(s0, st);
+      BangBangAround(s0, kind, n >= 0 ? n : std::min(options_.max_depth, 2000));
+    }
+    for (int r = 0; r < options_.random_runs; ++r) {
+      if (std::chrono::steady_clock::now() > options_.deadline) break;
+      Strategy st;
+      st.kind = Strategy::kRandom;
+      st.seed = rng_();
+      Try(s0, st);
     }
   }
-  JointRowEvaluator<double> rows(set, system);
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
 
-  // Runs one strategy; returns the number of steps to an empty set, or -1.
-  auto run = [&](const JointState& s0, const Strategy& st, std::vector<double>* controls) {
-    controls->clear();
+ private:
+  // Bang-bang variations around an extremal run of `length` steps (phase adjustments of the
+  // approach).
+  void BangBangAround(const JointState& s0, Strategy::Kind kind, int length) {
+    for (int part = 0; part < 8; ++part) {
+      for (int m = 1; m <= 40; ++m) {
+        if (std::chrono::steady_clock::now() > options_.deadline) break;
+        Strategy bb;
+        bb.kind = Strategy::kBangBang;
+        bb.mirror = kind == Strategy::kLower;
+        bb.a = length * part / 8;
+        bb.m = m;
+        Try(s0, bb);
+      }
+    }
+  }
+
+  // Runs one strategy and considers its path when it meets an empty set; returns its
+  // number of steps, or −1.
+  int Try(const JointState& s0, const Strategy& st) {
+    ++result_->runs;
+    const int n = Run(s0, st);
+    if (n >= 0) Consider(s0, st);
+    return n;
+  }
+
+  // Runs one strategy into controls_; returns the number of steps to an empty set, or -1.
+  int Run(const JointState& s0, const Strategy& st) {
+    controls_.clear();
     JointState s = s0;
     std::mt19937_64 local(st.seed);
     int still = 0;
-    for (int k = 0; k <= options.max_depth; ++k) {
-      const AdmissibleInterval ai = PointAdmissibleInterval(system, rows.Evaluate(s));
+    for (int k = 0; k <= options_.max_depth; ++k) {
+      const AdmissibleInterval ai = PointAdmissibleInterval(system_, rows_.Evaluate(s));
       if (ai.empty()) return k;
-      if (k == options.max_depth) break;
-      bool at_upper = true;
-      double u = 0.0;
-      switch (st.kind) {
-        case Strategy::kUpper:
-          u = ai.upper;
-          break;
-        case Strategy::kLower:
-          at_upper = false;
-          u = ai.lower;
-          break;
-        case Strategy::kBangBang:
-          at_upper = (k >= st.a && k < st.a + st.m) ? st.mirror : !st.mirror;
-          u = at_upper ? ai.upper : ai.lower;
-          break;
-        case Strategy::kRandom: {
-          const double r = uniform(local);
-          u = r < 0.35 ? ai.lower : r < 0.7 ? ai.upper : ai.lower + uniform(local) * ai.width();
-          break;
-        }
-      }
-      (void)at_upper;
+      if (k == options_.max_depth) break;
+      double u = Control(st, k, ai, &local);
       if (!std::isfinite(u)) return -1;
       u = Inside(u, ai);
-      controls->push_back(u);
-      const JointState next = Step(s, u, system.dt);
+      controls_.push_back(u);
+      const JointState next = Step(s, u, system_.dt);
       still = (next == s) ? still + 1 : 0;
       if (still >= 3) return -1;  // stationary: nothing more happens on this path
       s = next;
     }
     return -1;
-  };
+  }
 
-  auto consider = [&](const JointState& s0, const Strategy& st,
-                      const std::vector<double>& controls) {
-    JointWitness w;
-    w.states = {s0};
-    w.controls = controls;
-    w.strategy = st.Name();
-    if (!ReplayWitness(set, system, &w)) return;
-    ComputeBestEffort(set, system, &w);
-    const bool better = !result.found || w.overshoot > result.witness.overshoot ||
-                        (w.overshoot == result.witness.overshoot &&
-                         w.controls.size() < result.witness.controls.size());
-    if (better) {
-      result.found = true;
-      result.witness = std::move(w);
-    }
-  };
-
-  std::vector<double> controls;
-  for (const JointState& s0 : starts) {
-    for (Strategy::Kind kind : {Strategy::kUpper, Strategy::kLower}) {
-      Strategy st;
-      st.kind = kind;
-      ++result.runs;
-      const int n = run(s0, st, &controls);
-      if (n >= 0) consider(s0, st, controls);
-      // Bang-bang variations around this extremal run (phase adjustments of the approach).
-      const int length = n >= 0 ? n : std::min(options.max_depth, 2000);
-      for (int part = 0; part < 8; ++part) {
-        for (int m = 1; m <= 40; ++m) {
-          if (std::chrono::steady_clock::now() > options.deadline) break;
-          Strategy bb;
-          bb.kind = Strategy::kBangBang;
-          bb.mirror = kind == Strategy::kLower;
-          bb.a = length * part / 8;
-          bb.m = m;
-          ++result.runs;
-          const int nb = run(s0, bb, &controls);
-          if (nb >= 0) consider(s0, bb, controls);
-        }
+  // The control of strategy `st` at step k in [L, U] (before Inside).
+  double Control(const Strategy& st, int k, const AdmissibleInterval& ai, std::mt19937_64* local) {
+    switch (st.kind) {
+      case Strategy::kUpper:
+        return ai.upper;
+      case Strategy::kLower:
+        return ai.lower;
+      case Strategy::kBangBang: {
+        const bool at_upper = (k >= st.a && k < st.a + st.m) ? st.mirror : !st.mirror;
+        return at_upper ? ai.upper : ai.lower;
+      }
+      case Strategy::kRandom: {
+        const double r = uniform_(*local);
+        return r < 0.35 ? ai.lower : r < 0.7 ? ai.upper : ai.lower + uniform_(*local) * ai.width();
       }
     }
-    for (int r = 0; r < options.random_runs; ++r) {
-      if (std::chrono::steady_clock::now() > options.deadline) break;
-      Strategy st;
-      st.kind = Strategy::kRandom;
-      st.seed = rng();
-      ++result.runs;
-      const int n = run(s0, st, &controls);
-      if (n >= 0) consider(s0, st, controls);
+    return 0.0;
+  }
+
+  void Consider(const JointState& s0, const Strategy& st) {
+    JointWitness w;
+    w.states = {s0};
+    w.controls = controls_;
+    w.strategy = st.Name();
+    if (!ReplayWitness(set_, system_, &w)) return;
+    ComputeBestEffort(set_, system_, &w);
+    const bool better = !result_->found || w.overshoot > result_->witness.overshoot ||
+                        (w.overshoot == result_->witness.overshoot &&
+                         w.controls.size() < result_->witness.controls.size());
+    if (better) {
+      result_->found = true;
+      result_->witness = std::move(w);
     }
   }
+
+  const constraints::ConstraintSet& set_;
+  const JointSystem& system_;
+  const BmcOptions& options_;
+  BmcResult* result_;
+  JointRowEvaluator<double> rows_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::vector<double> controls_;
+};
+
+}  // namespace
+
+BmcResult SearchJointWitness(const constraints::ConstraintSet& set, const JointSystem& system,
+                             const JointInitialBox& initial, const BmcOptions& options) {
+  BmcResult result;
+  result.max_depth = options.max_depth;
+  const std::vector<JointState> starts = StartPoints(system, initial);
+  WitnessSearch search(set, system, options, &result);
+  for (const JointState& s0 : starts) search.SearchFrom(s0);
   result.description = std::to_string(result.runs) +
                        " control sequences (extremal, bang-bang with two switches, seeded "
                        "random) of up to " +
