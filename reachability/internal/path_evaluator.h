@@ -159,13 +159,43 @@ class PathEvaluator {
   // coefficient of undecided sign, or a side unbounded).
   bool ControlRange(const std::array<T, kNumStateDims>& s, int step, const Cases& cases, T* lo,
                     T* hi) {
-    const auto& values = rows_.Evaluate(s);
     const int forced_lo = cases.lower[static_cast<size_t>(step)];
     const int forced_hi = cases.upper[static_cast<size_t>(step)];
+    const RangeScan scan = ScanRows(rows_.Evaluate(s), forced_lo, forced_hi, lo, hi);
+    // Forced cases: the bound is the forced row's; the others lie beyond it (hypotheses).
+    if (forced_lo >= 0 && !ForceBindingRow(forced_lo, false, lo)) return false;
+    if (forced_hi >= 0 && !ForceBindingRow(forced_hi, true, hi)) return false;
+    if (scan.any_unknown_hi && scan.have_hi)
+      *hi = T(std::min(hi->lower(), scan.hi_unknown_lower), hi->upper());
+    if (scan.any_unknown_lo && scan.have_lo)
+      *lo = T(lo->lower(), std::max(lo->upper(), scan.lo_unknown_upper));
+    if (!scan.ok || !scan.have_lo || !scan.have_hi) return false;
+    if (!std::isfinite(lo->lower()) || !std::isfinite(hi->upper())) return false;
+    if (undecided_step < 0 && splittable_) {
+      if (scan.lo_undecided && forced_lo < 0) {
+        undecided_step = step;
+        undecided_side = -1;
+      } else if (scan.hi_undecided && forced_hi < 0) {
+        undecided_step = step;
+        undecided_side = 1;
+      }
+    }
+    gaps_.push_back(*lo - *hi);
+    return true;
+  }
+
+  // What the scan of one step's rows found besides the running bounds *lo, *hi (the bounds of
+  // the rows certainly active; a side whose row is forced is left to ForceBindingRow).
+  struct RangeScan {
     bool have_lo = false, have_hi = false, ok = true;
-    bool lo_undecided = false, hi_undecided = false;
+    bool lo_undecided = false, hi_undecided = false;  // two active bounds overlap: a kink
     bool any_unknown_lo = false, any_unknown_hi = false;
-    double hi_unknown_lower = kInf, lo_unknown_upper = -kInf;
+    double hi_unknown_lower = kInf, lo_unknown_upper = -kInf;  // rows of undecided guard
+  };
+  // Fills bounds_ (b / a of every row with a coefficient of decided sign) and the scan.
+  RangeScan ScanRows(const std::vector<JointRowValue<T>>& values, int forced_lo, int forced_hi,
+                     T* lo, T* hi) {
+    RangeScan scan;
     for (size_t k = 0; k < values.size(); ++k) {
       const JointRowValue<T>& v = values[k];
       bounds_[k].valid = false;
@@ -178,62 +208,45 @@ class PathEvaluator {
         continue;
       }
       if (!(al > 0.0) && !(au < 0.0)) {
-        ok = false;
+        scan.ok = false;
         continue;
       }
       const T bound = v.b / v.a;
       bounds_[k] = {true, al > 0.0, bound};
       if (al > 0.0) {
         if (v.active == constraints::Truth::kTrue) {
-          if (have_hi && !(bound.upper() <= hi->lower() || hi->upper() <= bound.lower()))
-            hi_undecided = true;
-          if (forced_hi < 0) *hi = have_hi ? fmin(*hi, bound) : bound;
-          have_hi = true;
+          if (scan.have_hi && !(bound.upper() <= hi->lower() || hi->upper() <= bound.lower()))
+            scan.hi_undecided = true;
+          if (forced_hi < 0) *hi = scan.have_hi ? fmin(*hi, bound) : bound;
+          scan.have_hi = true;
         } else {
-          any_unknown_hi = true;
-          hi_unknown_lower = std::min(hi_unknown_lower, bound.lower());
+          scan.any_unknown_hi = true;
+          scan.hi_unknown_lower = std::min(scan.hi_unknown_lower, bound.lower());
         }
       } else {
         if (v.active == constraints::Truth::kTrue) {
-          if (have_lo && !(bound.lower() >= lo->upper() || lo->lower() >= bound.upper()))
-            lo_undecided = true;
-          if (forced_lo < 0) *lo = have_lo ? fmax(*lo, bound) : bound;
-          have_lo = true;
+          if (scan.have_lo && !(bound.lower() >= lo->upper() || lo->lower() >= bound.upper()))
+            scan.lo_undecided = true;
+          if (forced_lo < 0) *lo = scan.have_lo ? fmax(*lo, bound) : bound;
+          scan.have_lo = true;
         } else {
-          any_unknown_lo = true;
-          lo_unknown_upper = std::max(lo_unknown_upper, bound.upper());
+          scan.any_unknown_lo = true;
+          scan.lo_unknown_upper = std::max(scan.lo_unknown_upper, bound.upper());
         }
       }
     }
-    // Forced cases: the bound is the forced row's; the others lie beyond it (hypotheses).
-    if (forced_lo >= 0) {
-      const auto& f = bounds_[static_cast<size_t>(forced_lo)];
-      if (!f.valid || f.upper) return false;
-      *lo = f.value;
-      for (const auto& b : bounds_)
-        if (b.valid && !b.upper && &b != &f) gaps_.push_back(b.value - *lo);
-    }
-    if (forced_hi >= 0) {
-      const auto& f = bounds_[static_cast<size_t>(forced_hi)];
-      if (!f.valid || !f.upper) return false;
-      *hi = f.value;
-      for (const auto& b : bounds_)
-        if (b.valid && b.upper && &b != &f) gaps_.push_back(*hi - b.value);
-    }
-    if (any_unknown_hi && have_hi) *hi = T(std::min(hi->lower(), hi_unknown_lower), hi->upper());
-    if (any_unknown_lo && have_lo) *lo = T(lo->lower(), std::max(lo->upper(), lo_unknown_upper));
-    if (!ok || !have_lo || !have_hi) return false;
-    if (!std::isfinite(lo->lower()) || !std::isfinite(hi->upper())) return false;
-    if (undecided_step < 0 && splittable_) {
-      if (lo_undecided && forced_lo < 0) {
-        undecided_step = step;
-        undecided_side = -1;
-      } else if (hi_undecided && forced_hi < 0) {
-        undecided_step = step;
-        undecided_side = 1;
-      }
-    }
-    gaps_.push_back(*lo - *hi);
+    return scan;
+  }
+
+  // The bound of side `upper` is the forced row's: *bound = its b / a, and every other row of
+  // that side lying beyond it becomes a hypothesis. False when the row is not of that side.
+  bool ForceBindingRow(int forced, bool upper, T* bound) {
+    const auto& f = bounds_[static_cast<size_t>(forced)];
+    if (!f.valid || f.upper != upper) return false;
+    *bound = f.value;
+    for (const auto& b : bounds_)
+      if (b.valid && b.upper == upper && &b != &f)
+        gaps_.push_back(upper ? *bound - b.value : b.value - *bound);
     return true;
   }
 
