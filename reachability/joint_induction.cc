@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "reachability/internal/box_store.h"
 #include "reachability/internal/obligation_search.h"
@@ -202,6 +203,32 @@ void SetBaseFailure(const constraints::ConstraintSet& set, int m_base, BnbOutcom
   result->last_failure = std::move(base);
 }
 
+// The verdict of a step obligation at k that was not proved. A counterexample to induction
+// (kNotInductive) lets the caller try k + 1; anything else ends the induction.
+void SetStepFailure(const constraints::ConstraintSet& set, int k, BnbOutcome step,
+                    InductionResult* result) {
+  result->failure_in_base = false;
+  if (step.status == BnbStatus::kCounterexample) {
+    result->status = InductionStatus::kNotInductive;
+    result->reason = "counterexample to induction at k = " + std::to_string(k) + " (" +
+                     DescribeConclusion(set, step.failing) + " fails)";
+  } else if (step.status == BnbStatus::kTight) {
+    result->status = InductionStatus::kTight;
+    result->reason = "tight: margin 0 within rounding (" + DescribeConclusion(set, step.failing) +
+                     " is 0 at a state of the induction step)";
+  } else if (step.status == BnbStatus::kBudget) {
+    result->status = InductionStatus::kInconclusive;
+    result->reason =
+        "time or box budget exhausted in the induction step at k = " + std::to_string(k);
+  } else {
+    result->status = InductionStatus::kInconclusive;
+    result->reason =
+        "undecided box at the resolution limit in the induction step at k = " + std::to_string(k) +
+        " (" + DescribeConclusion(set, step.failing) + ")";
+  }
+  result->last_failure = std::move(step);
+}
+
 // The complete bounded check after an induction that did not prove the set: base
 // obligations from the one after the last proved, up to options.bounded_steps (and the
 // jet's dimensions). Only a real violation changes the verdict; a tight, undecided or
@@ -273,28 +300,8 @@ InductionResult ProveJointCompatibility(const constraints::ConstraintSet& set,
       result.base = std::move(bases);
       return result;
     }
-    result.last_failure = step;
-    result.failure_in_base = false;
-    if (step.status == BnbStatus::kCounterexample) {
-      result.status = InductionStatus::kNotInductive;
-      result.reason = "counterexample to induction at k = " + std::to_string(k) + " (" +
-                      DescribeConclusion(set, step.failing) + " fails)";
-      continue;
-    }
-    if (step.status == BnbStatus::kTight) {
-      result.status = InductionStatus::kTight;
-      result.reason = "tight: margin 0 within rounding (" + DescribeConclusion(set, step.failing) +
-                      " is 0 at a state of the induction step)";
-    } else if (step.status == BnbStatus::kBudget) {
-      result.status = InductionStatus::kInconclusive;
-      result.reason =
-          "time or box budget exhausted in the induction step at k = " + std::to_string(k);
-    } else {
-      result.status = InductionStatus::kInconclusive;
-      result.reason = "undecided box at the resolution limit in the induction step at k = " +
-                      std::to_string(k) + " (" + DescribeConclusion(set, step.failing) + ")";
-    }
-    break;
+    SetStepFailure(set, k, std::move(step), &result);
+    if (result.status != InductionStatus::kNotInductive) break;  // k + 1 only after a CTI
   }
   ExtendBoundedCheck(set, system, initial, options, &result);
   return result;
