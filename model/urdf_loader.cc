@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -61,8 +62,18 @@ class UrdfReader {
   bool Numbers(const TiXmlElement* element, const char* name, int count, bool required,
                const std::string& owner, double* out);
   bool ReadOrigin(const TiXmlElement* parent, const std::string& owner, Eigen::Isometry3d* origin);
-  void ScanLink(TiXmlElement* element);
-  void ScanJoint(TiXmlElement* element);
+  // Steps of Read: the XML document and its <robot>, our scan of links and joints (with the
+  // link indices by name), urdfdom's parse, and one joint from what urdfdom read.
+  const TiXmlElement* ParseDocument(TiXmlDocument* document);
+  std::map<std::string, int> ScanRobot(const TiXmlElement* robot);
+  urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const TiXmlDocument& document,
+                                                 const SourceLocation& robot_where);
+  SourceLocation CitedElement(const std::string& text, const SourceLocation& robot_where) const;
+  struct JointInfo;
+  std::optional<Joint> MakeJoint(const JointInfo& info, const urdf::ModelInterface& urdf,
+                                 const std::map<std::string, int>& link_index);
+  void ScanLink(const TiXmlElement* element);
+  void ScanJoint(const TiXmlElement* element);
   void ReadCollision(const TiXmlElement* element, const std::string& link_name,
                      std::vector<CollisionElement>* collisions);
   std::string ResolveMesh(const std::string& filename) const;
@@ -223,7 +234,7 @@ void UrdfReader::ReadCollision(const TiXmlElement* element, const std::string& l
   collisions->push_back(std::move(collision));
 }
 
-void UrdfReader::ScanLink(TiXmlElement* element) {
+void UrdfReader::ScanLink(const TiXmlElement* element) {
   const char* name = element->Attribute("name");
   if (name == nullptr || *name == '\0') {
     Error(element, "<link> has no 'name' attribute");
@@ -237,7 +248,7 @@ void UrdfReader::ScanLink(TiXmlElement* element) {
   links_.push_back(std::move(info));
 }
 
-void UrdfReader::ScanJoint(TiXmlElement* element) {
+void UrdfReader::ScanJoint(const TiXmlElement* element) {
   const char* name_attr = element->Attribute("name");
   if (name_attr == nullptr || *name_attr == '\0') {
     Error(element, "<joint> has no 'name' attribute");
@@ -293,27 +304,56 @@ void UrdfReader::ScanJoint(TiXmlElement* element) {
 
 LoadResult<RobotModel> UrdfReader::Read() {
   TiXmlDocument document;
-  document.SetTabSize(1);
-  document.Parse(xml_.c_str(), nullptr, TIXML_ENCODING_UTF8);
-  if (document.Error()) {
-    const SourceLocation where{file_name_, document.ErrorRow(), document.ErrorCol()};
-    builder_.Error(where, std::string("malformed XML: ") + document.ErrorDesc(),
-                   &result_.diagnostics);
-    return std::move(result_);
+  const TiXmlElement* robot = ParseDocument(&document);
+  if (robot == nullptr) return std::move(result_);
+  const SourceLocation robot_where = At(robot);
+  const std::string robot_name = robot->Attribute("name");
+  const std::map<std::string, int> link_index = ScanRobot(robot);
+  if (result_.diagnostics.has_errors()) return std::move(result_);
+  const urdf::ModelInterfaceSharedPtr urdf = ParseWithUrdfdom(document, robot_where);
+  if (urdf == nullptr) return std::move(result_);
+  builder_ = RobotModelBuilder(robot_name, file_name_, xml_);
+  for (LinkInfo& info : links_) {
+    Link link;
+    link.name = info.name;
+    link.collisions = std::move(info.collisions);
+    link.where = At(info.element);
+    builder_.AddLink(std::move(link));
   }
-  TiXmlElement* robot = document.RootElement();
+  for (const JointInfo& info : joints_) {
+    std::optional<Joint> joint = MakeJoint(info, *urdf, link_index);
+    if (joint) builder_.AddJoint(std::move(*joint));
+  }
+  if (result_.diagnostics.has_errors()) return std::move(result_);
+  result_.value = builder_.Build(selection_, robot_where, &result_.diagnostics);
+  return std::move(result_);
+}
+
+const TiXmlElement* UrdfReader::ParseDocument(TiXmlDocument* document) {
+  document->SetTabSize(1);
+  document->Parse(xml_.c_str(), nullptr, TIXML_ENCODING_UTF8);
+  if (document->Error()) {
+    const SourceLocation where{file_name_, document->ErrorRow(), document->ErrorCol()};
+    builder_.Error(where, std::string("malformed XML: ") + document->ErrorDesc(),
+                   &result_.diagnostics);
+    return nullptr;
+  }
+  const TiXmlElement* robot = document->RootElement();
   if (robot == nullptr || robot->ValueStr() != "robot") {
     const SourceLocation where = robot == nullptr ? SourceLocation{file_name_, 0, 0} : At(robot);
     builder_.Error(where, "the root element must be <robot>", &result_.diagnostics);
-    return std::move(result_);
+    return nullptr;
   }
-  const SourceLocation robot_where = At(robot);
   const char* robot_name = robot->Attribute("name");
   if (robot_name == nullptr || *robot_name == '\0') {
     Error(robot, "<robot> has no 'name' attribute");
-    return std::move(result_);
+    return nullptr;
   }
-  for (TiXmlElement* child = robot->FirstChildElement(); child != nullptr;
+  return robot;
+}
+
+std::map<std::string, int> UrdfReader::ScanRobot(const TiXmlElement* robot) {
+  for (const TiXmlElement* child = robot->FirstChildElement(); child != nullptr;
        child = child->NextSiblingElement()) {
     if (child->ValueStr() == "link") ScanLink(child);
     if (child->ValueStr() == "joint") ScanJoint(child);
@@ -339,9 +379,12 @@ LoadResult<RobotModel> UrdfReader::Read() {
       }
     }
   }
-  if (result_.diagnostics.has_errors()) return std::move(result_);
+  return link_index;
+}
 
-  // urdfdom parses joints and the tree from a copy without the elements read above.
+urdf::ModelInterfaceSharedPtr UrdfReader::ParseWithUrdfdom(const TiXmlDocument& document,
+                                                           const SourceLocation& robot_where) {
+  // urdfdom parses joints and the tree from a copy without the elements read by ScanRobot.
   TiXmlDocument stripped(document);
   for (TiXmlElement* link = stripped.RootElement()->FirstChildElement("link"); link != nullptr;
        link = link->NextSiblingElement("link")) {
@@ -360,103 +403,96 @@ LoadResult<RobotModel> UrdfReader::Read() {
     console_bridge::restorePreviousOutputHandler();
   }
   for (const auto& [level, text] : handler.messages) {
-    // urdfdom names the element in brackets ("joint [j2]"): cite it when we know it.
-    SourceLocation where = robot_where;
-    const size_t open = text.rfind('[');
-    const size_t close = text.rfind(']');
-    if (open != std::string::npos && close != std::string::npos && close > open) {
-      const std::string name = text.substr(open + 1, close - open - 1);
-      for (const JointInfo& joint : joints_) {
-        if (joint.name == name) where = At(joint.element);
-      }
-      if (where.line == robot_where.line && where.column == robot_where.column) {
-        for (const LinkInfo& link : links_) {
-          if (link.name == name) where = At(link.element);
-        }
-      }
-    }
+    const SourceLocation where = CitedElement(text, robot_where);
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
       builder_.Error(where, "urdfdom: " + text, &result_.diagnostics);
     } else {
       result_.diagnostics.Warning(where, "urdfdom: " + text, builder_.SourceLine(where));
     }
   }
-  if (urdf == nullptr) {
-    if (!result_.diagnostics.has_errors()) {
-      builder_.Error(robot_where, "urdfdom could not parse the robot", &result_.diagnostics);
-    }
-    return std::move(result_);
+  if (urdf == nullptr && !result_.diagnostics.has_errors()) {
+    builder_.Error(robot_where, "urdfdom could not parse the robot", &result_.diagnostics);
   }
+  return urdf;
+}
 
-  builder_ = RobotModelBuilder(robot_name, file_name_, xml_);
-  for (LinkInfo& info : links_) {
-    Link link;
-    link.name = info.name;
-    link.collisions = std::move(info.collisions);
-    link.where = At(info.element);
-    builder_.AddLink(std::move(link));
+SourceLocation UrdfReader::CitedElement(const std::string& text,
+                                        const SourceLocation& robot_where) const {
+  // urdfdom names the element in brackets ("joint [j2]"): cite it when we know it.
+  SourceLocation where = robot_where;
+  const size_t open = text.rfind('[');
+  const size_t close = text.rfind(']');
+  if (open == std::string::npos || close == std::string::npos || close <= open) return where;
+  const std::string name = text.substr(open + 1, close - open - 1);
+  for (const JointInfo& joint : joints_) {
+    if (joint.name == name) where = At(joint.element);
   }
-  for (const JointInfo& info : joints_) {
-    const auto found = urdf->joints_.find(info.name);
-    if (found == urdf->joints_.end() || found->second == nullptr) {
-      Error(info.element, "joint " + Quoted(info.name) + " was not parsed by urdfdom");
-      continue;
+  if (where.line == robot_where.line && where.column == robot_where.column) {
+    for (const LinkInfo& link : links_) {
+      if (link.name == name) where = At(link.element);
     }
-    const urdf::Joint& source = *found->second;
-    Joint joint;
-    joint.name = info.name;
-    joint.where = At(info.element);
-    joint.parent_link = link_index.at(info.parent);
-    joint.child_link = link_index.at(info.child);
-    switch (source.type) {
-      case urdf::Joint::REVOLUTE:
-        joint.type = JointType::kRevolute;
-        break;
-      case urdf::Joint::CONTINUOUS:
-        joint.type = JointType::kContinuous;
-        break;
-      case urdf::Joint::PRISMATIC:
-        joint.type = JointType::kPrismatic;
-        break;
-      case urdf::Joint::FIXED:
-        joint.type = JointType::kFixed;
-        break;
-      default:
-        Error(info.element, "joint " + Quoted(info.name) + " has an unsupported type");
-        continue;
-    }
-    const urdf::Pose& pose = source.parent_to_joint_origin_transform;
-    joint.origin.setIdentity();
-    joint.origin.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-    joint.origin.linear() =
-        Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-            .normalized()
-            .toRotationMatrix();
-    joint.axis = Eigen::Vector3d(source.axis.x, source.axis.y, source.axis.z);
-    const TiXmlElement* axis_element = info.element->FirstChildElement("axis");
-    CheckAndNormaliseAxis(builder_, joint.name, joint.type, &joint.axis,
-                          At(axis_element != nullptr ? axis_element : info.element),
-                          &result_.diagnostics);
-    const TiXmlElement* limit_element = info.element->FirstChildElement("limit");
-    if (source.limits != nullptr && limit_element != nullptr && joint.type != JointType::kFixed) {
-      JointLimits& limits = joint.limits;
-      if (joint.type != JointType::kContinuous) {
-        limits.lower = source.limits->lower;
-        limits.upper = source.limits->upper;
-        limits.has_position = true;
-      }
-      limits.velocity = source.limits->velocity;
-      limits.effort = source.limits->effort;
-      limits.has_velocity = true;
-      limits.has_effort = true;
-      CheckJointLimits(builder_, joint.name, joint.type, limits, At(limit_element),
-                       &result_.diagnostics);
-    }
-    builder_.AddJoint(std::move(joint));
   }
-  if (result_.diagnostics.has_errors()) return std::move(result_);
-  result_.value = builder_.Build(selection_, robot_where, &result_.diagnostics);
-  return std::move(result_);
+  return where;
+}
+
+std::optional<Joint> UrdfReader::MakeJoint(const JointInfo& info, const urdf::ModelInterface& urdf,
+                                           const std::map<std::string, int>& link_index) {
+  const auto found = urdf.joints_.find(info.name);
+  if (found == urdf.joints_.end() || found->second == nullptr) {
+    Error(info.element, "joint " + Quoted(info.name) + " was not parsed by urdfdom");
+    return std::nullopt;
+  }
+  const urdf::Joint& source = *found->second;
+  Joint joint;
+  joint.name = info.name;
+  joint.where = At(info.element);
+  joint.parent_link = link_index.at(info.parent);
+  joint.child_link = link_index.at(info.child);
+  switch (source.type) {
+    case urdf::Joint::REVOLUTE:
+      joint.type = JointType::kRevolute;
+      break;
+    case urdf::Joint::CONTINUOUS:
+      joint.type = JointType::kContinuous;
+      break;
+    case urdf::Joint::PRISMATIC:
+      joint.type = JointType::kPrismatic;
+      break;
+    case urdf::Joint::FIXED:
+      joint.type = JointType::kFixed;
+      break;
+    default:
+      Error(info.element, "joint " + Quoted(info.name) + " has an unsupported type");
+      return std::nullopt;
+  }
+  const urdf::Pose& pose = source.parent_to_joint_origin_transform;
+  joint.origin.setIdentity();
+  joint.origin.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  joint.origin.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
+  joint.axis = Eigen::Vector3d(source.axis.x, source.axis.y, source.axis.z);
+  const TiXmlElement* axis_element = info.element->FirstChildElement("axis");
+  CheckAndNormaliseAxis(builder_, joint.name, joint.type, &joint.axis,
+                        At(axis_element != nullptr ? axis_element : info.element),
+                        &result_.diagnostics);
+  const TiXmlElement* limit_element = info.element->FirstChildElement("limit");
+  if (source.limits != nullptr && limit_element != nullptr && joint.type != JointType::kFixed) {
+    JointLimits& limits = joint.limits;
+    if (joint.type != JointType::kContinuous) {
+      limits.lower = source.limits->lower;
+      limits.upper = source.limits->upper;
+      limits.has_position = true;
+    }
+    limits.velocity = source.limits->velocity;
+    limits.effort = source.limits->effort;
+    limits.has_velocity = true;
+    limits.has_effort = true;
+    CheckJointLimits(builder_, joint.name, joint.type, limits, At(limit_element),
+                     &result_.diagnostics);
+  }
+  return joint;
 }
 
 }  // namespace
