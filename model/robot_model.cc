@@ -181,103 +181,123 @@ std::optional<RobotModel> RobotModelBuilder::Build(const ActiveJointSelection& s
 void RobotModelBuilder::ApplySelection(const ActiveJointSelection& selection,
                                        const SourceLocation& robot_where,
                                        Diagnostics* diagnostics) {
-  const std::vector<Link>& links = model_.links_;
-  const std::vector<Joint>& joints = model_.joints_;
   // A selection written elsewhere (a case file) cites its own place; without one, the
   // diagnostics name the robot file only (no line: the selection is not written there).
   const SourceLocation where =
       selection.where.file.empty() ? SourceLocation{robot_where.file, 0, 0} : selection.where;
-  auto link_names = [&] {
-    std::vector<std::string> names;
-    for (const Link& link : links) names.push_back(link.name);
-    return JoinNames(names);
-  };
-  auto movable_joint_names = [&] {
-    std::vector<std::string> names;
-    for (const Joint& joint : joints) {
-      if (IsMovable(joint.type)) names.push_back(joint.name);
-    }
-    return JoinNames(names);
-  };
   const int errors_before = diagnostics->error_count();
+  std::optional<std::vector<int>> active = SelectActiveJoints(selection, where, diagnostics);
+  if (!active) return;
+  model_.active_joints_ = *active;
+  model_.dof_of_joint_.assign(model_.joints_.size(), -1);
+  for (size_t dof = 0; dof < active->size(); ++dof)
+    model_.dof_of_joint_[(*active)[dof]] = static_cast<int>(dof);
+  const std::set<int> locked = ApplyLockedPositions(selection, where, diagnostics);
+  if (diagnostics->error_count() > errors_before) return;
+  CheckDefaultLockedPositions(locked, where, diagnostics);
+}
 
+std::string RobotModelBuilder::MovableJointNames() const {
+  std::vector<std::string> names;
+  for (const Joint& joint : model_.joints_) {
+    if (IsMovable(joint.type)) names.push_back(joint.name);
+  }
+  return JoinNames(names);
+}
+
+std::vector<int> RobotModelBuilder::PathJoints(int link) const {
+  const std::vector<Link>& links = model_.links_;
+  const std::vector<Joint>& joints = model_.joints_;
+  std::vector<int> path;
+  for (int current = link; links[current].parent_joint >= 0;) {
+    const int j = links[current].parent_joint;
+    if (IsMovable(joints[j].type)) path.push_back(j);
+    current = joints[j].parent_link;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::optional<std::vector<int>> RobotModelBuilder::SelectActiveJoints(
+    const ActiveJointSelection& selection, const SourceLocation& where, Diagnostics* diagnostics) {
+  const std::vector<Link>& links = model_.links_;
+  const std::vector<Joint>& joints = model_.joints_;
   int tip = -1;
   if (!selection.tip_link.empty()) {
     tip = model_.FindLink(selection.tip_link);
     if (tip < 0) {
-      Error(where,
-            "unknown tip link " + Quoted(selection.tip_link) + "; the links are: " + link_names(),
-            diagnostics);
+      std::vector<std::string> names;
+      for (const Link& link : links) names.push_back(link.name);
+      Error(
+          where,
+          "unknown tip link " + Quoted(selection.tip_link) + "; the links are: " + JoinNames(names),
+          diagnostics);
     }
   }
-  // Movable joints from the root to `link`, root first.
-  auto path_joints = [&](int link) {
-    std::vector<int> path;
-    for (int current = link; links[current].parent_joint >= 0;) {
-      const int j = links[current].parent_joint;
-      if (IsMovable(joints[j].type)) path.push_back(j);
-      current = joints[j].parent_link;
-    }
-    std::reverse(path.begin(), path.end());
-    return path;
-  };
-
+  if (!selection.active_joints.empty())
+    return ListedActiveJoints(selection, tip, where, diagnostics);
+  if (tip >= 0) return PathJoints(tip);
   std::vector<int> active;
-  if (!selection.active_joints.empty()) {
-    std::set<int> seen;
-    for (const std::string& name : selection.active_joints) {
-      const int j = model_.FindJoint(name);
-      if (j < 0) {
-        Error(where,
-              "unknown active joint " + Quoted(name) +
-                  "; the movable joints are: " + movable_joint_names(),
-              diagnostics);
-        continue;
-      }
-      if (!IsMovable(joints[j].type)) {
-        Error(where, "joint " + Quoted(name) + " is fixed and cannot be active", diagnostics);
-        continue;
-      }
-      if (!seen.insert(j).second) {
-        Error(where, "joint " + Quoted(name) + " is listed twice in the active joints",
-              diagnostics);
-        continue;
-      }
-      if (tip >= 0 && !model_.IsAncestorLink(joints[j].child_link, tip)) {
-        Error(where,
-              "active joint " + Quoted(name) + " is not on the path from the root link " +
-                  Quoted(links[model_.root_link_].name) + " to the tip link " +
-                  Quoted(selection.tip_link),
-              diagnostics);
-        continue;
-      }
-      active.push_back(j);
-    }
-  } else if (tip >= 0) {
-    active = path_joints(tip);
-  } else if (selection.tip_link.empty()) {
-    // A serial chain: no link with two child joints.
-    std::vector<int> children(links.size(), 0);
-    for (const Joint& joint : joints) {
-      if (++children[joint.parent_link] == 2) {
-        Error(where,
-              "robot " + Quoted(model_.name_) + " is a tree (link " +
-                  Quoted(links[joint.parent_link].name) +
-                  " has several child joints): choose a tip link or list the active joints",
-              diagnostics);
-        return;
-      }
-    }
-    for (int link : model_.topological_links_) {
-      const int j = links[link].parent_joint;
-      if (j >= 0 && IsMovable(joints[j].type)) active.push_back(j);
+  if (!selection.tip_link.empty()) return active;
+  // A serial chain: no link with two child joints.
+  std::vector<int> children(links.size(), 0);
+  for (const Joint& joint : joints) {
+    if (++children[joint.parent_link] == 2) {
+      Error(where,
+            "robot " + Quoted(model_.name_) + " is a tree (link " +
+                Quoted(links[joint.parent_link].name) +
+                " has several child joints): choose a tip link or list the active joints",
+            diagnostics);
+      return std::nullopt;
     }
   }
+  for (int link : model_.topological_links_) {
+    const int j = links[link].parent_joint;
+    if (j >= 0 && IsMovable(joints[j].type)) active.push_back(j);
+  }
+  return active;
+}
 
-  model_.active_joints_ = active;
-  model_.dof_of_joint_.assign(joints.size(), -1);
-  for (size_t dof = 0; dof < active.size(); ++dof)
-    model_.dof_of_joint_[active[dof]] = static_cast<int>(dof);
+std::vector<int> RobotModelBuilder::ListedActiveJoints(const ActiveJointSelection& selection,
+                                                       int tip, const SourceLocation& where,
+                                                       Diagnostics* diagnostics) {
+  const std::vector<Joint>& joints = model_.joints_;
+  std::vector<int> active;
+  std::set<int> seen;
+  for (const std::string& name : selection.active_joints) {
+    const int j = model_.FindJoint(name);
+    if (j < 0) {
+      Error(where,
+            "unknown active joint " + Quoted(name) +
+                "; the movable joints are: " + MovableJointNames(),
+            diagnostics);
+      continue;
+    }
+    if (!IsMovable(joints[j].type)) {
+      Error(where, "joint " + Quoted(name) + " is fixed and cannot be active", diagnostics);
+      continue;
+    }
+    if (!seen.insert(j).second) {
+      Error(where, "joint " + Quoted(name) + " is listed twice in the active joints", diagnostics);
+      continue;
+    }
+    if (tip >= 0 && !model_.IsAncestorLink(joints[j].child_link, tip)) {
+      Error(where,
+            "active joint " + Quoted(name) + " is not on the path from the root link " +
+                Quoted(model_.links_[model_.root_link_].name) + " to the tip link " +
+                Quoted(selection.tip_link),
+            diagnostics);
+      continue;
+    }
+    active.push_back(j);
+  }
+  return active;
+}
+
+std::set<int> RobotModelBuilder::ApplyLockedPositions(const ActiveJointSelection& selection,
+                                                      const SourceLocation& where,
+                                                      Diagnostics* diagnostics) {
+  const std::vector<Joint>& joints = model_.joints_;
   model_.locked_positions_.assign(joints.size(), 0.0);
   std::set<int> locked_seen;
   for (const auto& [name, value] : selection.locked_positions) {
@@ -285,7 +305,7 @@ void RobotModelBuilder::ApplySelection(const ActiveJointSelection& selection,
     if (j < 0) {
       Error(where,
             "unknown locked joint " + Quoted(name) +
-                "; the movable joints are: " + movable_joint_names(),
+                "; the movable joints are: " + MovableJointNames(),
             diagnostics);
       continue;
     }
@@ -319,13 +339,19 @@ void RobotModelBuilder::ApplySelection(const ActiveJointSelection& selection,
     }
     model_.locked_positions_[j] = value;
   }
+  return locked_seen;
+}
+
+void RobotModelBuilder::CheckDefaultLockedPositions(const std::set<int>& locked,
+                                                    const SourceLocation& where,
+                                                    Diagnostics* diagnostics) const {
   // Movable joints that are neither active nor explicitly locked stay at 0, which must be
   // inside their limits.
-  if (diagnostics->error_count() > errors_before) return;
+  const std::vector<Joint>& joints = model_.joints_;
   for (size_t j = 0; j < joints.size(); ++j) {
     const JointLimits& limits = joints[j].limits;
     if (!IsMovable(joints[j].type) || model_.dof_of_joint_[j] >= 0 ||
-        locked_seen.count(static_cast<int>(j)) > 0 || !limits.has_position) {
+        locked.count(static_cast<int>(j)) > 0 || !limits.has_position) {
       continue;
     }
     if (0.0 < limits.lower || 0.0 > limits.upper) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,20 @@ class RobotModelBuilder {
  private:
   void ApplySelection(const ActiveJointSelection& selection, const SourceLocation& robot_where,
                       Diagnostics* diagnostics);
+  // Steps of ApplySelection. SelectActiveJoints returns nullopt for a tree without a tip or
+  // a list (nothing else is checked then); ApplyLockedPositions returns the locked joints.
+  std::optional<std::vector<int>> SelectActiveJoints(const ActiveJointSelection& selection,
+                                                     const SourceLocation& where,
+                                                     Diagnostics* diagnostics);
+  std::vector<int> ListedActiveJoints(const ActiveJointSelection& selection, int tip,
+                                      const SourceLocation& where, Diagnostics* diagnostics);
+  std::set<int> ApplyLockedPositions(const ActiveJointSelection& selection,
+                                     const SourceLocation& where, Diagnostics* diagnostics);
+  void CheckDefaultLockedPositions(const std::set<int>& locked, const SourceLocation& where,
+                                   Diagnostics* diagnostics) const;
+  std::string MovableJointNames() const;
+  // Movable joints from the root to `link`, root first.
+  std::vector<int> PathJoints(int link) const;
 
   RobotModel model_;
   std::string source_file_;
