@@ -4,6 +4,7 @@
 #include <set>
 #include <utility>
 
+#include "constraints/internal/builtin_checks.h"
 #include "constraints/internal/dsl_binder.h"
 #include "constraints/internal/dsl_ir.h"
 #include "constraints/internal/dsl_parser.h"
@@ -159,6 +160,45 @@ struct Instance {
   int joint = -1, pair = -1;
 };
 
+// g = lhs - rhs for `lhs <= rhs` (rhs - lhs for `>=`), folded: the form g <= 0 of every row.
+IrPtr LessEqualZero(const Inequality& in, const IrPtr& lhs, const IrPtr& rhs) {
+  return internal::Fold(in.less_equal ? internal::MakeNode(OpCode::kSub, {lhs, rhs}, -1, -1)
+                                      : internal::MakeNode(OpCode::kSub, {rhs, lhs}, -1, -1));
+}
+
+// Messages already reported for one inequality text, so that its instances say them once.
+using ReportedSet = std::set<std::pair<int, std::string>>;
+
+// One spec being compiled: what it lowers (its inequality texts and loop), its guard, and
+// where its rows go.
+struct SpecUnit {
+  const ConstraintSpec* spec = nullptr;
+  int spec_index = 0;
+  ConstraintKind kind = ConstraintKind::kControl;
+  const Builtin* builtin = nullptr;  // nullptr for a user expression
+  ForEach for_each = ForEach::kNone;
+  std::vector<std::pair<RowSide, std::string>> texts;  // for a user expression: one
+  std::string guard_text;                              // a built-in's own guard
+  std::string display;
+  Inequality guard;
+  bool have_guard = false;
+  TextOrigin guard_origin;
+  std::vector<RowInfo>* infos = nullptr;
+  std::vector<RowProgram>* programs = nullptr;
+  std::vector<IrPtr>* g_trees = nullptr;
+  std::vector<IrPtr>* guard_trees = nullptr;
+};
+
+// One inequality text of a spec, parsed.
+struct TextUnit {
+  RowSide side = RowSide::kSingle;
+  const std::string* text = nullptr;
+  const SourceText* user_text = nullptr;  // nullptr for a built-in's prelude text
+  TextOrigin origin;
+  Inequality in;
+  ReportedSet reported;
+};
+
 class Compiler {
  public:
   Compiler(const EStateSchema& schema, model::Diagnostics* diagnostics)
@@ -170,286 +210,292 @@ class Compiler {
   void CompileSpec(const ConstraintSpec& spec, int spec_index, ConstraintKind kind,
                    std::vector<RowInfo>* infos, std::vector<RowProgram>* programs,
                    std::vector<IrPtr>* g_trees, std::vector<IrPtr>* guard_trees) {
-    const Builtin* builtin = nullptr;
-    ForEach for_each = spec.for_each;
-    std::vector<std::pair<RowSide, std::string>> texts;  // for a user expression: one
-    std::string guard_text;
-    const SourceText* user_guard = spec.when.text.empty() ? nullptr : &spec.when;
-    if (!spec.builtin.empty()) {
-      builtin = FindBuiltin(spec.builtin);
-      if (!builtin) {
-        std::string names;
-        for (const Builtin& b : Builtins())
-          names += (names.empty() ? "" : ", ") + std::string(b.name);
-        diagnostics_->Error(spec.where, "unknown built-in constraint `" + spec.builtin +
-                                            "`; expected one of " + names);
-        return;
-      }
-      if (builtin->kind != kind) {
-        diagnostics_->Error(
-            spec.where, "`" + spec.builtin + "` is " +
-                            (builtin->kind == ConstraintKind::kControl ? "a control constraint"
-                                                                       : "an e-state constraint") +
-                            "; expected " +
-                            (kind == ConstraintKind::kControl ? "a control constraint here"
-                                                              : "an e-state constraint here"));
-        return;
-      }
-      if (!builtin->unavailable.empty()) {
-        diagnostics_->Error(spec.where, "built-in `" + spec.builtin + "` is not available: " +
-                                            std::string(builtin->unavailable));
-        return;
-      }
-      if (spec.for_each != ForEach::kNone && spec.for_each != builtin->for_each) {
-        diagnostics_->Error(spec.where,
-                            "`" + spec.builtin + "` iterates over " +
-                                (builtin->for_each == ForEach::kJoint ? "joints" : "pairs") +
-                                "; expected no other `for_each`");
-        return;
-      }
-      for_each = builtin->for_each;
-      bool params_ok = true;
-      for (std::string_view p : builtin->params) {
-        bool found = false;
-        for (const auto& [name, value] : spec.params) found = found || name == p;
-        if (!found) {
-          diagnostics_->Error(spec.where,
-                              "`" + spec.builtin + "` expects parameter `" + std::string(p) + "`");
-          params_ok = false;
-        }
-      }
-      for (const auto& [name, value] : spec.params) {
-        if (std::find(builtin->params.begin(), builtin->params.end(), name) ==
-            builtin->params.end()) {
-          std::string expected;
-          for (std::string_view p : builtin->params)
-            expected += (expected.empty() ? "" : ", ") + std::string(p);
-          diagnostics_->Error(
-              spec.where,
-              "unknown parameter `" + name + "` for `" + spec.builtin + "`; expected " +
-                  (expected.empty() ? std::string("no parameters") : "one of " + expected));
-          params_ok = false;
-        }
-      }
-      if (!params_ok) return;
-      if (!builtin->guard.empty() && user_guard) {
-        Report(diagnostics_, {user_guard, &spec, {}}, 0,
-               "`" + spec.builtin + "` has its own guard (" + std::string(builtin->guard) +
-                   "); expected no `when`");
-        return;
-      }
-      for (const BuiltinInequality& in : builtin->inequalities)
-        texts.push_back(
-            {in.side == BuiltinInequality::Side::kUpper ? RowSide::kUpper : RowSide::kLower,
-             std::string(in.text)});
-      guard_text = std::string(builtin->guard);
-    } else {
-      if (spec.expression.text.empty()) {
-        diagnostics_->Error(spec.where,
-                            "constraint `" + spec.name +
-                                "` has no expression; expected a built-in or an expression");
-        return;
-      }
-      texts.push_back({RowSide::kSingle, spec.expression.text});
-    }
-
-    // Instances.
-    std::vector<Instance> instances;
-    if (for_each == ForEach::kJoint) {
-      if (spec.joints.empty()) {
-        for (int j = 0; j < schema_.num_joints(); ++j) instances.push_back({j, -1});
-      } else {
-        for (const std::string& name : spec.joints) {
-          const int j = schema_.FindJoint(name);
-          if (j < 0) {
-            std::string all;
-            for (const std::string& n : schema_.joint_names) all += (all.empty() ? "" : ", ") + n;
-            diagnostics_->Error(spec.where, "unknown joint `" + name + "`; expected one of " + all);
-            continue;
-          }
-          instances.push_back({j, -1});
-        }
-      }
-    } else if (for_each == ForEach::kPair) {
-      if (spec.pairs.empty()) {
-        for (int p = 0; p < schema_.num_pairs(); ++p) instances.push_back({-1, p});
-      } else {
-        for (const auto& [link, obstacle] : spec.pairs) {
-          const int p = schema_.FindPair(link, obstacle);
-          if (p < 0) {
-            diagnostics_->Error(
-                spec.where,
-                "no pair (" + link + ", " + obstacle +
-                    ") in the case; expected a link and an obstacle whose distance is computed");
-            continue;
-          }
-          instances.push_back({-1, p});
-        }
-      }
-    } else {
-      instances.push_back({});
-    }
-
-    // Guard.
-    Inequality guard;
-    bool have_guard = false;
-    TextOrigin guard_origin{user_guard, &spec, builtin ? spec.builtin : std::string()};
-    if (builtin && !guard_text.empty()) guard_origin.text = nullptr;
-    const std::string& guard_source = user_guard ? user_guard->text : guard_text;
-    if (!guard_source.empty()) {
-      have_guard = Parse(guard_source, guard_origin, &guard);
-      if (!have_guard) return;
-    }
-
-    const std::string display = !spec.name.empty() ? spec.name : spec.builtin;
-    for (const auto& [side, text] : texts) {
-      const SourceText* user_text = builtin ? nullptr : &spec.expression;
-      TextOrigin origin{user_text, &spec, builtin ? spec.builtin : std::string()};
-      Inequality in;
-      if (!Parse(text, origin, &in)) continue;
-      std::set<std::pair<int, std::string>> reported;
-      for (const Instance& instance : instances) {
-        BindContext context;
-        context.schema = &schema_;
-        context.local_params = &spec.params;
-        context.joint = instance.joint;
-        context.pair = instance.pair;
-        IrPtr lhs, rhs;
-        std::vector<BindError> errors;
-        const bool bound = internal::BindInequality(in, context, &lhs, &rhs, &errors);
-        IrPtr h;
-        std::string guard_expanded;
-        bool guard_ok = true;
-        if (have_guard) {
-          IrPtr glhs, grhs;
-          std::vector<BindError> guard_errors;
-          guard_ok = internal::BindInequality(guard, context, &glhs, &grhs, &guard_errors);
-          for (const BindError& e : guard_errors)
-            if (reported.insert({-1 - e.offset, e.message}).second)
-              Report(diagnostics_, guard_origin, e.offset, e.message);
-          if (guard_ok) {
-            h = internal::Fold(guard.less_equal
-                                   ? internal::MakeNode(OpCode::kSub, {glhs, grhs}, -1, -1)
-                                   : internal::MakeNode(OpCode::kSub, {grhs, glhs}, -1, -1));
-            std::set<int> seen;
-            internal::Visit(h, [&](const IrNode& n) {
-              if (n.op == OpCode::kU && seen.insert(n.begin).second) {
-                Report(
-                    diagnostics_, guard_origin, n.begin,
-                    "`when` guard must not depend on the control: `" +
-                        (guard_origin.text ? Slice(guard_origin.text->text, n) : std::string("u")) +
-                        "`");
-                guard_ok = false;
-              }
-            });
-            guard_expanded = internal::ExpandedText(guard, context);
-          }
-        }
-        for (const BindError& e : errors)
-          if (reported.insert({e.offset, e.message}).second)
-            Report(diagnostics_, origin, e.offset, e.message);
-        if (!bound || !guard_ok) continue;
-
-        IrPtr g =
-            internal::Fold(in.less_equal ? internal::MakeNode(OpCode::kSub, {lhs, rhs}, -1, -1)
-                                         : internal::MakeNode(OpCode::kSub, {rhs, lhs}, -1, -1));
-        RowInfo info;
-        info.spec_index = spec_index;
-        info.name = display;
-        info.builtin = spec.builtin;
-        if (builtin) {
-          info.equation = std::string(builtin->equation);
-          info.description = std::string(builtin->description);
-        }
-        info.side = side;
-        info.joint = instance.joint;
-        info.pair = instance.pair;
-        info.where = spec.where;
-        info.expanded = internal::ExpandedText(in, context);
-        info.guard = guard_expanded;
-        info.label = Label(display, instance, texts.size() > 1 ? side : RowSide::kSingle);
-        const auto collect = [&](const IrPtr& tree) {
-          internal::Visit(tree, [&](const IrNode& n) {
-            if (n.op == OpCode::kQ || n.op == OpCode::kQd || n.op == OpCode::kQdd)
-              info.state_joints.push_back(n.a);
-            if (n.op == OpCode::kDistance || n.op == OpCode::kJab) info.reads_geometry = true;
-          });
-        };
-        collect(g);
-        if (h) collect(h);
-        std::sort(info.state_joints.begin(), info.state_joints.end());
-        info.state_joints.erase(std::unique(info.state_joints.begin(), info.state_joints.end()),
-                                info.state_joints.end());
-
-        RowProgram program;
-        bool ok = true;
-        if (kind == ConstraintKind::kControl) {
-          const std::string& source = user_text ? user_text->text : text;
-          const int degree = internal::Degree(g, [&](const IrNode& n, const std::string& why) {
-            const std::string message =
-                "control constraint must be affine in u: `" + Slice(source, n) + "` " + why;
-            if (reported.insert({n.begin, message}).second)
-              Report(diagnostics_, origin, n.begin, message);
-          });
-          if (degree == 2) continue;
-          if (degree == 0) {
-            const std::string message =
-                "control constraint does not depend on u; expected an inequality on the control "
-                "u (or write it as an e-state constraint)";
-            if (reported.insert({0, message}).second) Report(diagnostics_, origin, 0, message);
-            continue;
-          }
-          program.coefficient_begin = static_cast<int>(coefficients.size());
-          for (int i = 0; i < schema_.num_joints(); ++i) {
-            IrPtr a = internal::Derivative(g, i);
-            if (internal::IsConst(a, 0.0)) continue;
-            RowCoefficient c;
-            c.joint = i;
-            info.u_joints.push_back(i);
-            if (a->op == OpCode::kConst) {
-              c.value = a->value;
-            } else {
-              c.is_constant = false;
-              c.program = internal::Emit(a, &store);
-              ok = ok && CheckDepth(c.program, origin);
-            }
-            coefficients.push_back(c);
-          }
-          program.coefficient_end = static_cast<int>(coefficients.size());
-          IrPtr b = internal::Fold(
-              internal::MakeNode(OpCode::kNeg, {internal::WithZeroControl(g)}, -1, -1));
-          program.b = internal::Emit(b, &store);
-        } else {
-          bool reads_u = false;
-          std::set<int> seen;
-          internal::Visit(g, [&](const IrNode& n) {
-            if (n.op == OpCode::kU && seen.insert(n.begin).second) {
-              reads_u = true;
-              const std::string message =
-                  "e-state constraint must not depend on the control: `" +
-                  (user_text ? Slice(user_text->text, n) : std::string("u")) + "`";
-              if (reported.insert({n.begin, message}).second)
-                Report(diagnostics_, origin, n.begin, message);
-            }
-          });
-          if (reads_u) continue;
-          program.b = internal::Emit(g, &store);
-        }
-        ok = ok && CheckDepth(program.b, origin);
-        if (h) {
-          program.guard = internal::Emit(h, &store);
-          ok = ok && CheckDepth(program.guard, guard_origin);
-        }
-        if (!ok) continue;
-        infos->push_back(std::move(info));
-        programs->push_back(program);
-        g_trees->push_back(g);
-        guard_trees->push_back(h);
-      }
+    SpecUnit unit;
+    unit.spec = &spec;
+    unit.spec_index = spec_index;
+    unit.kind = kind;
+    unit.infos = infos;
+    unit.programs = programs;
+    unit.g_trees = g_trees;
+    unit.guard_trees = guard_trees;
+    if (!(spec.builtin.empty() ? PlanUser(&unit) : PlanBuiltin(&unit))) return;
+    const std::vector<Instance> instances = Instances(spec, unit.for_each);
+    if (!ParseGuard(&unit)) return;
+    for (const auto& [side, text] : unit.texts) {
+      TextUnit t;
+      t.side = side;
+      t.text = &text;
+      t.user_text = unit.builtin ? nullptr : &spec.expression;
+      t.origin = {t.user_text, &spec, unit.builtin ? spec.builtin : std::string()};
+      if (!Parse(text, t.origin, &t.in)) continue;
+      for (const Instance& instance : instances) CompileInstance(unit, instance, &t);
     }
   }
 
  private:
+  // A built-in spec: checked (builtin_checks.h, the case file's wording) and its prelude
+  // inequalities taken. False when it cannot be compiled.
+  bool PlanBuiltin(SpecUnit* unit) {
+    const ConstraintSpec& spec = *unit->spec;
+    std::string error;
+    const Builtin* builtin = internal::LookUpBuiltin(spec.builtin, unit->kind, &error);
+    if (!builtin) return Fail(spec.where, error);
+    error = internal::UnavailableError(*builtin);
+    if (!error.empty()) return Fail(spec.where, error);
+    if (spec.for_each != ForEach::kNone && spec.for_each != builtin->for_each)
+      return Fail(spec.where, internal::UserOnlyKeyError("for_each", *builtin));
+    if (!spec.when.text.empty()) {
+      Report(diagnostics_, {&spec.when, &spec, {}}, 0,
+             internal::UserOnlyKeyError("when", *builtin));
+      return false;
+    }
+    bool params_ok = true;
+    for (const auto& [name, value] : spec.params) {
+      error = internal::UnknownParameterError(*builtin, name);
+      if (!error.empty()) params_ok = Fail(spec.where, error);
+    }
+    error = internal::MissingParametersError(*builtin, spec.params);
+    if (!error.empty()) params_ok = Fail(spec.where, error);
+    if (!params_ok) return false;
+    for (const BuiltinInequality& in : builtin->inequalities)
+      unit->texts.push_back(
+          {in.side == BuiltinInequality::Side::kUpper ? RowSide::kUpper : RowSide::kLower,
+           std::string(in.text)});
+    unit->builtin = builtin;
+    unit->for_each = builtin->for_each;
+    unit->guard_text = std::string(builtin->guard);
+    unit->display = !spec.name.empty() ? spec.name : spec.builtin;
+    return true;
+  }
+
+  bool PlanUser(SpecUnit* unit) {
+    const ConstraintSpec& spec = *unit->spec;
+    if (spec.expression.text.empty()) {
+      return Fail(spec.where, "constraint `" + spec.name +
+                                  "` has no expression; expected a built-in or an expression");
+    }
+    unit->texts.push_back({RowSide::kSingle, spec.expression.text});
+    unit->for_each = spec.for_each;
+    unit->display = spec.name;
+    return true;
+  }
+
+  // The instances a spec loops over: every joint or pair, or the listed ones that exist.
+  std::vector<Instance> Instances(const ConstraintSpec& spec, ForEach for_each) {
+    std::vector<Instance> instances;
+    if (for_each == ForEach::kJoint) {
+      if (spec.joints.empty()) {
+        for (int j = 0; j < schema_.num_joints(); ++j) instances.push_back({j, -1});
+      }
+      for (const std::string& name : spec.joints) {
+        const std::string error = internal::UnknownJointError(name, schema_);
+        if (!error.empty()) {
+          Fail(spec.where, error);
+          continue;
+        }
+        instances.push_back({schema_.FindJoint(name), -1});
+      }
+    } else if (for_each == ForEach::kPair) {
+      if (spec.pairs.empty()) {
+        for (int p = 0; p < schema_.num_pairs(); ++p) instances.push_back({-1, p});
+      }
+      for (const auto& [link, obstacle] : spec.pairs) {
+        const int p = FindListedPair(spec, link, obstacle);
+        if (p >= 0) instances.push_back({-1, p});
+      }
+    } else {
+      instances.push_back({});
+    }
+    return instances;
+  }
+
+  int FindListedPair(const ConstraintSpec& spec, const std::string& link,
+                     const std::string& obstacle) {
+    const std::string link_error = internal::UnknownLinkError(link, schema_);
+    const std::string obstacle_error = internal::UnknownObstacleError(obstacle, schema_);
+    if (!link_error.empty()) Fail(spec.where, link_error);
+    if (!obstacle_error.empty()) Fail(spec.where, obstacle_error);
+    if (!link_error.empty() || !obstacle_error.empty()) return -1;
+    const int p = schema_.FindPair(link, obstacle);
+    if (p < 0) {
+      Fail(spec.where,
+           "no pair (" + link + ", " + obstacle +
+               ") in the case; expected a link and an obstacle whose distance is computed");
+    }
+    return p;
+  }
+
+  // Parses the spec's guard (its `when`, or a built-in's own). False on a syntax error.
+  bool ParseGuard(SpecUnit* unit) {
+    const ConstraintSpec& spec = *unit->spec;
+    const SourceText* user_guard = spec.when.text.empty() ? nullptr : &spec.when;
+    unit->guard_origin = {user_guard, &spec, unit->builtin ? spec.builtin : std::string()};
+    if (unit->builtin && !unit->guard_text.empty()) unit->guard_origin.text = nullptr;
+    const std::string& guard_source = user_guard ? user_guard->text : unit->guard_text;
+    if (guard_source.empty()) return true;
+    unit->have_guard = Parse(guard_source, unit->guard_origin, &unit->guard);
+    return unit->have_guard;
+  }
+
+  // Binds, checks and lowers one text of a spec at one instance; appends the row or check
+  // when it compiles.
+  void CompileInstance(const SpecUnit& unit, const Instance& instance, TextUnit* t) {
+    BindContext context;
+    context.schema = &schema_;
+    context.local_params = &unit.spec->params;
+    context.joint = instance.joint;
+    context.pair = instance.pair;
+    IrPtr lhs, rhs;
+    std::vector<BindError> errors;
+    const bool bound = internal::BindInequality(t->in, context, &lhs, &rhs, &errors);
+    IrPtr h;
+    std::string guard_expanded;
+    const bool guard_ok =
+        !unit.have_guard || BindGuard(unit, context, &t->reported, &h, &guard_expanded);
+    for (const BindError& e : errors)
+      if (t->reported.insert({e.offset, e.message}).second)
+        Report(diagnostics_, t->origin, e.offset, e.message);
+    if (!bound || !guard_ok) return;
+
+    IrPtr g = LessEqualZero(t->in, lhs, rhs);
+    RowInfo info = MakeRowInfo(unit, instance, *t, context, g, h, guard_expanded);
+    RowProgram program;
+    bool ok = true;
+    if (unit.kind == ConstraintKind::kControl) {
+      if (!LowerControl(g, t, &info, &program, &ok)) return;
+    } else {
+      if (ReportControlUse(g, t->origin, "e-state constraint", &t->reported)) return;
+      program.b = internal::Emit(g, &store);
+    }
+    ok = ok && CheckDepth(program.b, t->origin);
+    if (h) {
+      program.guard = internal::Emit(h, &store);
+      ok = ok && CheckDepth(program.guard, unit.guard_origin);
+    }
+    if (!ok) return;
+    unit.infos->push_back(std::move(info));
+    unit.programs->push_back(program);
+    unit.g_trees->push_back(g);
+    unit.guard_trees->push_back(h);
+  }
+
+  // Binds the guard at one instance into *h (h <= 0 where the spec applies). False when it
+  // does not bind or reads the control.
+  bool BindGuard(const SpecUnit& unit, const BindContext& context, ReportedSet* reported, IrPtr* h,
+                 std::string* expanded) {
+    IrPtr glhs, grhs;
+    std::vector<BindError> guard_errors;
+    const bool bound = internal::BindInequality(unit.guard, context, &glhs, &grhs, &guard_errors);
+    for (const BindError& e : guard_errors)
+      if (reported->insert({-1 - e.offset, e.message}).second)
+        Report(diagnostics_, unit.guard_origin, e.offset, e.message);
+    if (!bound) return false;
+    *h = LessEqualZero(unit.guard, glhs, grhs);
+    const bool reads_u = ReportControlUse(*h, unit.guard_origin, "`when` guard", nullptr);
+    *expanded = internal::ExpandedText(unit.guard, context);
+    return !reads_u;
+  }
+
+  // Reports every place `tree` reads u ("WHAT must not depend on the control: `u[1]`"),
+  // once per place (and, with `reported`, once per text). True when it reads u.
+  bool ReportControlUse(const IrPtr& tree, const TextOrigin& origin, const std::string& what,
+                        ReportedSet* reported) {
+    bool reads_u = false;
+    std::set<int> seen;
+    internal::Visit(tree, [&](const IrNode& n) {
+      if (n.op != OpCode::kU || !seen.insert(n.begin).second) return;
+      reads_u = true;
+      const std::string message = what + " must not depend on the control: `" +
+                                  (origin.text ? Slice(origin.text->text, n) : std::string("u")) +
+                                  "`";
+      if (!reported || reported->insert({n.begin, message}).second)
+        Report(diagnostics_, origin, n.begin, message);
+    });
+    return reads_u;
+  }
+
+  RowInfo MakeRowInfo(const SpecUnit& unit, const Instance& instance, const TextUnit& t,
+                      const BindContext& context, const IrPtr& g, const IrPtr& h,
+                      const std::string& guard_expanded) const {
+    const ConstraintSpec& spec = *unit.spec;
+    RowInfo info;
+    info.spec_index = unit.spec_index;
+    info.name = unit.display;
+    info.builtin = spec.builtin;
+    if (unit.builtin) {
+      info.equation = std::string(unit.builtin->equation);
+      info.description = std::string(unit.builtin->description);
+    }
+    info.side = t.side;
+    info.joint = instance.joint;
+    info.pair = instance.pair;
+    info.where = spec.where;
+    info.expanded = internal::ExpandedText(t.in, context);
+    info.guard = guard_expanded;
+    info.label = Label(unit.display, instance, unit.texts.size() > 1 ? t.side : RowSide::kSingle);
+    const auto collect = [&](const IrPtr& tree) {
+      internal::Visit(tree, [&](const IrNode& n) {
+        if (n.op == OpCode::kQ || n.op == OpCode::kQd || n.op == OpCode::kQdd)
+          info.state_joints.push_back(n.a);
+        if (n.op == OpCode::kDistance || n.op == OpCode::kJab) info.reads_geometry = true;
+      });
+    };
+    collect(g);
+    if (h) collect(h);
+    std::sort(info.state_joints.begin(), info.state_joints.end());
+    info.state_joints.erase(std::unique(info.state_joints.begin(), info.state_joints.end()),
+                            info.state_joints.end());
+    return info;
+  }
+
+  // Lowers a control inequality g <= 0 to a row a·u <= b: its coefficients a (constants or
+  // programs) and b = -g(u = 0). False when g is not affine in u or does not read u; *ok
+  // false when a coefficient program is too deep.
+  bool LowerControl(const IrPtr& g, TextUnit* t, RowInfo* info, RowProgram* program, bool* ok) {
+    const std::string& source = t->user_text ? t->user_text->text : *t->text;
+    const int degree = internal::Degree(g, [&](const IrNode& n, const std::string& why) {
+      const std::string message =
+          "control constraint must be affine in u: `" + Slice(source, n) + "` " + why;
+      if (t->reported.insert({n.begin, message}).second)
+        Report(diagnostics_, t->origin, n.begin, message);
+    });
+    if (degree == 2) return false;
+    if (degree == 0) {
+      const std::string message =
+          "control constraint does not depend on u; expected an inequality on the control "
+          "u (or write it as an e-state constraint)";
+      if (t->reported.insert({0, message}).second) Report(diagnostics_, t->origin, 0, message);
+      return false;
+    }
+    program->coefficient_begin = static_cast<int>(coefficients.size());
+    for (int i = 0; i < schema_.num_joints(); ++i) {
+      IrPtr a = internal::Derivative(g, i);
+      if (internal::IsConst(a, 0.0)) continue;
+      RowCoefficient c;
+      c.joint = i;
+      info->u_joints.push_back(i);
+      if (a->op == OpCode::kConst) {
+        c.value = a->value;
+      } else {
+        c.is_constant = false;
+        c.program = internal::Emit(a, &store);
+        *ok = *ok && CheckDepth(c.program, t->origin);
+      }
+      coefficients.push_back(c);
+    }
+    program->coefficient_end = static_cast<int>(coefficients.size());
+    IrPtr b =
+        internal::Fold(internal::MakeNode(OpCode::kNeg, {internal::WithZeroControl(g)}, -1, -1));
+    program->b = internal::Emit(b, &store);
+    return true;
+  }
+
+  // Reports `message` at the spec; returns false (for `return Fail(…)`).
+  bool Fail(const model::SourceLocation& where, const std::string& message) {
+    diagnostics_->Error(where, message);
+    return false;
+  }
+
   bool Parse(const std::string& text, const TextOrigin& origin, Inequality* out) {
     std::vector<SyntaxError> errors;
     if (internal::ParseInequality(text, out, &errors)) return true;

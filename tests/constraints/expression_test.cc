@@ -305,21 +305,20 @@ TEST(BuiltinDiagnostics, UnknownBuiltinListsTheKnownOnes) {
   spec.where = {"case.yaml", 20, 7};
   auto result = CompileConstraints(Schema(), {spec}, {});
   EXPECT_EQ(result.diagnostics.Format(),
-            "case.yaml:20:7: error: unknown built-in constraint `F_X`; expected one of F_P, F_V, "
-            "F_A, F_P', F_P*, F_O, F_C, F_J, f_P, f_V, f_A, f_J, f_O\n");
+            "case.yaml:20:7: error: unknown built-in 'F_X'; the control built-ins are F_P, F_V, "
+            "F_A, F_P', F_P*, F_O, F_C, F_J\n");
 }
 
-TEST(BuiltinDiagnostics, DamperWithoutParametersNamesEachMissingOne) {
+TEST(BuiltinDiagnostics, DamperWithoutParametersNamesTheUnknownAndTheMissingOnes) {
   ConstraintSpec spec;
   spec.builtin = "F_C";
   spec.params = {{"a", 0.5}, {"speed", 1.0}};
   spec.where = {"case.yaml", 20, 7};
   auto result = CompileConstraints(Schema(), {spec}, {});
   EXPECT_EQ(result.diagnostics.Format(),
-            "case.yaml:20:7: error: `F_C` expects parameter `d_s`\n"
-            "case.yaml:20:7: error: `F_C` expects parameter `d_i`\n"
-            "case.yaml:20:7: error: unknown parameter `speed` for `F_C`; expected one of a, d_s, "
-            "d_i\n");
+            "case.yaml:20:7: error: F_C has no parameter 'speed'; it takes a, d_s, d_i\n"
+            "case.yaml:20:7: error: F_C needs the parameters d_s, d_i: give asb.damper {a, d_s, "
+            "d_i} or params\n");
 }
 
 TEST(BuiltinDiagnostics, EStateBuiltinInTheControlListIsReported) {
@@ -328,8 +327,9 @@ TEST(BuiltinDiagnostics, EStateBuiltinInTheControlListIsReported) {
   spec.where = {"case.yaml", 20, 7};
   auto result = CompileConstraints(Schema(), {spec}, {});
   EXPECT_EQ(result.diagnostics.Format(),
-            "case.yaml:20:7: error: `f_P` is an e-state constraint; expected a control constraint "
-            "here\n");
+            "case.yaml:20:7: error: f_P is an e-state constraint (f_*): list it under "
+            "estate_constraints; the control built-ins are F_P, F_V, F_A, F_P', F_P*, F_O, F_C, "
+            "F_J\n");
 }
 
 TEST(BuiltinDiagnostics, MissingLimitOfABuiltinIsReportedAtTheSpec) {
@@ -351,8 +351,9 @@ TEST(BuiltinDiagnostics, UnknownJointInTheSubsetIsReported) {
   spec.joints = {"wrist"};
   spec.where = {"case.yaml", 20, 7};
   auto result = CompileConstraints(Schema(), {spec}, {});
-  EXPECT_EQ(result.diagnostics.Format(),
-            "case.yaml:20:7: error: unknown joint `wrist`; expected one of shoulder, elbow\n");
+  EXPECT_EQ(
+      result.diagnostics.Format(),
+      "case.yaml:20:7: error: unknown joint 'wrist'; the active joints are shoulder, elbow\n");
 }
 
 TEST(GuardDiagnostics, GuardMustNotReadTheControl) {
