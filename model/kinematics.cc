@@ -24,6 +24,44 @@ bool IsRevolute(JointType type) {
   return type == JointType::kRevolute || type == JointType::kContinuous;
 }
 
+// PointJacobian (kRows = 6: linear rows over angular rows) and LinearPointJacobian
+// (kRows = 3); `caller` names the function in exceptions.
+template <int kRows>
+void FillPointJacobian(const char* caller, const RobotModel& model,
+                       const KinematicsWorkspace& workspace, int link,
+                       const Eigen::Vector3d& point_world,
+                       Eigen::Ref<Eigen::Matrix<double, kRows, Eigen::Dynamic>> jacobian) {
+  CheckWorkspace(model, workspace);
+  CheckLink(workspace, link);
+  if (jacobian.cols() != model.num_dofs()) {
+    throw std::invalid_argument(std::string(caller) + ": jacobian has " +
+                                std::to_string(jacobian.cols()) + " columns, the model has " +
+                                std::to_string(model.num_dofs()) + " dofs");
+  }
+  for (int dof = 0; dof < model.num_dofs(); ++dof) {
+    if (!workspace.DofMovesLink(dof, link)) {
+      jacobian.col(dof).setZero();
+      continue;
+    }
+    const int j = model.active_joints()[dof];
+    const Eigen::Vector3d& axis = workspace.joint_axis_world(j);
+    const bool revolute = IsRevolute(model.joints()[j].type);
+    if (revolute) {
+      jacobian.col(dof).template head<3>() =
+          axis.cross(point_world - workspace.joint_origin_world(j));
+    } else {
+      jacobian.col(dof).template head<3>() = axis;
+    }
+    if constexpr (kRows == 6) {
+      if (revolute) {
+        jacobian.col(dof).template tail<3>() = axis;
+      } else {
+        jacobian.col(dof).template tail<3>().setZero();
+      }
+    }
+  }
+}
+
 }  // namespace
 
 KinematicsWorkspace::KinematicsWorkspace(const RobotModel& model)
@@ -101,53 +139,13 @@ const Eigen::Isometry3d& LinkPose(const KinematicsWorkspace& workspace, int link
 void PointJacobian(const RobotModel& model, const KinematicsWorkspace& workspace, int link,
                    const Eigen::Vector3d& point_world,
                    Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> jacobian) {
-  CheckWorkspace(model, workspace);
-  CheckLink(workspace, link);
-  if (jacobian.cols() != model.num_dofs()) {
-    throw std::invalid_argument("PointJacobian: jacobian has " + std::to_string(jacobian.cols()) +
-                                " columns, the model has " + std::to_string(model.num_dofs()) +
-                                " dofs");
-  }
-  for (int dof = 0; dof < model.num_dofs(); ++dof) {
-    if (!workspace.DofMovesLink(dof, link)) {
-      jacobian.col(dof).setZero();
-      continue;
-    }
-    const int j = model.active_joints()[dof];
-    const Eigen::Vector3d& axis = workspace.joint_axis_world(j);
-    if (IsRevolute(model.joints()[j].type)) {
-      jacobian.col(dof).head<3>() = axis.cross(point_world - workspace.joint_origin_world(j));
-      jacobian.col(dof).tail<3>() = axis;
-    } else {
-      jacobian.col(dof).head<3>() = axis;
-      jacobian.col(dof).tail<3>().setZero();
-    }
-  }
+  FillPointJacobian<6>("PointJacobian", model, workspace, link, point_world, jacobian);
 }
 
 void LinearPointJacobian(const RobotModel& model, const KinematicsWorkspace& workspace, int link,
                          const Eigen::Vector3d& point_world,
                          Eigen::Ref<Eigen::Matrix<double, 3, Eigen::Dynamic>> jacobian) {
-  CheckWorkspace(model, workspace);
-  CheckLink(workspace, link);
-  if (jacobian.cols() != model.num_dofs()) {
-    throw std::invalid_argument("LinearPointJacobian: jacobian has " +
-                                std::to_string(jacobian.cols()) + " columns, the model has " +
-                                std::to_string(model.num_dofs()) + " dofs");
-  }
-  for (int dof = 0; dof < model.num_dofs(); ++dof) {
-    if (!workspace.DofMovesLink(dof, link)) {
-      jacobian.col(dof).setZero();
-      continue;
-    }
-    const int j = model.active_joints()[dof];
-    const Eigen::Vector3d& axis = workspace.joint_axis_world(j);
-    if (IsRevolute(model.joints()[j].type)) {
-      jacobian.col(dof) = axis.cross(point_world - workspace.joint_origin_world(j));
-    } else {
-      jacobian.col(dof) = axis;
-    }
-  }
+  FillPointJacobian<3>("LinearPointJacobian", model, workspace, link, point_world, jacobian);
 }
 
 }  // namespace ccert::model
