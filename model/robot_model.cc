@@ -197,12 +197,26 @@ void RobotModelBuilder::ApplySelection(const ActiveJointSelection& selection,
   CheckDefaultLockedPositions(locked, where, diagnostics);
 }
 
-std::string RobotModelBuilder::MovableJointNames() const {
-  std::vector<std::string> names;
-  for (const Joint& joint : model_.joints_) {
-    if (IsMovable(joint.type)) names.push_back(joint.name);
+int RobotModelBuilder::FindMovableJoint(const std::string& name, const std::string& role,
+                                        const SourceLocation& where,
+                                        Diagnostics* diagnostics) const {
+  const int j = model_.FindJoint(name);
+  if (j < 0) {
+    std::vector<std::string> movable;
+    for (const Joint& joint : model_.joints_) {
+      if (IsMovable(joint.type)) movable.push_back(joint.name);
+    }
+    Error(where,
+          "unknown " + role + " joint " + Quoted(name) +
+              "; the movable joints are: " + JoinNames(movable),
+          diagnostics);
+    return -1;
   }
-  return JoinNames(names);
+  if (!IsMovable(model_.joints_[j].type)) {
+    Error(where, "joint " + Quoted(name) + " is fixed and cannot be " + role, diagnostics);
+    return -1;
+  }
+  return j;
 }
 
 std::vector<int> RobotModelBuilder::PathJoints(int link) const {
@@ -265,18 +279,8 @@ std::vector<int> RobotModelBuilder::ListedActiveJoints(const ActiveJointSelectio
   std::vector<int> active;
   std::set<int> seen;
   for (const std::string& name : selection.active_joints) {
-    const int j = model_.FindJoint(name);
-    if (j < 0) {
-      Error(where,
-            "unknown active joint " + Quoted(name) +
-                "; the movable joints are: " + MovableJointNames(),
-            diagnostics);
-      continue;
-    }
-    if (!IsMovable(joints[j].type)) {
-      Error(where, "joint " + Quoted(name) + " is fixed and cannot be active", diagnostics);
-      continue;
-    }
+    const int j = FindMovableJoint(name, "active", where, diagnostics);
+    if (j < 0) continue;
     if (!seen.insert(j).second) {
       Error(where, "joint " + Quoted(name) + " is listed twice in the active joints", diagnostics);
       continue;
@@ -301,18 +305,8 @@ std::set<int> RobotModelBuilder::ApplyLockedPositions(const ActiveJointSelection
   model_.locked_positions_.assign(joints.size(), 0.0);
   std::set<int> locked_seen;
   for (const auto& [name, value] : selection.locked_positions) {
-    const int j = model_.FindJoint(name);
-    if (j < 0) {
-      Error(where,
-            "unknown locked joint " + Quoted(name) +
-                "; the movable joints are: " + MovableJointNames(),
-            diagnostics);
-      continue;
-    }
-    if (!IsMovable(joints[j].type)) {
-      Error(where, "joint " + Quoted(name) + " is fixed and cannot be locked", diagnostics);
-      continue;
-    }
+    const int j = FindMovableJoint(name, "locked", where, diagnostics);
+    if (j < 0) continue;
     if (model_.dof_of_joint_[j] >= 0) {
       Error(where, "joint " + Quoted(name) + " is active and cannot be locked", diagnostics);
       continue;

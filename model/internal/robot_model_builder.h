@@ -49,7 +49,10 @@ class RobotModelBuilder {
                                      const SourceLocation& where, Diagnostics* diagnostics);
   void CheckDefaultLockedPositions(const std::set<int>& locked, const SourceLocation& where,
                                    Diagnostics* diagnostics) const;
-  std::string MovableJointNames() const;
+  // The movable joint `name` selected as `role` ("active", "locked"); -1 after an error
+  // when it is unknown or fixed.
+  int FindMovableJoint(const std::string& name, const std::string& role,
+                       const SourceLocation& where, Diagnostics* diagnostics) const;
   // Movable joints from the root to `link`, root first.
   std::vector<int> PathJoints(int link) const;
 
