@@ -286,9 +286,8 @@ LoadResult<CollisionScene> CollisionScene::Create(const RobotModel& robot,
       geometry.shape = element.shape;
       geometry.origin = element.origin;
       const std::string owner =
-          "collision " +
-          (element.name.empty() ? "#" + std::to_string(c) : "'" + element.name + "'") +
-          " of link '" + link.name + "'";
+          "collision " + (element.name.empty() ? "#" + std::to_string(c) : Quoted(element.name)) +
+          " of link " + Quoted(link.name);
       if (!CheckSceneShape(owner, &geometry.shape, element, /*allow_half_space=*/false,
                            &diagnostics))
         continue;
@@ -302,13 +301,13 @@ LoadResult<CollisionScene> CollisionScene::Create(const RobotModel& robot,
 
   for (size_t o = 0; o < obstacles.size(); ++o) {
     Obstacle& obstacle = obstacles[o];
-    const std::string owner = "obstacle '" + obstacle.name + "'";
+    const std::string owner = "obstacle " + Quoted(obstacle.name);
     if (obstacle.name.empty())
       diagnostics.Error(obstacle.element.where, "obstacle #" + std::to_string(o) + " has no name");
     for (size_t p = 0; p < o; ++p) {
       if (!obstacle.name.empty() && obstacles[p].name == obstacle.name) {
         diagnostics.Error(obstacle.element.where,
-                          "duplicate obstacle name '" + obstacle.name + "'");
+                          "duplicate obstacle name " + Quoted(obstacle.name));
         break;
       }
     }
@@ -331,9 +330,9 @@ LoadResult<CollisionScene> CollisionScene::Create(const RobotModel& robot,
       if (obstacles[o].name == obstacle_name) obstacle = static_cast<int>(o);
     if (link < 0)
       diagnostics.Error(robot.links().empty() ? SourceLocation{} : robot.links()[0].where,
-                        "excluded pair names unknown link '" + link_name + "'");
+                        "excluded pair names unknown link " + Quoted(link_name));
     if (obstacle < 0)
-      diagnostics.Error({}, "excluded pair names unknown obstacle '" + obstacle_name + "'");
+      diagnostics.Error({}, "excluded pair names unknown obstacle " + Quoted(obstacle_name));
     excluded.emplace_back(link, obstacle);
   }
   if (diagnostics.has_errors()) return result;

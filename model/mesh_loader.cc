@@ -5,21 +5,18 @@
 
 #include <assimp/Importer.hpp>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
+
+#include "model/diagnostics.h"
 
 namespace ccert::model {
 namespace {
 
 std::string FormatScale(const Eigen::Vector3d& s) {
-  auto num = [](double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof(buffer), "%g", v);
-    return std::string(buffer);
-  };
-  return "(" + num(s.x()) + ", " + num(s.y()) + ", " + num(s.z()) + ")";
+  return "(" + FormatShortest(s.x()) + ", " + FormatShortest(s.y()) + ", " + FormatShortest(s.z()) +
+         ")";
 }
 
 }  // namespace
@@ -28,7 +25,7 @@ LoadResult<MeshData> LoadMeshFile(const std::string& path, const Eigen::Vector3d
                                   const SourceLocation& where) {
   LoadResult<MeshData> result;
   const SourceLocation at = where.file.empty() ? SourceLocation{path, 0, 0} : where;
-  const std::string quoted = "'" + path + "'";
+  const std::string quoted = Quoted(path);
 
   if (!(scale.array().isFinite().all() && (scale.array() > 0.0).all())) {
     result.diagnostics.Error(at, "mesh scale of " + quoted +

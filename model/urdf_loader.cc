@@ -101,7 +101,7 @@ class UrdfReader {
 bool UrdfReader::Numbers(const TiXmlElement* element, const char* name, int count, bool required,
                          const std::string& owner, double* out) {
   const char* text = element->Attribute(name);
-  const std::string what = owner + ": <" + element->ValueStr() + "> attribute '" + name + "'";
+  const std::string what = owner + ": <" + element->ValueStr() + "> attribute " + Quoted(name);
   if (text == nullptr) {
     if (required) Error(element, what + " is missing");
     return !required;
@@ -122,7 +122,7 @@ bool UrdfReader::Numbers(const TiXmlElement* element, const char* name, int coun
       break;
     }
     if (!std::isfinite(x)) {
-      Error(element, what + " must be finite, got '" + value + "'");
+      Error(element, what + " must be finite, got " + Quoted(value));
       return false;
     }
     out[n++] = x;
@@ -136,7 +136,7 @@ bool UrdfReader::Numbers(const TiXmlElement* element, const char* name, int coun
   if (n != count) {
     Error(element, what + " must be " +
                        (count == 1 ? std::string("a number") : std::to_string(count) + " numbers") +
-                       ", got '" + value + "'");
+                       ", got " + Quoted(value));
     return false;
   }
   return true;

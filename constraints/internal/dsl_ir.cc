@@ -1,9 +1,10 @@
 #include "constraints/internal/dsl_ir.h"
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <map>
+
+#include "model/diagnostics.h"
 
 namespace ccert::constraints::internal {
 namespace {
@@ -53,12 +54,6 @@ double ApplyDouble(OpCode op, int a, double x, double y) {
     default:
       return std::numeric_limits<double>::quiet_NaN();
   }
-}
-
-std::string FormatNumber(double v) {
-  char buffer[64];
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  return ec == std::errc() ? std::string(buffer, ptr) : std::string("nan");
 }
 
 const char* FunctionName(OpCode op) {
@@ -256,7 +251,7 @@ IrPtr WithZeroControl(const IrPtr& n) {
 std::string Key(const IrPtr& n) {
   switch (n->op) {
     case OpCode::kConst:
-      return FormatNumber(n->value);
+      return model::FormatShortest(n->value);
     case OpCode::kQ:
       return "q[" + std::to_string(n->a) + "]";
     case OpCode::kQd:
