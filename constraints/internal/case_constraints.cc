@@ -12,6 +12,23 @@ namespace ccert::constraints::internal {
 
 using model::Quoted;
 
+namespace {
+
+// `for_each:` of a user constraint.
+const char* ForEachName(ForEach for_each) {
+  switch (for_each) {
+    case ForEach::kNone:
+      return "none";
+    case ForEach::kJoint:
+      return "joint";
+    case ForEach::kPair:
+      return "pair";
+  }
+  return "none";
+}
+
+}  // namespace
+
 bool CaseLoader::Check(const Value& at, const std::string& path, const std::string& error) const {
   if (error.empty()) return true;
   Error(at, path + ": " + error);
@@ -117,14 +134,10 @@ bool CaseLoader::ReadUserConstraint(const MapReader& map, const Value& list,
   ok = ReadConstraintText(expression, &spec->expression) && ok;
   if (auto when = map.Optional("when")) ok = ReadConstraintText(*when, &spec->when) && ok;
   if (auto for_each = map.Required("for_each")) {
-    auto choice = ReadChoice(source_, *for_each, {"joint", "pair", "none"});
-    if (!choice) {
-      ok = false;
-    } else {
-      spec->for_each = *choice == "joint"  ? ForEach::kJoint
-                       : *choice == "pair" ? ForEach::kPair
-                                           : ForEach::kNone;
-    }
+    ok = Store(ReadEnum(source_, *for_each, {ForEach::kJoint, ForEach::kPair, ForEach::kNone},
+                        ForEachName),
+               &spec->for_each) &&
+         ok;
   } else {
     ok = false;
   }

@@ -16,8 +16,8 @@ bool CaseLoader::ReadInitial(const Value& value, Case* out) {
   const std::string reason = " (one per active joint: " + JoinNames(out->schema.joint_names) + ")";
   bool ok = true;
   auto read = [&](const char* key, Eigen::VectorXd* min, Eigen::VectorXd* max, bool required,
-                  const char* what, double JointParameters::*lower,
-                  double JointParameters::*upper) {
+                  LimitKind kind) {
+    const LimitKindInfo& limit = LimitInfo(kind);
     *min = Eigen::VectorXd::Zero(n);
     *max = Eigen::VectorXd::Zero(n);
     std::optional<Value> entry = required ? map.Required(key) : map.Optional(key);
@@ -54,13 +54,14 @@ bool CaseLoader::ReadInitial(const Value& value, Case* out) {
       (*max)[i] = hi[k];
       if (!limits_ok_) continue;
       const JointParameters& p = out->schema.joint_limits[k];
-      const double l = p.*lower;
-      const double u = p.*upper;
+      const double l = p.*limit.min;
+      const double u = p.*limit.max;
       for (const auto& [x, item] : {std::pair{lo[k], lo_items[k]}, std::pair{hi[k], hi_items[k]}}) {
         if (x < l || x > u) {
-          Error(item, item.path + " = " + model::FormatShortest(x) + " is outside the " + what +
-                          " limits [" + model::FormatShortest(l) + ", " + model::FormatShortest(u) +
-                          "] of joint " + Quoted(out->schema.joint_names[k]));
+          Error(item, item.path + " = " + model::FormatShortest(x) + " is outside the " +
+                          limit.key + " limits [" + model::FormatShortest(l) + ", " +
+                          model::FormatShortest(u) + "] of joint " +
+                          Quoted(out->schema.joint_names[k]));
           all = false;
           break;
         }
@@ -68,15 +69,9 @@ bool CaseLoader::ReadInitial(const Value& value, Case* out) {
     }
     return all;
   };
-  ok = read("q", &initial.q_min, &initial.q_max, true, "position", &JointParameters::q_min,
-            &JointParameters::q_max) &&
-       ok;
-  ok = read("qd", &initial.qd_min, &initial.qd_max, false, "velocity", &JointParameters::qd_min,
-            &JointParameters::qd_max) &&
-       ok;
-  ok = read("qdd", &initial.qdd_min, &initial.qdd_max, false, "acceleration",
-            &JointParameters::qdd_min, &JointParameters::qdd_max) &&
-       ok;
+  ok = read("q", &initial.q_min, &initial.q_max, true, LimitKind::kPosition) && ok;
+  ok = read("qd", &initial.qd_min, &initial.qd_max, false, LimitKind::kVelocity) && ok;
+  ok = read("qdd", &initial.qdd_min, &initial.qdd_max, false, LimitKind::kAcceleration) && ok;
   return ok;
 }
 
@@ -120,16 +115,12 @@ std::optional<DamperParameters> CaseLoader::ReadDamper(const Value& value) {
 std::optional<AsbSettings> CaseLoader::ReadAsb(const Value& value) {
   AsbSettings out;
   out.where = source_.Where(value.mark);
-  const std::initializer_list<std::string_view> kinds = {"none", "max_deceleration", "mixable"};
-  auto set_kind = [&](const std::string& kind) {
-    out.kind = kind == "none"               ? AsbKind::kNone
-               : kind == "max_deceleration" ? AsbKind::kMaxDeceleration
-                                            : AsbKind::kMixable;
+  const auto read_kind = [&](const Value& kind) {
+    return ReadEnum(source_, kind, {AsbKind::kNone, AsbKind::kMaxDeceleration, AsbKind::kMixable},
+                    AsbKindName);
   };
   if (!value.node.IsMap()) {
-    auto kind = ReadChoice(source_, value, kinds);
-    if (!kind) return std::nullopt;
-    set_kind(*kind);
+    if (!Store(read_kind(value), &out.kind)) return std::nullopt;
     if (out.kind == AsbKind::kMixable) {
       Error(value, "asb: mixable needs alpha; write asb: {kind: mixable, alpha: ...}");
       return std::nullopt;
@@ -139,9 +130,7 @@ std::optional<AsbSettings> CaseLoader::ReadAsb(const Value& value) {
   const MapReader map(source_, value, {"kind", "prediction_factor", "alpha", "damper"});
   std::optional<Value> kind_value = map.Required("kind");
   if (!kind_value) return std::nullopt;
-  auto kind = ReadChoice(source_, *kind_value, kinds);
-  if (!kind) return std::nullopt;
-  set_kind(*kind);
+  if (!Store(read_kind(*kind_value), &out.kind)) return std::nullopt;
   bool ok = true;
   auto factor = [&](const char* key, double* target) {
     std::optional<Value> v = map.Optional(key);
@@ -172,7 +161,8 @@ std::optional<AsbSettings> CaseLoader::ReadAsb(const Value& value) {
       ok = false;
     }
   } else if (auto v = map.Optional("alpha")) {
-    Error(*v, "asb.alpha applies to mixable (ASB2) only, not " + *kind);
+    Error(*v,
+          "asb.alpha applies to mixable (ASB2) only, not " + std::string(AsbKindName(out.kind)));
     ok = false;
   }
   if (auto damper = map.Optional("damper")) {

@@ -10,11 +10,8 @@ using model::Quoted;
 std::optional<Bound> CaseLoader::ReadBound(const Value& value, LimitKind kind,
                                            const std::string& joint,
                                            const model::JointLimits* description) {
-  const std::string what = LimitKindName(kind);
-  const char* unit = kind == LimitKind::kPosition       ? "[rad]"
-                     : kind == LimitKind::kVelocity     ? "[rad/s]"
-                     : kind == LimitKind::kAcceleration ? "[rad/s²]"
-                                                        : "[rad/s³]";
+  const std::string what = LimitInfo(kind).key;
+  const char* unit = LimitInfo(kind).unit;
   if (value.node.IsScalar() && value.node.Tag() == "?" && value.node.Scalar() == "from_urdf") {
     if (kind == LimitKind::kPosition && description->has_position) {
       return Bound{description->lower, description->upper};
@@ -149,7 +146,7 @@ std::optional<std::vector<Bound>> CaseLoader::ReadLimitKind(const Value& value, 
   for (int dof = 0; dof < n; ++dof)
     if (!seen[static_cast<size_t>(dof)]) missing.push_back(names[static_cast<size_t>(dof)]);
   if (!missing.empty()) {
-    Error(value, value.path + ": no " + LimitKindName(kind) + " limit for joint" +
+    Error(value, value.path + ": no " + LimitInfo(kind).key + " limit for joint" +
                      (missing.size() > 1 ? "s " : " ") + JoinNames(missing) +
                      " (a per-joint mapping must name every active joint)");
     return std::nullopt;
@@ -166,7 +163,8 @@ bool CaseLoader::ReadLimits(const Value& value, Case* out) {
   bool ok = true;
   for (LimitKind kind :
        {LimitKind::kPosition, LimitKind::kVelocity, LimitKind::kAcceleration, LimitKind::kJerk}) {
-    const char* key = LimitKindName(kind);
+    const LimitKindInfo& info = LimitInfo(kind);
+    const char* key = info.key;
     std::optional<Value> entry = kind == LimitKind::kJerk ? map.Optional(key) : map.Required(key);
     if (!entry) {
       ok = ok && kind == LimitKind::kJerk;
@@ -180,20 +178,9 @@ bool CaseLoader::ReadLimits(const Value& value, Case* out) {
     for (int dof = 0; dof < n; ++dof) {
       const Bound& b = (*bounds)[static_cast<size_t>(dof)];
       JointParameters& p = limits[static_cast<size_t>(dof)];
-      switch (kind) {
-        case LimitKind::kPosition:
-          p.q_min = b.min, p.q_max = b.max, p.has_position = true;
-          break;
-        case LimitKind::kVelocity:
-          p.qd_min = b.min, p.qd_max = b.max, p.has_velocity = true;
-          break;
-        case LimitKind::kAcceleration:
-          p.qdd_min = b.min, p.qdd_max = b.max, p.has_acceleration = true;
-          break;
-        case LimitKind::kJerk:
-          p.qddd_min = b.min, p.qddd_max = b.max, p.has_jerk = true;
-          break;
-      }
+      p.*info.min = b.min;
+      p.*info.max = b.max;
+      p.*info.has = true;
     }
   }
   return ok;

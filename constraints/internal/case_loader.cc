@@ -22,18 +22,15 @@ std::optional<std::string> ReadFileBytes(const std::string& path) {
   return bytes.str();
 }
 
-const char* LimitKindName(LimitKind kind) {
-  switch (kind) {
-    case LimitKind::kPosition:
-      return "position";
-    case LimitKind::kVelocity:
-      return "velocity";
-    case LimitKind::kAcceleration:
-      return "acceleration";
-    case LimitKind::kJerk:
-      return "jerk";
-  }
-  return "position";
+const LimitKindInfo& LimitInfo(LimitKind kind) {
+  using P = JointParameters;
+  static const LimitKindInfo kInfo[] = {
+      {"position", "[rad]", &P::q_min, &P::q_max, &P::has_position},
+      {"velocity", "[rad/s]", &P::qd_min, &P::qd_max, &P::has_velocity},
+      {"acceleration", "[rad/s²]", &P::qdd_min, &P::qdd_max, &P::has_acceleration},
+      {"jerk", "[rad/s³]", &P::qddd_min, &P::qddd_max, &P::has_jerk},
+  };
+  return kInfo[static_cast<int>(kind)];
 }
 
 bool CaseLoader::CheckVersion(const Value& root) {
@@ -141,10 +138,11 @@ std::optional<ControlSettings> CaseLoader::ReadControl(const Value& value) {
     ok = false;
   }
   if (auto execution = map.Required("execution")) {
-    if (auto choice = ReadChoice(source_, *execution, {"exact", "zoh_velocity", "linear_ramp"})) {
-      out.execution = *choice == "exact"          ? ExecutionModel::kExact
-                      : *choice == "zoh_velocity" ? ExecutionModel::kZohVelocity
-                                                  : ExecutionModel::kLinearRamp;
+    if (auto choice = ReadEnum(
+            source_, *execution,
+            {ExecutionModel::kExact, ExecutionModel::kZohVelocity, ExecutionModel::kLinearRamp},
+            ExecutionModelName)) {
+      out.execution = *choice;
     } else {
       ok = false;
     }

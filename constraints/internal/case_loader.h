@@ -30,8 +30,16 @@ struct Bound {
 
 enum class LimitKind { kPosition, kVelocity, kAcceleration, kJerk };
 
-// "position", "velocity", "acceleration" or "jerk": the key under `limits`.
-const char* LimitKindName(LimitKind kind);
+// What a limit kind is called under `limits:` ("position", "velocity", "acceleration",
+// "jerk"), its unit, and the JointParameters fields it fills.
+struct LimitKindInfo {
+  const char* key;
+  const char* unit;
+  double JointParameters::*min;
+  double JointParameters::*max;
+  bool JointParameters::*has;
+};
+const LimitKindInfo& LimitInfo(LimitKind kind);
 
 // The bytes of the file at `path`, or nullopt when it is not a readable regular file.
 std::optional<std::string> ReadFileBytes(const std::string& path);
@@ -79,8 +87,7 @@ class CaseLoader {
   std::optional<Eigen::Vector3d> ReadVector3(const Value& value);
   // Steps of ReadShapeElement. ReadShapeDimensions and ReadMeshShape take and return the
   // element's `ok` so far (a mesh is loaded only when everything else read).
-  bool CheckShapeKeys(const MapReader& map, const std::vector<std::string_view>& takes,
-                      const std::string& kind);
+  bool CheckShapeKeys(const MapReader& map, model::ShapeKind shape);
   bool ReadShapeDimensions(const MapReader& map, bool ok, model::CollisionElement* out);
   bool ReadPositive(const MapReader& map, std::string_view key, bool allow_zero, double* target);
   bool ReadBoxSize(const MapReader& map, model::Shape* shape);

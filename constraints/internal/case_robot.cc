@@ -46,25 +46,22 @@ std::optional<Eigen::Isometry3d> CaseLoader::ReadPose(const Value& value) {
 
 namespace {
 
-// The collision shapes a case file writes, and the dimension keys each takes.
-struct ShapeKindInfo {
-  std::string_view name;
-  model::ShapeKind kind;
-  std::vector<std::string_view> takes;
-};
-
-const ShapeKindInfo& FindShapeKind(const std::string& name) {
-  static const std::vector<ShapeKindInfo> kKinds = {
-      {"box", model::ShapeKind::kBox, {"size"}},
-      {"sphere", model::ShapeKind::kSphere, {"radius"}},
-      {"cylinder", model::ShapeKind::kCylinder, {"radius", "length"}},
-      {"capsule", model::ShapeKind::kCapsule, {"radius", "length"}},
-      {"half_space", model::ShapeKind::kHalfSpace, {"normal", "offset"}},
-      {"mesh", model::ShapeKind::kMesh, {"mesh"}},
-  };
-  for (const ShapeKindInfo& info : kKinds)
-    if (info.name == name) return info;
-  return kKinds.back();
+// The dimension keys a shape kind takes (the others are errors).
+std::vector<std::string_view> DimensionKeys(model::ShapeKind kind) {
+  switch (kind) {
+    case model::ShapeKind::kBox:
+      return {"size"};
+    case model::ShapeKind::kSphere:
+      return {"radius"};
+    case model::ShapeKind::kCylinder:
+    case model::ShapeKind::kCapsule:
+      return {"radius", "length"};
+    case model::ShapeKind::kHalfSpace:
+      return {"normal", "offset"};
+    case model::ShapeKind::kMesh:
+      return {"mesh"};
+  }
+  return {};
 }
 
 std::string FormatVector3(const Eigen::Vector3d& v) {
@@ -95,22 +92,25 @@ std::optional<model::CollisionElement> CaseLoader::ReadShapeElement(const Value&
   }
   std::optional<Value> shape = map.Required("shape");
   if (!shape) return std::nullopt;
-  auto kind =
-      ReadChoice(source_, *shape, {"box", "sphere", "cylinder", "capsule", "half_space", "mesh"});
-  if (!kind) return std::nullopt;
-  const ShapeKindInfo& info = FindShapeKind(*kind);
-  out.shape.kind = info.kind;
-  ok = CheckShapeKeys(map, info.takes, *kind) && ok;
+  using model::ShapeKind;
+  if (!Store(ReadEnum(source_, *shape,
+                      {ShapeKind::kBox, ShapeKind::kSphere, ShapeKind::kCylinder,
+                       ShapeKind::kCapsule, ShapeKind::kHalfSpace, ShapeKind::kMesh},
+                      model::ShapeKindName),
+             &out.shape.kind))
+    return std::nullopt;
+  ok = CheckShapeKeys(map, out.shape.kind) && ok;
   ok = ReadShapeDimensions(map, ok, &out);
   if (auto pose = map.Optional(pose_key)) ok = Store(ReadPose(*pose), &out.origin) && ok;
   if (!ok) return std::nullopt;
   return out;
 }
 
-bool CaseLoader::CheckShapeKeys(const MapReader& map, const std::vector<std::string_view>& takes,
-                                const std::string& kind) {
-  std::vector<std::string> takes_names(takes.begin(), takes.end());
-  const std::string takes_text = model::JoinNames(takes_names);
+bool CaseLoader::CheckShapeKeys(const MapReader& map, model::ShapeKind shape) {
+  const std::vector<std::string_view> takes = DimensionKeys(shape);
+  const std::string kind = model::ShapeKindName(shape);
+  const std::string takes_text =
+      model::JoinNames(std::vector<std::string>(takes.begin(), takes.end()));
   bool ok = true;
   for (const auto& [key, entry] : map.entries()) {
     const bool dimension = key == "size" || key == "radius" || key == "length" || key == "normal" ||
@@ -273,15 +273,13 @@ std::optional<model::ChainSpec> CaseLoader::ReadChain(const Value& value) {
       }
     }
     if (auto type = joint.Required("type")) {
-      auto choice = ReadChoice(source_, *type, {"revolute", "continuous", "prismatic", "fixed"});
-      if (!choice) {
-        ok = false;
-      } else {
-        spec.type = *choice == "revolute"     ? model::JointType::kRevolute
-                    : *choice == "continuous" ? model::JointType::kContinuous
-                    : *choice == "prismatic"  ? model::JointType::kPrismatic
-                                              : model::JointType::kFixed;
-      }
+      using model::JointType;
+      ok = Store(ReadEnum(source_, *type,
+                          {JointType::kRevolute, JointType::kContinuous, JointType::kPrismatic,
+                           JointType::kFixed},
+                          model::JointTypeName),
+                 &spec.type) &&
+           ok;
     } else {
       ok = false;
     }

@@ -8,13 +8,9 @@
 namespace ccert::constraints::internal {
 namespace {
 
-std::string Join(std::initializer_list<std::string_view> items) {
-  std::string out;
-  for (std::string_view item : items) {
-    if (!out.empty()) out += ", ";
-    out += item;
-  }
-  return out;
+template <typename Items>
+std::string Join(const Items& items) {
+  return model::JoinNames(std::vector<std::string>(items.begin(), items.end()));
 }
 
 std::string ChildPath(const std::string& parent, const std::string& key) {
@@ -297,6 +293,11 @@ std::optional<std::vector<std::string>> ReadStrings(const YamlSource& source, co
 
 std::optional<std::string> ReadChoice(const YamlSource& source, const Value& value,
                                       std::initializer_list<std::string_view> choices) {
+  return ReadChoice(source, value, std::vector<std::string_view>(choices));
+}
+
+std::optional<std::string> ReadChoice(const YamlSource& source, const Value& value,
+                                      const std::vector<std::string_view>& choices) {
   if (value.node.IsScalar()) {
     for (std::string_view choice : choices)
       if (value.node.Scalar() == choice) return std::string(choice);

@@ -105,6 +105,21 @@ std::optional<std::vector<std::string>> ReadStrings(const YamlSource& source, co
 // One of `choices`; otherwise "PATH must be one of a, b, c, got 'x'".
 std::optional<std::string> ReadChoice(const YamlSource& source, const Value& value,
                                       std::initializer_list<std::string_view> choices);
+std::optional<std::string> ReadChoice(const YamlSource& source, const Value& value,
+                                      const std::vector<std::string_view>& choices);
+// One of `values`, written as `name(value)` (the enum's one name function, e.g.
+// ExecutionModelName); otherwise as ReadChoice.
+template <typename E>
+std::optional<E> ReadEnum(const YamlSource& source, const Value& value,
+                          std::initializer_list<E> values, const char* (*name)(E)) {
+  std::vector<std::string_view> choices;
+  for (E v : values) choices.push_back(name(v));
+  const std::optional<std::string> choice = ReadChoice(source, value, choices);
+  if (!choice) return std::nullopt;
+  for (E v : values)
+    if (*choice == name(v)) return v;
+  return std::nullopt;
+}
 
 // The text of a scalar with the location of its first character: inside the quotes for a
 // quoted scalar, on the first content line for a block scalar (| or >).
