@@ -797,11 +797,19 @@ case.yaml:45:6: error: initial.q must have 2 elements (one per active joint: j1,
 )diag");
 }
 
+// The diagnostics of the valid case with a user constraint `mine` (`for_each`,
+// `expression` as written in YAML) listed after the built-in `after` (F_O among the control
+// constraints, f_P among the e-state ones).
+std::string ErrorsWithUserConstraint(const std::string& after, const std::string& for_each,
+                                     const std::string& expression) {
+  const std::string entry = "  - builtin: " + after + "\n";
+  return ErrorsOf(Mutate({{entry, entry + "  - name: mine\n    for_each: " + for_each +
+                                      "\n    expression: " + expression + "\n"}}));
+}
+
 TEST(CaseFileDiagnostics, ReportsAnUnknownVariableInAUserExpression) {
   EXPECT_EQ(
-      ErrorsOf(Mutate({{"  - builtin: F_O\n",
-                        "  - builtin: F_O\n  - name: mine\n    for_each: joint\n    expression: "
-                        "\"u[j] <= qd_maxx[j]\"\n"}})),
+      ErrorsWithUserConstraint("F_O", "joint", "\"u[j] <= qd_maxx[j]\""),
       R"diag(case.yaml:45:26: error: unknown indexed name `qd_maxx`; expected one of q, qd, qdd, u, q_min, q_max, qd_min, qd_max, qdd_min, qdd_max, qddd_min, qddd_max
         expression: "u[j] <= qd_maxx[j]"
                              ^
@@ -809,9 +817,7 @@ TEST(CaseFileDiagnostics, ReportsAnUnknownVariableInAUserExpression) {
 }
 
 TEST(CaseFileDiagnostics, ReportsAnIndexOutOfRange) {
-  EXPECT_EQ(ErrorsOf(Mutate({{"  - builtin: F_O\n",
-                              "  - builtin: F_O\n  - name: mine\n    for_each: none\n    "
-                              "expression: 'u[5] <= 1'\n"}})),
+  EXPECT_EQ(ErrorsWithUserConstraint("F_O", "none", "'u[5] <= 1'"),
             R"diag(case.yaml:45:20: error: joint index 5 is out of range; expected 0 to 1
         expression: 'u[5] <= 1'
                        ^
@@ -819,9 +825,7 @@ TEST(CaseFileDiagnostics, ReportsAnIndexOutOfRange) {
 }
 
 TEST(CaseFileDiagnostics, ReportsADivisionByALiteralZero) {
-  EXPECT_EQ(ErrorsOf(Mutate({{"  - builtin: F_O\n",
-                              "  - builtin: F_O\n  - name: mine\n    for_each: joint\n    "
-                              "expression: u[j] <= q[j] / 0\n"}})),
+  EXPECT_EQ(ErrorsWithUserConstraint("F_O", "joint", "u[j] <= q[j] / 0"),
             R"diag(case.yaml:45:32: error: division by zero; expected a non-zero denominator
         expression: u[j] <= q[j] / 0
                                    ^
@@ -830,9 +834,7 @@ TEST(CaseFileDiagnostics, ReportsADivisionByALiteralZero) {
 
 TEST(CaseFileDiagnostics, ReportsAnExpressionNotAffineInU) {
   EXPECT_EQ(
-      ErrorsOf(Mutate({{"  - builtin: F_O\n",
-                        "  - builtin: F_O\n  - name: mine\n    for_each: joint\n    expression: "
-                        "\"u[j] * u[j] <= 1\"\n"}})),
+      ErrorsWithUserConstraint("F_O", "joint", "\"u[j] * u[j] <= 1\""),
       R"diag(case.yaml:45:18: error: control constraint must be affine in u: `u[j] * u[j]` is a product of two terms that depend on u
         expression: "u[j] * u[j] <= 1"
                      ^
@@ -840,9 +842,7 @@ TEST(CaseFileDiagnostics, ReportsAnExpressionNotAffineInU) {
 }
 
 TEST(CaseFileDiagnostics, ReportsAControlInAnEStateConstraint) {
-  EXPECT_EQ(ErrorsOf(Mutate({{"  - builtin: f_P\n",
-                              "  - builtin: f_P\n  - name: mine\n    for_each: joint\n    "
-                              "expression: \"u[j] <= 1\"\n"}})),
+  EXPECT_EQ(ErrorsWithUserConstraint("f_P", "joint", "\"u[j] <= 1\""),
             R"diag(case.yaml:42:18: error: e-state constraint must not depend on the control: `u[j]`
         expression: "u[j] <= 1"
                      ^
@@ -851,9 +851,7 @@ TEST(CaseFileDiagnostics, ReportsAControlInAnEStateConstraint) {
 
 TEST(CaseFileDiagnostics, PlacesTheCaretInsideABlockScalarExpression) {
   EXPECT_EQ(
-      ErrorsOf(Mutate({{"  - builtin: F_O\n",
-                        "  - builtin: F_O\n  - name: mine\n    for_each: joint\n    expression: "
-                        "|\n      u[j] <= qd_maxx[j]\n"}})),
+      ErrorsWithUserConstraint("F_O", "joint", "|\n      u[j] <= qd_maxx[j]"),
       R"diag(case.yaml:46:15: error: unknown indexed name `qd_maxx`; expected one of q, qd, qdd, u, q_min, q_max, qd_min, qd_max, qdd_min, qdd_max, qddd_min, qddd_max
           u[j] <= qd_maxx[j]
                   ^

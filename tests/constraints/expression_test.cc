@@ -299,46 +299,48 @@ TEST(ExpressionDiagnostics, LetsThatDoubleTheTreeAreBoundedNotExponential) {
             "most 20000 operations and 200 levels");
 }
 
-TEST(BuiltinDiagnostics, UnknownBuiltinListsTheKnownOnes) {
+// A built-in as its case-file entry at line 20, column 7.
+ConstraintSpec BuiltinSpec(const std::string& name) {
   ConstraintSpec spec;
-  spec.builtin = "F_X";
+  spec.builtin = name;
   spec.where = {"case.yaml", 20, 7};
+  return spec;
+}
+
+std::string ControlDiagnostics(const ConstraintSpec& spec) {
   auto result = CompileConstraints(Schema(), {spec}, {});
-  EXPECT_EQ(result.diagnostics.Format(),
+  EXPECT_FALSE(result.ok());
+  return result.diagnostics.Format();
+}
+
+TEST(BuiltinDiagnostics, UnknownBuiltinListsTheKnownOnes) {
+  ConstraintSpec spec = BuiltinSpec("F_X");
+  EXPECT_EQ(ControlDiagnostics(spec),
             "case.yaml:20:7: error: unknown built-in 'F_X'; the control built-ins are F_P, F_V, "
             "F_A, F_P', F_P*, F_O, F_C, F_J\n");
 }
 
 TEST(BuiltinDiagnostics, DamperWithoutParametersNamesTheUnknownAndTheMissingOnes) {
-  ConstraintSpec spec;
-  spec.builtin = "F_C";
+  ConstraintSpec spec = BuiltinSpec("F_C");
   spec.params = {{"a", 0.5}, {"speed", 1.0}};
-  spec.where = {"case.yaml", 20, 7};
-  auto result = CompileConstraints(Schema(), {spec}, {});
-  EXPECT_EQ(result.diagnostics.Format(),
+  EXPECT_EQ(ControlDiagnostics(spec),
             "case.yaml:20:7: error: F_C has no parameter 'speed'; it takes a, d_s, d_i\n"
             "case.yaml:20:7: error: F_C needs the parameters d_s, d_i: give asb.damper {a, d_s, "
             "d_i} or params\n");
 }
 
 TEST(BuiltinDiagnostics, EStateBuiltinInTheControlListIsReported) {
-  ConstraintSpec spec;
-  spec.builtin = "f_P";
-  spec.where = {"case.yaml", 20, 7};
-  auto result = CompileConstraints(Schema(), {spec}, {});
-  EXPECT_EQ(result.diagnostics.Format(),
+  ConstraintSpec spec = BuiltinSpec("f_P");
+  EXPECT_EQ(ControlDiagnostics(spec),
             "case.yaml:20:7: error: f_P is an e-state constraint (f_*): list it under "
             "estate_constraints; the control built-ins are F_P, F_V, F_A, F_P', F_P*, F_O, F_C, "
             "F_J\n");
 }
 
 TEST(BuiltinDiagnostics, MissingLimitOfABuiltinIsReportedAtTheSpec) {
-  ConstraintSpec spec;
-  spec.builtin = "F_P";
+  ConstraintSpec spec = BuiltinSpec("F_P");
   spec.joints = {"elbow"};
-  spec.where = {"case.yaml", 20, 7};
-  auto result = CompileConstraints(Schema(), {spec}, {});
-  EXPECT_EQ(result.diagnostics.Format(),
+  EXPECT_EQ(ControlDiagnostics(spec),
             "case.yaml:20:7: error: in built-in `F_P`: `q_max[1]` is not given: joint `elbow` has "
             "no position limit; expected a joint with one\n"
             "case.yaml:20:7: error: in built-in `F_P`: `q_min[1]` is not given: joint `elbow` has "
@@ -346,14 +348,39 @@ TEST(BuiltinDiagnostics, MissingLimitOfABuiltinIsReportedAtTheSpec) {
 }
 
 TEST(BuiltinDiagnostics, UnknownJointInTheSubsetIsReported) {
-  ConstraintSpec spec;
-  spec.builtin = "F_V";
+  ConstraintSpec spec = BuiltinSpec("F_V");
   spec.joints = {"wrist"};
-  spec.where = {"case.yaml", 20, 7};
-  auto result = CompileConstraints(Schema(), {spec}, {});
   EXPECT_EQ(
-      result.diagnostics.Format(),
+      ControlDiagnostics(spec),
       "case.yaml:20:7: error: unknown joint 'wrist'; the active joints are shoulder, elbow\n");
+}
+
+TEST(BuiltinDiagnostics, WhenOnABuiltinIsReportedAtTheGuard) {
+  ConstraintSpec spec = BuiltinSpec("F_V");
+  spec.when.text = "q[0] >= 0";
+  spec.when.where = {"case.yaml", 21, 13};
+  spec.when.source_line = "      when: \"q[0] >= 0\"";
+  EXPECT_EQ(ControlDiagnostics(spec),
+            "case.yaml:21:13: error: 'when' is for user constraints; built-in F_V is per joint\n"
+            "          when: \"q[0] >= 0\"\n"
+            "                ^\n");
+}
+
+TEST(BuiltinDiagnostics, AnotherLoopOnABuiltinIsReported) {
+  ConstraintSpec spec = BuiltinSpec("F_O");
+  spec.for_each = ForEach::kJoint;
+  EXPECT_EQ(
+      ControlDiagnostics(spec),
+      "case.yaml:20:7: error: 'for_each' is for user constraints; built-in F_O is per pair\n");
+}
+
+TEST(BuiltinDiagnostics, UnknownLinkAndObstacleOfAListedPairAreReported) {
+  ConstraintSpec spec = BuiltinSpec("F_O");
+  spec.pairs = {{"link9", "moon"}};
+  EXPECT_EQ(ControlDiagnostics(spec),
+            "case.yaml:20:7: error: unknown link 'link9'; the links with collision geometry moved "
+            "by an active joint are link6\n"
+            "case.yaml:20:7: error: unknown obstacle 'moon'; the obstacles are wheel\n");
 }
 
 TEST(GuardDiagnostics, GuardMustNotReadTheControl) {
