@@ -1,5 +1,6 @@
 #include "constraints/internal/dsl_binder.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "model/diagnostics.h"
@@ -161,34 +162,24 @@ class Binder {
     return -1;
   }
 
+  // The index of the name `a` in `names` (links or obstacles: `what`); -1 after an error.
+  int ResolveName(const Ast& a, const std::vector<std::string>& names, const std::string& what,
+                  const std::string& article) {
+    if (a.kind != Ast::Kind::kName) {
+      Error(a.begin, "expected " + article + " " + what + " name");
+      return -1;
+    }
+    const auto found = std::find(names.begin(), names.end(), a.name);
+    if (found != names.end()) return static_cast<int>(found - names.begin());
+    Error(a.begin, "unknown " + what + " `" + a.name + "`; expected one of " + JoinNames(names));
+    return -1;
+  }
+
   // Resolves (link, obstacle) names to a pair index; -1 on error.
   int ResolvePair(const Ast& link, const Ast& obstacle) {
-    bool ok = true;
-    int l = -1, o = -1;
-    if (link.kind != Ast::Kind::kName) {
-      Error(link.begin, "expected a link name");
-      ok = false;
-    } else {
-      for (size_t i = 0; i < schema_.link_names.size(); ++i)
-        if (schema_.link_names[i] == link.name) l = static_cast<int>(i);
-      if (l < 0) {
-        Error(link.begin,
-              "unknown link `" + link.name + "`; expected one of " + JoinNames(schema_.link_names));
-        ok = false;
-      }
-    }
-    if (obstacle.kind != Ast::Kind::kName) {
-      Error(obstacle.begin, "expected an obstacle name");
-      ok = false;
-    } else {
-      for (size_t i = 0; i < schema_.obstacle_names.size(); ++i)
-        if (schema_.obstacle_names[i] == obstacle.name) o = static_cast<int>(i);
-      if (o < 0) {
-        Error(obstacle.begin, "unknown obstacle `" + obstacle.name + "`; expected one of " +
-                                  JoinNames(schema_.obstacle_names));
-        ok = false;
-      }
-    }
+    const bool link_ok = ResolveName(link, schema_.link_names, "link", "a") >= 0;
+    const bool obstacle_ok = ResolveName(obstacle, schema_.obstacle_names, "obstacle", "an") >= 0;
+    const bool ok = link_ok && obstacle_ok;
     if (!ok) return -1;
     const int p = schema_.FindPair(link.name, obstacle.name);
     if (p < 0) {
