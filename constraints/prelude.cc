@@ -5,9 +5,9 @@ namespace {
 
 using Side = BuiltinInequality::Side;
 
-std::vector<Builtin> MakeBuiltins() {
-  std::vector<Builtin> b;
-  // Control constraints, velocity level: u = q̇(k+1), q(k+1) = q + u δt.
+// Control constraints, velocity level: u = q̇(k+1), q(k+1) = q + u δt.
+void AddControlBuiltins(std::vector<Builtin>* out) {
+  std::vector<Builtin>& b = *out;
   b.push_back({"F_P",
                ConstraintKind::kControl,
                ForEach::kJoint,
@@ -109,7 +109,11 @@ std::vector<Builtin> MakeBuiltins() {
                {{Side::kUpper, "((u[j] - qd[j]) / dt - qdd[j]) / dt <= qddd_max[j]"},
                 {Side::kLower, "((u[j] - qd[j]) / dt - qdd[j]) / dt >= qddd_min[j]"}},
                {}});
-  // E-state constraints (eq 10–17).
+}
+
+// E-state constraints (eq 10–17).
+void AddEStateBuiltins(std::vector<Builtin>* out) {
+  std::vector<Builtin>& b = *out;
   b.push_back({"f_P",
                ConstraintKind::kEState,
                ForEach::kJoint,
@@ -156,6 +160,12 @@ std::vector<Builtin> MakeBuiltins() {
                {},
                {{Side::kLower, "distance() >= 0"}},
                {}});
+}
+
+std::vector<Builtin> MakeBuiltins() {
+  std::vector<Builtin> b;
+  AddControlBuiltins(&b);
+  AddEStateBuiltins(&b);
   return b;
 }
 
