@@ -102,29 +102,28 @@ RobotModel SlidingBody(const Shape& shape, const Isometry3d& pose) {
   return *robot.value;
 }
 
+// A revolute joint `name` moving link `link`, without collisions yet.
+ChainJointSpec Joint(const std::string& name, const std::string& link, const Isometry3d& origin,
+                     const Vector3d& axis) {
+  ChainJointSpec joint;
+  joint.name = name;
+  joint.link = link;
+  joint.origin = origin;
+  joint.axis = axis;
+  return joint;
+}
+
 // Three revolute joints (z, y, y) with capsule links, a small arm.
 RobotModel SmallArm() {
   ChainSpec chain;
   chain.name = "small_arm";
   const Isometry3d capsule_up = At(0, 0, 0.2);
   const Isometry3d capsule_along_x = At(0.2, 0, 0, kPi / 2, Vector3d::UnitY());
-  ChainJointSpec j1;
-  j1.name = "j1";
-  j1.link = "l1";
-  j1.origin = At(0, 0, 0.1);
-  j1.axis = Vector3d::UnitZ();
+  ChainJointSpec j1 = Joint("j1", "l1", At(0, 0, 0.1), Vector3d::UnitZ());
   j1.collisions.push_back(Element(Capsule(0.05, 0.3), capsule_up));
-  ChainJointSpec j2;
-  j2.name = "j2";
-  j2.link = "l2";
-  j2.origin = At(0, 0, 0.4);
-  j2.axis = Vector3d::UnitY();
+  ChainJointSpec j2 = Joint("j2", "l2", At(0, 0, 0.4), Vector3d::UnitY());
   j2.collisions.push_back(Element(Capsule(0.04, 0.4), capsule_along_x));
-  ChainJointSpec j3;
-  j3.name = "j3";
-  j3.link = "l3";
-  j3.origin = At(0.4, 0, 0);
-  j3.axis = Vector3d::UnitY();
+  ChainJointSpec j3 = Joint("j3", "l3", At(0.4, 0, 0), Vector3d::UnitY());
   j3.collisions.push_back(Element(Capsule(0.03, 0.3), At(0.15, 0, 0, kPi / 2, Vector3d::UnitY())));
   j3.collisions.push_back(Element(Sphere(0.05), At(0.32, 0, 0)));
   chain.joints = {j1, j2, j3};

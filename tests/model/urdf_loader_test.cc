@@ -16,6 +16,12 @@ std::string Robot(const std::string& body) {
   return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n" + body + "</robot>\n";
 }
 
+// Link "a" with one <collision ATTRIBUTES> holding <geometry>GEOMETRY</geometry>.
+std::string OneCollision(const std::string& attributes, const std::string& geometry) {
+  return Robot("  <link name=\"a\">\n    <collision" + attributes + ">\n      <geometry>" +
+               geometry + "</geometry>\n    </collision>\n  </link>\n");
+}
+
 // Two links joined by one revolute joint; tests replace parts of it.
 std::string TwoLinks(const std::string& joint_type = "revolute", const std::string& axis = "0 0 1",
                      const std::string& limit = R"(lower="-1" upper="1" velocity="1" effort="1")") {
@@ -279,12 +285,7 @@ TEST(UrdfLoader, ReportsAPlanarJoint) {
 }
 
 TEST(UrdfLoader, ReportsAMeshFileThatDoesNotExist) {
-  EXPECT_EQ(Errors(Robot(R"(  <link name="a">
-    <collision name="m">
-      <geometry><mesh filename="meshes/missing.stl"/></geometry>
-    </collision>
-  </link>
-)")),
+  EXPECT_EQ(Errors(OneCollision(R"( name="m")", R"(<mesh filename="meshes/missing.stl"/>)")),
             "robot.urdf:5:17: error: collision 'm' of link 'a': mesh file 'meshes/missing.stl' "
             "does not exist\n"
             "          <geometry><mesh filename=\"meshes/missing.stl\"/></geometry>\n"
@@ -292,12 +293,7 @@ TEST(UrdfLoader, ReportsAMeshFileThatDoesNotExist) {
 }
 
 TEST(UrdfLoader, ReportsPackageUris) {
-  EXPECT_EQ(Errors(Robot(R"(  <link name="a">
-    <collision>
-      <geometry><mesh filename="package://robot/m.stl"/></geometry>
-    </collision>
-  </link>
-)")),
+  EXPECT_EQ(Errors(OneCollision("", R"(<mesh filename="package://robot/m.stl"/>)")),
             "robot.urdf:5:17: error: collision of link 'a': mesh URI 'package://robot/m.stl' is "
             "not supported; give a path relative to the URDF file\n"
             "          <geometry><mesh filename=\"package://robot/m.stl\"/></geometry>\n"
