@@ -15,10 +15,8 @@
 
 namespace ccert::constraints::internal {
 
-struct BindError {
-  int offset = 0;
-  std::string message;
-};
+// A name-binding error at byte `offset` of the text: the same shape as a syntax error.
+using BindError = SyntaxError;
 
 struct BindContext {
   const EStateSchema* schema = nullptr;
