@@ -82,6 +82,10 @@ class CaseLoader {
   std::optional<ControlSettings> ReadControl(const Value& value);
   bool ReadRobot(const Value& value, Case* out);
   std::optional<model::ChainSpec> ReadChain(const Value& value);
+  // Steps of ReadChain.
+  bool ReadCollisions(const Value& list, std::vector<model::CollisionElement>* out);
+  std::optional<model::ChainJointSpec> ReadChainJoint(const Value& item);
+  bool ReadJointLimits(const Value& value, model::JointLimits* out);
   std::optional<Eigen::Isometry3d> ReadPose(const Value& value);
   std::optional<model::CollisionElement> ReadShapeElement(const Value& value, bool obstacle);
   std::optional<Eigen::Vector3d> ReadVector3(const Value& value);

@@ -221,30 +221,15 @@ std::optional<model::ChainSpec> CaseLoader::ReadChain(const Value& value) {
   chain.where = source_.Where(value.mark);
   bool ok = true;
   if (auto name = map.Required("name")) {
-    auto text = ReadString(source_, *name);
-    ok = ok && text.has_value();
-    if (text) chain.name = *text;
+    ok = Store(ReadString(source_, *name), &chain.name) && ok;
   } else {
     ok = false;
   }
   if (auto base = map.Optional("base_link")) {
-    auto text = ReadString(source_, *base);
-    ok = ok && text.has_value();
-    if (text) chain.base_link = *text;
+    ok = Store(ReadString(source_, *base), &chain.base_link) && ok;
   }
-  auto read_collisions = [&](const Value& list, std::vector<model::CollisionElement>* target) {
-    auto items = ReadSequence(source_, list);
-    if (!items) return false;
-    bool all = true;
-    for (const Value& item : *items) {
-      auto element = ReadShapeElement(item, /*obstacle=*/false);
-      all = all && element.has_value();
-      if (element) target->push_back(std::move(*element));
-    }
-    return all;
-  };
   if (auto base = map.Optional("base_collisions")) {
-    ok = read_collisions(*base, &chain.base_collisions) && ok;
+    ok = ReadCollisions(*base, &chain.base_collisions) && ok;
   }
   std::optional<Value> joints = map.Required("joints");
   if (!joints) return std::nullopt;
@@ -255,76 +240,88 @@ std::optional<model::ChainSpec> CaseLoader::ReadChain(const Value& value) {
     return std::nullopt;
   }
   for (const Value& item : *items) {
-    const MapReader joint(source_, item,
-                          {"name", "link", "type", "origin", "axis", "limits", "collisions"});
-    if (!joint.ok()) {
-      ok = false;
-      continue;
-    }
-    model::ChainJointSpec spec;
-    spec.where = source_.Where(item.mark);
-    for (const char* key : {"name", "link"}) {
-      if (auto v = joint.Required(key)) {
-        auto text = ReadString(source_, *v);
-        ok = ok && text.has_value();
-        if (text) (std::string_view(key) == "name" ? spec.name : spec.link) = *text;
-      } else {
-        ok = false;
-      }
-    }
-    if (auto type = joint.Required("type")) {
-      using model::JointType;
-      ok = Store(ReadEnum(source_, *type,
-                          {JointType::kRevolute, JointType::kContinuous, JointType::kPrismatic,
-                           JointType::kFixed},
-                          model::JointTypeName),
-                 &spec.type) &&
+    std::optional<model::ChainJointSpec> joint = ReadChainJoint(item);
+    ok = ok && joint.has_value();
+    if (joint) chain.joints.push_back(std::move(*joint));
+  }
+  if (!ok) return std::nullopt;
+  return chain;
+}
+
+bool CaseLoader::ReadCollisions(const Value& list, std::vector<model::CollisionElement>* out) {
+  auto items = ReadSequence(source_, list);
+  if (!items) return false;
+  bool all = true;
+  for (const Value& item : *items) {
+    auto element = ReadShapeElement(item, /*obstacle=*/false);
+    all = all && element.has_value();
+    if (element) out->push_back(std::move(*element));
+  }
+  return all;
+}
+
+std::optional<model::ChainJointSpec> CaseLoader::ReadChainJoint(const Value& item) {
+  const MapReader joint(source_, item,
+                        {"name", "link", "type", "origin", "axis", "limits", "collisions"});
+  if (!joint.ok()) return std::nullopt;
+  model::ChainJointSpec spec;
+  spec.where = source_.Where(item.mark);
+  bool ok = true;
+  for (const char* key : {"name", "link"}) {
+    if (auto v = joint.Required(key)) {
+      ok = Store(ReadString(source_, *v),
+                 std::string_view(key) == "name" ? &spec.name : &spec.link) &&
            ok;
     } else {
       ok = false;
     }
-    if (auto origin = joint.Optional("origin")) {
-      auto pose = ReadPose(*origin);
-      ok = ok && pose.has_value();
-      if (pose) spec.origin = *pose;
-    }
-    if (auto axis = joint.Optional("axis")) {
-      auto read = ReadVector3(*axis);
-      ok = ok && read.has_value();
-      if (read) spec.axis = *read;
-    } else if (spec.type != model::JointType::kFixed) {
-      joint.Required("axis");
-      ok = false;
-    }
-    if (auto limits = joint.Optional("limits")) {
-      const MapReader lm(source_, *limits, {"lower", "upper", "velocity", "effort"});
-      auto read = [&](const char* key, double* target, bool* flag) {
-        if (auto v = lm.Optional(key)) {
-          auto number = ReadNumber(source_, *v);
-          if (!number) return false;
-          *target = *number;
-          if (flag != nullptr) *flag = true;
-        }
-        return true;
-      };
-      ok = lm.ok() && ok;
-      ok = read("lower", &spec.limits.lower, nullptr) && ok;
-      ok = read("upper", &spec.limits.upper, nullptr) && ok;
-      ok = read("velocity", &spec.limits.velocity, &spec.limits.has_velocity) && ok;
-      ok = read("effort", &spec.limits.effort, &spec.limits.has_effort) && ok;
-      if (lm.Has("lower") != lm.Has("upper")) {
-        Error(*limits, limits->path + ": give both lower and upper (or neither)");
-        ok = false;
-      }
-      spec.limits.has_position = lm.Has("lower") && lm.Has("upper");
-    }
-    if (auto collisions = joint.Optional("collisions")) {
-      ok = read_collisions(*collisions, &spec.collisions) && ok;
-    }
-    chain.joints.push_back(std::move(spec));
+  }
+  if (auto type = joint.Required("type")) {
+    using model::JointType;
+    ok = Store(ReadEnum(source_, *type,
+                        {JointType::kRevolute, JointType::kContinuous, JointType::kPrismatic,
+                         JointType::kFixed},
+                        model::JointTypeName),
+               &spec.type) &&
+         ok;
+  } else {
+    ok = false;
+  }
+  if (auto origin = joint.Optional("origin")) ok = Store(ReadPose(*origin), &spec.origin) && ok;
+  if (auto axis = joint.Optional("axis")) {
+    ok = Store(ReadVector3(*axis), &spec.axis) && ok;
+  } else if (spec.type != model::JointType::kFixed) {
+    joint.Required("axis");
+    ok = false;
+  }
+  if (auto limits = joint.Optional("limits")) ok = ReadJointLimits(*limits, &spec.limits) && ok;
+  if (auto collisions = joint.Optional("collisions")) {
+    ok = ReadCollisions(*collisions, &spec.collisions) && ok;
   }
   if (!ok) return std::nullopt;
-  return chain;
+  return spec;
+}
+
+bool CaseLoader::ReadJointLimits(const Value& value, model::JointLimits* out) {
+  const MapReader map(source_, value, {"lower", "upper", "velocity", "effort"});
+  auto read = [&](const char* key, double* target, bool* flag) {
+    if (auto v = map.Optional(key)) {
+      if (!Store(ReadNumber(source_, *v), target)) return false;
+      if (flag != nullptr) *flag = true;
+    }
+    return true;
+  };
+  bool ok = map.ok();
+  ok = read("lower", &out->lower, nullptr) && ok;
+  ok = read("upper", &out->upper, nullptr) && ok;
+  ok = read("velocity", &out->velocity, &out->has_velocity) && ok;
+  ok = read("effort", &out->effort, &out->has_effort) && ok;
+  if (map.Has("lower") != map.Has("upper")) {
+    Error(value, value.path + ": give both lower and upper (or neither)");
+    ok = false;
+  }
+  out->has_position = map.Has("lower") && map.Has("upper");
+  return ok;
 }
 
 bool CaseLoader::ReadRobot(const Value& value, Case* out) {
