@@ -99,7 +99,7 @@ struct BnbOutcome {
 class ProofCache;
 
 struct InductionOptions {
-  int max_k = 3;
+  int max_k = 2;  // the default of analyzer::AnalysisOptions too
   /// When the induction does not prove the set, the base obligations (every admissible control
   /// from the initial set) go on up to this many steps: a complete bounded check. A
   /// counterexample there is a real violation; a proof says how soon one cannot occur.
