@@ -31,6 +31,27 @@ std::vector<analyzer::Verdict> CheckCommand::DefaultFailOn() {
           analyzer::Verdict::kInvalid, analyzer::Verdict::kInconclusive};
 }
 
+bool ParseReportFormats(std::string_view list, std::vector<reports::ReportFormat>* formats,
+                        std::string* error) {
+  const std::vector<reports::ReportFormat> all = reports::AllReportFormats();
+  std::vector<reports::ReportFormat> chosen;
+  for (std::string_view item : SplitCommas(list)) {
+    const auto it = std::find_if(all.begin(), all.end(), [&](reports::ReportFormat f) {
+      return item == reports::ReportFormatName(f);
+    });
+    if (it == all.end()) {
+      *error = "--format: unknown format '" + std::string(item) +
+               "'; valid formats: json, md, html, junit (comma-separated)";
+      return false;
+    }
+    if (std::find(chosen.begin(), chosen.end(), *it) == chosen.end()) chosen.push_back(*it);
+  }
+  // Write in the canonical order, whatever order the list names them.
+  std::sort(chosen.begin(), chosen.end());
+  *formats = std::move(chosen);
+  return true;
+}
+
 bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts,
                  std::string* error) {
   if (list == "none") {

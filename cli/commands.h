@@ -33,6 +33,12 @@ struct CheckCommand {
   static std::vector<analyzer::Verdict> DefaultFailOn();
 };
 
+/// Parses a comma-separated --format list ("json,md"); repeats are ignored, order does not
+/// matter (the formats are written in their canonical order). On an empty list or an unknown
+/// name returns false with `error` naming the valid ones, and leaves `formats` untouched.
+bool ParseReportFormats(std::string_view list, std::vector<reports::ReportFormat>* formats,
+                        std::string* error);
+
 /// Parses a comma-separated --fail-on list of verdict names ("incompatible,asb_required"), or
 /// "none" for the empty list. On an empty list or an unknown name returns false with `error`
 /// naming the valid ones.

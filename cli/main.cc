@@ -91,7 +91,7 @@ int Run(int argc, char** argv) {
     return ccert::cli::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr);
   if (check->parsed()) {
     std::string error;
-    if (!ccert::reports::ParseReportFormats(formats, &check_options.formats, &error) ||
+    if (!ccert::cli::ParseReportFormats(formats, &check_options.formats, &error) ||
         !ccert::cli::ParseFailOn(fail_on, &check_options.fail_on, &error)) {
       std::cerr << "ccert check: error: " << error << "\n";
       return kUsageError;

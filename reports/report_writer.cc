@@ -19,16 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string_view> SplitCommas(std::string_view list) {
-  std::vector<std::string_view> items;
-  while (true) {
-    const size_t comma = list.find(',');
-    items.push_back(list.substr(0, comma));
-    if (comma == std::string_view::npos) return items;
-    list.remove_prefix(comma + 1);
-  }
-}
-
 // A file of the report set, whichever run wrote it.
 bool IsReportFile(const std::string& name) {
   for (ReportFormat f : AllReportFormats())
@@ -105,26 +95,6 @@ const char* ReportFileName(ReportFormat format) {
 
 std::vector<ReportFormat> AllReportFormats() {
   return {ReportFormat::kJson, ReportFormat::kMarkdown, ReportFormat::kHtml, ReportFormat::kJunit};
-}
-
-bool ParseReportFormats(std::string_view list, std::vector<ReportFormat>* formats,
-                        std::string* error) {
-  const std::vector<ReportFormat> all = AllReportFormats();
-  std::vector<ReportFormat> chosen;
-  for (std::string_view item : SplitCommas(list)) {
-    const auto it = std::find_if(all.begin(), all.end(),
-                                 [&](ReportFormat f) { return item == ReportFormatName(f); });
-    if (it == all.end()) {
-      *error = "--format: unknown format '" + std::string(item) +
-               "'; valid formats: json, md, html, junit (comma-separated)";
-      return false;
-    }
-    if (std::find(chosen.begin(), chosen.end(), *it) == chosen.end()) chosen.push_back(*it);
-  }
-  // Write in the canonical order, whatever order the list names them.
-  std::sort(chosen.begin(), chosen.end());
-  *formats = std::move(chosen);
-  return true;
 }
 
 bool WriteReports(const analyzer::CheckReport& report, const std::string& certificate,

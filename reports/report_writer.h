@@ -1,11 +1,10 @@
 // Writes the report directory of `ccert check --report-dir DIR`: report.json (canonical), the
 // files rendered from it (report.md, report.html, junit.xml, witness_<subject>.csv) and the
-// certificate, each complete or absent: the one writer of the directory. Also parses the
-// --format list. Standard library and analyzer/verdict.h only here.
+// certificate, each complete or absent: the one writer of the directory. Standard library and
+// analyzer/verdict.h only here.
 #pragma once
 
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "analyzer/verdict.h"
@@ -27,12 +26,6 @@ std::vector<ReportFormat> AllReportFormats();
 
 /// The file a format is written to: "report.json", "report.md", "report.html", "junit.xml".
 const char* ReportFileName(ReportFormat format);
-
-/// Parses a comma-separated --format list ("json,md"); repeats are ignored, order does not
-/// matter. On an empty list or an unknown name returns false with `error` naming the valid
-/// ones.
-bool ParseReportFormats(std::string_view list, std::vector<ReportFormat>* formats,
-                        std::string* error);
 
 /// Writes `formats` of `report`, every witness CSV and, when report.certificate_file names
 /// one, `certificate` (the certificate file's text) into `dir` (created when missing). Every

@@ -1,5 +1,5 @@
-// `ccert check` as a command: --fail-on parsing and defaults, exit codes on two fast cases,
-// option validation, bad input and write failures, the chosen formats.
+// `ccert check` as a command: --format and --fail-on parsing and defaults, exit codes on two fast
+// cases, option validation, bad input and write failures, the chosen formats.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -14,19 +14,35 @@
 namespace ccert::cli {
 namespace {
 
-namespace fs = std::filesystem;
 using analyzer::Verdict;
 using reports::AllReportFormats;
 using reports::ReportFormat;
 namespace testing = reports::testing;
+using testing::Files;
 using testing::FreshDir;
 using testing::ReadText;
 using testing::WriteText;
 
-std::set<std::string> Files(const std::string& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
+TEST(ReportFormats, ParsesNamesInAnyOrderOnce) {
+  std::vector<ReportFormat> formats;
+  std::string error;
+  ASSERT_TRUE(ParseReportFormats("json,md,html,junit", &formats, &error));
+  EXPECT_EQ(formats, AllReportFormats());
+  ASSERT_TRUE(ParseReportFormats("junit,json,junit", &formats, &error));
+  EXPECT_EQ(formats, (std::vector<ReportFormat>{ReportFormat::kJson, ReportFormat::kJunit}));
+}
+
+TEST(ReportFormats, AnUnknownNameIsAnErrorNamingTheValidOnes) {
+  std::vector<ReportFormat> formats = {ReportFormat::kHtml};
+  std::string error;
+  EXPECT_FALSE(ParseReportFormats("json,pdf", &formats, &error));
+  EXPECT_EQ(error,
+            "--format: unknown format 'pdf'; valid formats: json, md, html, junit "
+            "(comma-separated)");
+  EXPECT_EQ(formats, std::vector<ReportFormat>{ReportFormat::kHtml});  // untouched
+  EXPECT_FALSE(ParseReportFormats("", &formats, &error));
+  EXPECT_FALSE(ParseReportFormats("json,", &formats, &error));
+  EXPECT_FALSE(ParseReportFormats("JSON", &formats, &error));
 }
 
 TEST(FailOn, ParsesVerdictNamesOrNone) {

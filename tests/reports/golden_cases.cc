@@ -106,12 +106,6 @@ analyzer::Verdict VerdictNamed(const std::string& name) {
   return analyzer::Verdict::kInconclusive;
 }
 
-std::set<std::string> FilesIn(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
-
 // Every file of the report directory is the one the report announces, rendered from it.
 void ExpectConsistentDirectory(const fs::path& dir, const std::string& json,
                                const ordered_json& report) {
@@ -124,7 +118,7 @@ void ExpectConsistentDirectory(const fs::path& dir, const std::string& json,
     EXPECT_EQ(Read(dir / t.file_name), t.text) << t.file_name;
   }
   if (report.contains("certificate")) expected.insert(report["certificate"].get<std::string>());
-  EXPECT_EQ(FilesIn(dir), expected);
+  EXPECT_EQ(testing::Files(dir.string()), expected);
 }
 
 class GoldenReport : public ::testing::TestWithParam<std::string> {};

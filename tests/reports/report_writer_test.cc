@@ -18,40 +18,12 @@
 namespace ccert::reports {
 namespace {
 
-namespace fs = std::filesystem;
 using analyzer::Verdict;
 using testing::Falsified;
+using testing::Files;
 using testing::FreshDir;
 using testing::ReadText;
 using testing::WriteText;
-
-std::set<std::string> Files(const std::string& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
-
-TEST(ReportFormats, ParsesNamesInAnyOrderOnce) {
-  std::vector<ReportFormat> formats;
-  std::string error;
-  ASSERT_TRUE(ParseReportFormats("json,md,html,junit", &formats, &error));
-  EXPECT_EQ(formats, AllReportFormats());
-  ASSERT_TRUE(ParseReportFormats("junit,json,junit", &formats, &error));
-  EXPECT_EQ(formats, (std::vector<ReportFormat>{ReportFormat::kJson, ReportFormat::kJunit}));
-}
-
-TEST(ReportFormats, AnUnknownNameIsAnErrorNamingTheValidOnes) {
-  std::vector<ReportFormat> formats = {ReportFormat::kHtml};
-  std::string error;
-  EXPECT_FALSE(ParseReportFormats("json,pdf", &formats, &error));
-  EXPECT_EQ(error,
-            "--format: unknown format 'pdf'; valid formats: json, md, html, junit "
-            "(comma-separated)");
-  EXPECT_EQ(formats, std::vector<ReportFormat>{ReportFormat::kHtml});  // untouched
-  EXPECT_FALSE(ParseReportFormats("", &formats, &error));
-  EXPECT_FALSE(ParseReportFormats("json,", &formats, &error));
-  EXPECT_FALSE(ParseReportFormats("JSON", &formats, &error));
-}
 
 TEST(WriteReports, WritesEveryFormatRenderedFromTheJson) {
   const std::string dir = FreshDir("writer_all");
@@ -90,7 +62,7 @@ TEST(WriteReports, AFailedWriteLeavesNoReportThatLooksComplete) {
   WriteText(dir + "/notes.txt", "not ours");
   // The temporary of report.md cannot be opened as a file: report.json's temporary is written
   // by then and must not be renamed into place.
-  fs::create_directories(dir + "/.report.md.tmp/blocker");
+  std::filesystem::create_directories(dir + "/.report.md.tmp/blocker");
   std::string error;
   EXPECT_FALSE(WriteReports(Falsified(), "", dir, AllReportFormats(), &error));
   EXPECT_EQ(error.rfind(dir + "/.report.md.tmp: cannot open for writing: ", 0), 0u) << error;
