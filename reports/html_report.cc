@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/internal/escape.h"
 #include "reports/internal/svg_plot.h"
 
 namespace ccert::reports {
@@ -18,10 +19,13 @@ namespace {
 
 using json = nlohmann::json;
 using internal::Coord;
-using internal::EscapeHtml;
 using internal::FormatNumber;
 using internal::PlotArea;
 using internal::Range;
+
+std::string Html(std::string_view text) {
+  return internal::Escape(text, internal::Escaping::kHtml);
+}
 
 constexpr size_t kMaxDrawnPoints = 1500;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -70,7 +74,7 @@ std::vector<std::string> Texts(const json* value) {
 }
 
 std::string Esc(const std::optional<std::string>& text, std::string_view fallback = "") {
-  return EscapeHtml(text ? std::string_view(*text) : fallback);
+  return Html(text ? std::string_view(*text) : fallback);
 }
 
 // ---- What one analysis holds, read once.
@@ -217,14 +221,12 @@ bool IsFinding(const Analysis& a) { return std::string_view(Tone(a.verdict)) != 
 
 std::string Badge(std::string_view verdict) {
   return "<span class=\"badge tone-" + std::string(Tone(verdict)) + "\">" +
-         (verdict.empty() ? std::string("(no verdict)") : EscapeHtml(verdict)) + "</span>";
+         (verdict.empty() ? std::string("(no verdict)") : Html(verdict)) + "</span>";
 }
 
-std::string Missing(std::string_view what) {
-  return "<p class=\"missing\">" + EscapeHtml(what) + "</p>";
-}
+std::string Missing(std::string_view what) { return "<p class=\"missing\">" + Html(what) + "</p>"; }
 
-std::string Code(std::string_view text) { return "<code>" + EscapeHtml(text) + "</code>"; }
+std::string Code(std::string_view text) { return "<code>" + Html(text) + "</code>"; }
 
 // ---- Phase plane.
 
@@ -391,11 +393,11 @@ std::optional<PhasePlaneFigure> PhasePlane(const Analysis& a, std::vector<std::s
     }
     if (!d.empty()) {
       admissible_drawn = true;
-      body += "<path class=\"admissible-region\" data-evidence=\"" + EscapeHtml(a.evidence) +
-              "\" d=\"" + d + "\"/>";
+      body += "<path class=\"admissible-region\" data-evidence=\"" + Html(a.evidence) + "\" d=\"" +
+              d + "\"/>";
       legend.push_back({"admissible-region",
                         "<rect class=\"admissible-region\" width=\"24\" height=\"14\"/>",
-                        EscapeHtml(label)});
+                        Html(label)});
     } else {
       notes->push_back("The phase_plane holds no grid point with a non-empty admissible set.");
     }
@@ -420,8 +422,8 @@ std::optional<PhasePlaneFigure> PhasePlane(const Analysis& a, std::vector<std::s
     body += "<path class=\"ivs-region\" d=\"" + ivs + "\"/>";
     std::string label = "inevitable violation (continuous braking bound)";
     if (l.qddd_min || l.qddd_max) label += "; jerk limits enlarge it";
-    legend.push_back({"ivs-region", "<rect class=\"ivs-region\" width=\"24\" height=\"14\"/>",
-                      EscapeHtml(label)});
+    legend.push_back(
+        {"ivs-region", "<rect class=\"ivs-region\" width=\"24\" height=\"14\"/>", Html(label)});
     if (admissible_drawn)
       legend.push_back({"overlap",
                         "<rect class=\"admissible-region\" width=\"24\" height=\"14\"/>"
@@ -669,7 +671,7 @@ std::string SeriesSvg(const Analysis& a, const SeriesSpec& s, const std::vector<
   if (any_limit)
     legend.push_back({"limit-line",
                       "<line class=\"limit-line\" x1=\"0\" y1=\"7\" x2=\"24\" y2=\"7\"/>",
-                      EscapeHtml(s.limits_label)});
+                      Html(s.limits_label)});
 
   const double legend_top = kTop + kPlotH + 48;
   const double height = legend_top + LegendRows(legend.size(), 2) * 20.0 + 6;
@@ -744,16 +746,16 @@ std::string Banner(const json& report, const std::vector<Analysis>& analyses) {
   const std::optional<std::string> verdict = Text(Field(&report, "verdict"));
   const std::string v = verdict.value_or("");
   std::string s = "<header id=\"verdict-banner\" class=\"banner tone-" + std::string(Tone(v)) +
-                  "\" data-verdict=\"" + EscapeHtml(v) + "\">";
+                  "\" data-verdict=\"" + Html(v) + "\">";
   s += "<div class=\"verdict-label\">ccert verdict</div><div class=\"verdict\">" +
-       (verdict ? EscapeHtml(*verdict) : std::string("(no verdict in the report)")) + "</div>";
-  s += "<p class=\"verdict-meaning\">" + EscapeHtml(VerdictMeaning(v)) + "</p>";
+       (verdict ? Html(*verdict) : std::string("(no verdict in the report)")) + "</div>";
+  s += "<p class=\"verdict-meaning\">" + Html(VerdictMeaning(v)) + "</p>";
   s += "<dl class=\"case-id\"><dt>case</dt><dd>" +
        Esc(Text(Field(&report, "case")), "(not given)") + "</dd><dt>file</dt><dd>" +
        Esc(Text(Field(&report, "case_file")), "(not given)") + "</dd><dt>hash</dt><dd>" +
        Esc(Text(Field(&report, "case_hash")), "(not given)") + "</dd></dl>";
   if (std::optional<std::string> reason = Text(Field(&report, "reason")))
-    s += "<p class=\"reason\">" + EscapeHtml(*reason) + "</p>";
+    s += "<p class=\"reason\">" + Html(*reason) + "</p>";
   else
     s += Missing("The report gives no reason.");
 
@@ -765,8 +767,8 @@ std::string Banner(const json& report, const std::vector<Analysis>& analyses) {
          std::to_string(analyses.size()) + " analyses \xE2\x80\x94 ";
     for (size_t i = 0; i < findings.size(); ++i)
       s += std::string(i == 0 ? "" : ", ") + "<a href=\"#analysis-" +
-           std::to_string(findings[i]->index) + "\">" + EscapeHtml(findings[i]->name) + "</a> (" +
-           EscapeHtml(findings[i]->verdict) + ")";
+           std::to_string(findings[i]->index) + "\">" + Html(findings[i]->name) + "</a> (" +
+           Html(findings[i]->verdict) + ")";
     s += "</p>";
     // The same advice often applies to every joint: list each text once, with where it applies.
     std::vector<std::pair<std::string, std::vector<const Analysis*>>> advice;
@@ -787,12 +789,12 @@ std::string Banner(const json& report, const std::vector<Analysis>& analyses) {
     } else {
       s += "<ol class=\"recommendations\">";
       for (const auto& [text, where] : advice) {
-        s += "<li>" + EscapeHtml(text) + " <span class=\"applies\">(";
+        s += "<li>" + Html(text) + " <span class=\"applies\">(";
         if (where.size() == findings.size() && findings.size() > 1) {
           s += "all " + std::to_string(where.size()) + " findings";
         } else {
           for (size_t i = 0; i < where.size(); ++i)
-            s += std::string(i == 0 ? "" : ", ") + EscapeHtml(where[i]->name);
+            s += std::string(i == 0 ? "" : ", ") + Html(where[i]->name);
         }
         s += ")</span></li>";
       }
@@ -816,9 +818,8 @@ std::string SummaryTable(const json& report, const std::vector<Analysis>& analys
          "</tr></thead><tbody>";
     for (const Analysis& a : analyses) {
       s += "<tr class=\"tone-" + std::string(Tone(a.verdict)) + "\"><td><a href=\"#analysis-" +
-           std::to_string(a.index) + "\">" + EscapeHtml(a.name) + "</a></td><td>" +
-           Badge(a.verdict) + "</td><td>" +
-           (a.evidence.empty() ? std::string("(not given)") : EscapeHtml(a.evidence)) +
+           std::to_string(a.index) + "\">" + Html(a.name) + "</a></td><td>" + Badge(a.verdict) +
+           "</td><td>" + (a.evidence.empty() ? std::string("(not given)") : Html(a.evidence)) +
            "</td><td>" + ConflictSummary(a) + "</td><td>" +
            MetricsInline(Field(a.node, "metrics")) + "</td></tr>";
     }
@@ -827,7 +828,7 @@ std::string SummaryTable(const json& report, const std::vector<Analysis>& analys
   const std::vector<std::string> not_analysed = Texts(Field(&report, "not_analysed"));
   if (!not_analysed.empty()) {
     s += "<h3>Not analysed</h3><ul class=\"not-analysed\">";
-    for (const std::string& n : not_analysed) s += "<li>" + EscapeHtml(n) + "</li>";
+    for (const std::string& n : not_analysed) s += "<li>" + Html(n) + "</li>";
     s += "</ul>";
   }
   return s + "</section>";
@@ -883,7 +884,7 @@ std::string Findings(const Analysis& a) {
                       : "<p class=\"none\">None.</p>";
   } else {
     s += "<ol class=\"recommendations\">";
-    for (const std::string& r : recs) s += "<li>" + EscapeHtml(r) + "</li>";
+    for (const std::string& r : recs) s += "<li>" + Html(r) + "</li>";
     s += "</ol>";
   }
   s += "<h3>Warnings</h3>";
@@ -892,7 +893,7 @@ std::string Findings(const Analysis& a) {
     s += "<p class=\"none\">None.</p>";
   } else {
     s += "<ul class=\"warnings\">";
-    for (const std::string& x : warnings) s += "<li>" + EscapeHtml(x) + "</li>";
+    for (const std::string& x : warnings) s += "<li>" + Html(x) + "</li>";
     s += "</ul>";
   }
   return s + "</div>";
@@ -921,7 +922,7 @@ std::string Details(const Analysis& a) {
                    : std::string("no states")) +
          "</td></tr>";
     if (std::optional<std::string> strategy = Text(Field(w, "strategy")))
-      s += "<tr><th>strategy</th><td>" + EscapeHtml(*strategy) + "</td></tr>";
+      s += "<tr><th>strategy</th><td>" + Html(*strategy) + "</td></tr>";
     s += "<tr><th>initial state</th><td>" + StateText(Field(w, "initial_state")) + "</td></tr>";
     s += "<tr><th>final state</th><td>" + StateText(Field(w, "final_state")) + "</td></tr>";
     if (const json* ivs = Field(w, "initial_state_is_ivs"); ivs != nullptr && ivs->is_boolean())
@@ -938,14 +939,13 @@ std::string AnalysisSection(const Analysis& a) {
   const bool joint_kind =
       a.kind ? *a.kind == "joint_compatibility" : (a.series || a.limits || a.phase_plane);
   std::string s = "<section class=\"analysis tone-" + std::string(Tone(a.verdict)) +
-                  "\" id=\"analysis-" + std::to_string(a.index) + "\" data-name=\"" +
-                  EscapeHtml(a.name) + "\" data-kind=\"" + Esc(a.kind) + "\" data-verdict=\"" +
-                  EscapeHtml(a.verdict) + "\" data-evidence=\"" + EscapeHtml(a.evidence) + "\">";
-  s += "<h2>" + EscapeHtml(a.name) + " " + Badge(a.verdict) + " <span class=\"evidence\">" +
-       (a.evidence.empty() ? std::string("evidence not given") : EscapeHtml(a.evidence)) +
-       "</span></h2>";
+                  "\" id=\"analysis-" + std::to_string(a.index) + "\" data-name=\"" + Html(a.name) +
+                  "\" data-kind=\"" + Esc(a.kind) + "\" data-verdict=\"" + Html(a.verdict) +
+                  "\" data-evidence=\"" + Html(a.evidence) + "\">";
+  s += "<h2>" + Html(a.name) + " " + Badge(a.verdict) + " <span class=\"evidence\">" +
+       (a.evidence.empty() ? std::string("evidence not given") : Html(a.evidence)) + "</span></h2>";
   if (std::optional<std::string> reason = Text(Field(a.node, "reason")))
-    s += "<p class=\"reason\">" + EscapeHtml(*reason) + "</p>";
+    s += "<p class=\"reason\">" + Html(*reason) + "</p>";
   s += Findings(a);
 
   std::string plots;
@@ -953,7 +953,7 @@ std::string AnalysisSection(const Analysis& a) {
     if (!a.kind) notes.push_back("The analysis has no \"kind\"; drawn as a joint analysis.");
     if (std::optional<PhasePlaneFigure> fig = PhasePlane(a, &notes))
       plots += "<h3>Phase plane</h3><figure class=\"plot\">" + fig->svg + "<figcaption>" +
-               EscapeHtml(fig->caption) + "</figcaption></figure>";
+               Html(fig->caption) + "</figcaption></figure>";
     if (a.series) {
       plots += "<h3>Witness over time</h3>" + TimeSeries(a, &notes);
     } else if (a.witness != nullptr) {
@@ -971,7 +971,7 @@ std::string AnalysisSection(const Analysis& a) {
   s += plots;
   if (!notes.empty()) {
     s += "<ul class=\"missing-data\">";
-    for (const std::string& n : notes) s += "<li>" + EscapeHtml(n) + "</li>";
+    for (const std::string& n : notes) s += "<li>" + Html(n) + "</li>";
     s += "</ul>";
   }
   s += Details(a);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "reports/internal/escape.h"
 #include "reports/internal/report_view.h"
 
 namespace ccert::reports {
@@ -18,57 +19,10 @@ using internal::Short;
 using internal::String;
 using internal::Strings;
 
-// Escapes for XML 1.0 text and quoted attributes. In attributes, quotes, line breaks and tabs are
-// character references, since a parser normalises literal ones to spaces; a carriage return is
-// one everywhere (a parser drops it before a line feed). XML 1.0 cannot hold the other C0
-// controls, nor U+FFFE and U+FFFF, at all, even as references: they become U+FFFD. The input
-// is valid UTF-8 (nlohmann-json rejects anything else), so other bytes >= 0x80 pass through.
+// XML-escaped `s` for a quoted attribute, or for character data when `attribute` is false.
 std::string Xml(std::string_view s, bool attribute = true) {
-  std::string out;
-  out.reserve(s.size());
-  constexpr const char* kReplacement = "\xEF\xBF\xBD";
-  for (size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    const auto b = static_cast<unsigned char>(c);
-    if (b == 0xEF && s.substr(i + 1, 1) == "\xBF" && i + 2 < s.size() &&
-        (s[i + 2] == '\xBE' || s[i + 2] == '\xBF')) {
-      out += kReplacement;
-      i += 2;
-      continue;
-    }
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += attribute ? "&quot;" : "\"";
-        break;
-      case '\'':
-        out += attribute ? "&apos;" : "'";
-        break;
-      case '\n':
-        out += attribute ? "&#10;" : "\n";
-        break;
-      case '\r':
-        out += "&#13;";
-        break;
-      case '\t':
-        out += attribute ? "&#9;" : "\t";
-        break;
-      default:
-        if (b < 0x20)
-          out += kReplacement;
-        else
-          out += c;
-    }
-  }
-  return out;
+  return internal::Escape(
+      s, attribute ? internal::Escaping::kXmlAttribute : internal::Escaping::kXmlText);
 }
 
 enum class Outcome { kPass, kFailure, kError };

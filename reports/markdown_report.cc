@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "reports/csv_traces.h"
+#include "reports/internal/escape.h"
 #include "reports/internal/report_view.h"
 
 namespace ccert::reports {
@@ -21,69 +22,8 @@ using internal::Short;
 using internal::String;
 using internal::Strings;
 
-bool IsAlnum(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
-}
-
-// Backslash-escapes the ASCII punctuation that GitHub Markdown can read as markup (inline
-// HTML, emphasis, links, table cells), and folds line breaks so one field stays one line. An
-// underscore between two letters or digits is never emphasis (GFM), so F_P stays readable.
-std::string Text(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    if (c == '_' && i > 0 && i + 1 < s.size() && IsAlnum(s[i - 1]) && IsAlnum(s[i + 1])) {
-      out += c;
-      continue;
-    }
-    switch (c) {
-      case '\\':
-      case '`':
-      case '*':
-      case '_':
-      case '[':
-      case ']':
-      case '<':
-      case '>':
-      case '|':
-      case '~':
-      case '&':
-      case '#':
-        out += '\\';
-        out += c;
-        break;
-      case '\n':
-      case '\r':
-        out += ' ';
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-// A code span holding `s` literally: the fence is one backtick longer than the longest run
-// inside. Pipes are escaped because GitHub splits table cells on them even in code spans.
-std::string Code(std::string_view s) {
-  std::string body;
-  size_t run = 0, longest = 0;
-  for (char c : s) {
-    run = c == '`' ? run + 1 : 0;
-    longest = std::max(longest, run);
-    if (c == '\n' || c == '\r')
-      body += ' ';
-    else if (c == '|')
-      body += "\\|";
-    else
-      body += c;
-  }
-  if (body.empty()) return "` `";
-  const std::string fence(longest + 1, '`');
-  const bool pad = body.front() == '`' || body.back() == '`';
-  return fence + (pad ? " " : "") + body + (pad ? " " : "") + fence;
-}
+std::string Text(std::string_view s) { return internal::Escape(s, internal::Escaping::kMarkdown); }
+std::string Code(std::string_view s) { return internal::MarkdownCode(s); }
 
 bool IsFindingVerdict(const std::string& v) {
   return v == "incompatible" || v == "asb_required" || v == "invalid";

@@ -4,34 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
-namespace ccert::reports::internal {
+#include "reports/internal/escape.h"
 
-std::string EscapeHtml(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+namespace ccert::reports::internal {
 
 std::string FormatNumber(double x, int significant) {
   if (std::isnan(x)) return "nan";
@@ -157,18 +132,19 @@ std::string PlotArea::Axes(std::string_view x_label, std::string_view y_label) c
   s += "<rect class=\"frame\" x=\"" + Coord(left_) + "\" y=\"" + Coord(top_) + "\" width=\"" +
        Coord(width_) + "\" height=\"" + Coord(height_) + "\"/>";
   s += "<text class=\"axis-label\" x=\"" + Coord(left_ + width_ / 2) + "\" y=\"" +
-       Coord(bottom + 36) + "\" text-anchor=\"middle\">" + EscapeHtml(x_label) + "</text>";
+       Coord(bottom + 36) + "\" text-anchor=\"middle\">" + Escape(x_label, Escaping::kHtml) +
+       "</text>";
   const std::string yx = Coord(left_ - 50), yy = Coord(top_ + height_ / 2);
   s += "<text class=\"axis-label\" x=\"" + yx + "\" y=\"" + yy +
        "\" text-anchor=\"middle\" transform=\"rotate(-90 " + yx + " " + yy + ")\">" +
-       EscapeHtml(y_label) + "</text>";
+       Escape(y_label, Escaping::kHtml) + "</text>";
   s += "</g>";
   return s;
 }
 
 std::string PlotArea::ClipPath(std::string_view id) const {
-  return "<clipPath id=\"" + EscapeHtml(id) + "\"><rect x=\"" + Coord(left_) + "\" y=\"" +
-         Coord(top_) + "\" width=\"" + Coord(width_) + "\" height=\"" + Coord(height_) +
+  return "<clipPath id=\"" + Escape(id, Escaping::kHtml) + "\"><rect x=\"" + Coord(left_) +
+         "\" y=\"" + Coord(top_) + "\" width=\"" + Coord(width_) + "\" height=\"" + Coord(height_) +
          "\"/></clipPath>";
 }
 

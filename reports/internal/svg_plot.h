@@ -1,6 +1,6 @@
-// Drawing helpers for the HTML report (reports/html_report.cc): HTML escaping, number
-// formatting, data ranges with nice ticks, a linear data-to-SVG mapping with axes, and the
-// decimation of long series for drawing. Standard library only; knows nothing of report.json.
+// Drawing helpers for the HTML report (reports/html_report.cc): number formatting, data ranges
+// with nice ticks, a linear data-to-SVG mapping with axes, and the decimation of long series for
+// drawing. Standard library only; knows nothing of report.json.
 #pragma once
 
 #include <cstddef>
@@ -9,10 +9,6 @@
 #include <vector>
 
 namespace ccert::reports::internal {
-
-/// `text` with & < > " ' replaced by entities: safe in HTML and SVG text and in quoted
-/// attributes.
-std::string EscapeHtml(std::string_view text);
 
 /// `x` with `significant` digits (%g); "inf", "-inf", "nan" for non-finite values.
 std::string FormatNumber(double x, int significant = 6);
