@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "reports/internal/escape.h"
+#include "reports/internal/number_text.h"
 #include "reports/internal/svg_plot.h"
 
 namespace ccert::reports {
@@ -19,14 +20,16 @@ namespace {
 
 using json = nlohmann::json;
 using internal::Coord;
-using internal::FormatNumber;
 using internal::PlotArea;
 using internal::Range;
+using internal::Short;
+using internal::Significant;
 
 std::string Html(std::string_view text) {
   return internal::Escape(text, internal::Escaping::kHtml);
 }
 
+constexpr int kCaptionDigits = 6;  // numbers in captions and the state of a witness
 constexpr size_t kMaxDrawnPoints = 1500;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -388,7 +391,7 @@ std::optional<PhasePlaneFigure> PhasePlane(const Analysis& a, std::vector<std::s
       if (pp->evidence == "sampled") label += " (boundary sampled on the grid)";
     } else {
       label = "admissible set non-empty (sampled";
-      if (pp->qdd) label += " at q\xCC\x88 = " + FormatNumber(*pp->qdd);
+      if (pp->qdd) label += " at q\xCC\x88 = " + Significant(*pp->qdd, kCaptionDigits);
       label += ")";
     }
     if (!d.empty()) {
@@ -528,17 +531,21 @@ std::optional<PhasePlaneFigure> PhasePlane(const Analysis& a, std::vector<std::s
 
   if (w != nullptr) {
     caption += "The witness (" + std::to_string(w->q.size()) +
-               " states) starts at (q, q\xCC\x87) = (" + FormatNumber(start.q) + " rad, " +
-               FormatNumber(start.qd) + " rad/s) and ends at (" + FormatNumber(final_point.q) +
-               " rad, " + FormatNumber(final_point.qd) + " rad/s)";
+               " states) starts at (q, q\xCC\x87) = (" + Significant(start.q, kCaptionDigits) +
+               " rad, " + Significant(start.qd, kCaptionDigits) + " rad/s) and ends at (" +
+               Significant(final_point.q, kCaptionDigits) + " rad, " +
+               Significant(final_point.qd, kCaptionDigits) + " rad/s)";
     if (final_empty)
-      caption += ", where the admissible set is empty (L = " + FormatNumber(w->lower.back()) +
-                 " > U = " + FormatNumber(w->upper.back()) + " rad/s)";
+      caption += ", where the admissible set is empty (L = " +
+                 Significant(w->lower.back(), kCaptionDigits) +
+                 " > U = " + Significant(w->upper.back(), kCaptionDigits) + " rad/s)";
     caption += ". ";
     if (ivs_entry) {
       caption += "It enters the inevitable-violation region (continuous braking bound) at step " +
                  std::to_string(*ivs_entry);
-      if (a.dt) caption += " (t = " + FormatNumber(static_cast<double>(*ivs_entry) * *a.dt) + " s)";
+      if (a.dt)
+        caption +=
+            " (t = " + Significant(static_cast<double>(*ivs_entry) * *a.dt, kCaptionDigits) + " s)";
       caption +=
           ": from there no admissible control can stop the joint before its position limit. ";
     }
@@ -546,7 +553,7 @@ std::optional<PhasePlaneFigure> PhasePlane(const Analysis& a, std::vector<std::s
   if (pp != nullptr && a.evidence != "proved")
     caption +=
         "The green region is where the admissible set is non-empty on a grid at q\xCC\x88 = " +
-        (pp->qdd ? FormatNumber(*pp->qdd) : std::string("(not given)")) +
+        (pp->qdd ? Significant(*pp->qdd, kCaptionDigits) : std::string("(not given)")) +
         ": sampled evidence, not an invariant. ";
   if (!ivs.empty() && admissible_drawn)
     caption +=
@@ -729,7 +736,7 @@ std::string MetricsInline(const json* metrics) {
   for (const auto& [key, value] : metrics->items()) {
     const std::optional<double> v = Number(&value);
     s += "<span class=\"metric\">" + Code(key) + " = " +
-         (v ? FormatNumber(*v, 9) : Esc(Text(&value), "null")) + "</span> ";
+         (v ? Short(*v) : Esc(Text(&value), "null")) + "</span> ";
   }
   return s;
 }
@@ -836,9 +843,11 @@ std::string SummaryTable(const json& report, const std::vector<Analysis>& analys
 
 std::string StateText(const json* state) {
   if (state == nullptr || !state->is_object()) return "(not given)";
-  return "q = " + FormatNumber(NumberOrNaN(Field(state, "q_rad"))) +
-         " rad, q\xCC\x87 = " + FormatNumber(NumberOrNaN(Field(state, "qd_rad_per_s"))) +
-         " rad/s, q\xCC\x88 = " + FormatNumber(NumberOrNaN(Field(state, "qdd_rad_per_s2"))) +
+  return "q = " + Significant(NumberOrNaN(Field(state, "q_rad")), kCaptionDigits) +
+         " rad, q\xCC\x87 = " +
+         Significant(NumberOrNaN(Field(state, "qd_rad_per_s")), kCaptionDigits) +
+         " rad/s, q\xCC\x88 = " +
+         Significant(NumberOrNaN(Field(state, "qdd_rad_per_s2")), kCaptionDigits) +
          " rad/s\xC2\xB2";
 }
 
@@ -864,16 +873,16 @@ std::string Findings(const Analysis& a) {
            row("upper bound on u", "upper_bound_constraint", "upper_bound_where");
       if (std::optional<double> x = Number(Field(c, "crossing_rad_per_s")))
         s += "<tr><th>crossing</th><td colspan=\"2\">the lower bound exceeds the upper one by " +
-             FormatNumber(*x, 9) + " rad/s: no control satisfies both</td></tr>";
+             Short(*x) + " rad/s: no control satisfies both</td></tr>";
       s += "</table>";
     }
     const json* best = Field(a.witness, "best_effort");
     if (std::optional<double> over = Number(Field(best, "max_overshoot_rad"))) {
       s += "<p class=\"best-effort\">Best effort from the final state (" +
            Esc(Text(Field(best, "description")), "braking") +
-           "): the joint passes its position limit by " + FormatNumber(*over, 9) + " rad";
+           "): the joint passes its position limit by " + Short(*over) + " rad";
       if (std::optional<double> steps = Number(Field(best, "steps")))
-        s += " within " + FormatNumber(*steps, 9) + " steps";
+        s += " within " + Short(*steps) + " steps";
       s += ".</p>";
     }
   }
@@ -910,8 +919,8 @@ std::string Details(const Analysis& a) {
   if (metrics != nullptr && metrics->is_object()) {
     for (const auto& [key, value] : metrics->items()) {
       const std::optional<double> v = Number(&value);
-      s += "<tr><th>" + Code(key) + "</th><td>" +
-           (v ? FormatNumber(*v, 9) : Esc(Text(&value), "null")) + "</td></tr>";
+      s += "<tr><th>" + Code(key) + "</th><td>" + (v ? Short(*v) : Esc(Text(&value), "null")) +
+           "</td></tr>";
     }
   }
   if (a.witness != nullptr) {

@@ -1,11 +1,7 @@
 #include "reports/internal/report_view.h"
 
-#include <cmath>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
-
-#include "model/diagnostics.h"
 
 namespace ccert::reports::internal {
 
@@ -58,15 +54,5 @@ const Json& Array(const Json& j, std::string_view key) {
   const Json* v = Find(j, key);
   return v != nullptr && v->is_array() ? *v : kEmpty;
 }
-
-std::string Short(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return buf;
-}
-
-std::string Exact(double x) { return model::FormatShortest(x); }
 
 }  // namespace ccert::reports::internal

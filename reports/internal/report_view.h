@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/internal/number_text.h"  // Short, Exact: how the renderers print numbers
+
 namespace ccert::reports::internal {
 
 using Json = nlohmann::ordered_json;
@@ -35,12 +37,5 @@ std::vector<std::string> Strings(const Json& j, std::string_view key);
 
 /// The array member `key`, or an empty array.
 const Json& Array(const Json& j, std::string_view key);
-
-/// %.9g for people: "0.561", "1e-06", "inf".
-std::string Short(double x);
-
-/// The shortest text that reads back (strtod) to exactly `x`; "inf", "-inf", "nan" for
-/// non-finite values.
-std::string Exact(double x);
 
 }  // namespace ccert::reports::internal

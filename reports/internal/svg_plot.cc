@@ -5,16 +5,9 @@
 #include <cstdio>
 
 #include "reports/internal/escape.h"
+#include "reports/internal/number_text.h"
 
 namespace ccert::reports::internal {
-
-std::string FormatNumber(double x, int significant) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant, x);
-  return buf;
-}
 
 std::string Coord(double v) {
   // Far outside any viewBox; the clamp keeps huge data values from printing 300 digits.
@@ -118,7 +111,7 @@ std::string PlotArea::Axes(std::string_view x_label, std::string_view y_label) c
     s += "<line class=\"tick\" x1=\"" + x + "\" y1=\"" + Coord(bottom) + "\" x2=\"" + x +
          "\" y2=\"" + Coord(bottom + 5) + "\"/>";
     s += "<text class=\"tick-label\" x=\"" + x + "\" y=\"" + Coord(bottom + 18) +
-         "\" text-anchor=\"middle\">" + FormatNumber(t, 4) + "</text>";
+         "\" text-anchor=\"middle\">" + Significant(t, 4) + "</text>";
   }
   for (double t : NiceTicks(y_.lo, y_.hi, 6)) {
     const std::string y = Coord(Y(t));
@@ -127,7 +120,7 @@ std::string PlotArea::Axes(std::string_view x_label, std::string_view y_label) c
     s += "<line class=\"tick\" x1=\"" + Coord(left_ - 5) + "\" y1=\"" + y + "\" x2=\"" +
          Coord(left_) + "\" y2=\"" + y + "\"/>";
     s += "<text class=\"tick-label\" x=\"" + Coord(left_ - 8) + "\" y=\"" + Coord(Y(t) + 4) +
-         "\" text-anchor=\"end\">" + FormatNumber(t, 4) + "</text>";
+         "\" text-anchor=\"end\">" + Significant(t, 4) + "</text>";
   }
   s += "<rect class=\"frame\" x=\"" + Coord(left_) + "\" y=\"" + Coord(top_) + "\" width=\"" +
        Coord(width_) + "\" height=\"" + Coord(height_) + "\"/>";

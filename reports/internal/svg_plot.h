@@ -1,4 +1,4 @@
-// Drawing helpers for the HTML report (reports/html_report.cc): number formatting, data ranges
+// Drawing helpers for the HTML report (reports/html_report.cc): data ranges
 // with nice ticks, a linear data-to-SVG mapping with axes, and the decimation of long series for
 // drawing. Standard library only; knows nothing of report.json.
 #pragma once
@@ -9,9 +9,6 @@
 #include <vector>
 
 namespace ccert::reports::internal {
-
-/// `x` with `significant` digits (%g); "inf", "-inf", "nan" for non-finite values.
-std::string FormatNumber(double x, int significant = 6);
 
 /// A closed interval of data values; empty until a finite value is included.
 struct Range {
