@@ -2,13 +2,20 @@
 
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace ccert::reports::internal {
 
+std::optional<Json> ParseJson(std::string_view text) {
+  Json j = Json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) return std::nullopt;
+  return j;
+}
+
 Json ParseReport(std::string_view report_json) {
-  Json j = Json::parse(report_json.begin(), report_json.end(), nullptr,
-                       /*allow_exceptions=*/false);
-  if (j.is_discarded()) throw std::invalid_argument("report.json: not valid JSON");
+  std::optional<Json> parsed = ParseJson(report_json);
+  if (!parsed) throw std::invalid_argument("report.json: not valid JSON");
+  Json& j = *parsed;
   const Json* version = Find(j, "ccert_report");
   if (version == nullptr || !version->is_number_integer() || *version != 1)
     throw std::invalid_argument("report.json: not a ccert report (\"ccert_report\": 1 expected)");
@@ -19,6 +26,15 @@ const Json* Find(const Json& j, std::string_view key) {
   if (!j.is_object()) return nullptr;
   const auto it = j.find(key);
   return it == j.end() ? nullptr : &*it;
+}
+
+const Json* Find(const Json* j, std::string_view key) {
+  return j == nullptr ? nullptr : Find(*j, key);
+}
+
+const Json* FindObject(const Json& j, std::string_view key) {
+  const Json* v = Find(j, key);
+  return v != nullptr && v->is_object() ? v : nullptr;
 }
 
 std::string String(const Json& j, std::string_view key, std::string_view fallback) {
@@ -47,6 +63,48 @@ std::vector<std::string> Strings(const Json& j, std::string_view key) {
   for (const Json& s : Array(j, key))
     if (s.is_string()) out.push_back(s.get<std::string>());
   return out;
+}
+
+std::optional<std::string> TextOf(const Json& value) {
+  if (value.is_null()) return std::nullopt;
+  if (value.is_string()) return value.get<std::string>();
+  return nlohmann::json(value).dump();  // nlohmann::json sorts object keys
+}
+
+std::optional<std::string> Text(const Json& j, std::string_view key) {
+  const Json* v = Find(j, key);
+  return v == nullptr ? std::nullopt : TextOf(*v);
+}
+
+std::vector<std::string> Texts(const Json& j, std::string_view key) {
+  std::vector<std::string> out;
+  for (const Json& item : Array(j, key))
+    if (std::optional<std::string> t = TextOf(item)) out.push_back(*t);
+  return out;
+}
+
+std::optional<bool> Bool(const Json& j, std::string_view key) {
+  const Json* v = Find(j, key);
+  if (v == nullptr || !v->is_boolean()) return std::nullopt;
+  return v->get<bool>();
+}
+
+std::vector<double> NumbersOrNaN(const Json& j, std::string_view key) {
+  std::vector<double> out;
+  for (const Json& item : Array(j, key))
+    out.push_back(NumberOf(item).value_or(std::numeric_limits<double>::quiet_NaN()));
+  return out;
+}
+
+VerdictGroup GroupOf(std::string_view verdict) {
+  static constexpr std::pair<std::string_view, VerdictGroup> kGroups[] = {
+      {"certified", VerdictGroup::kCertified},  {"certified_with_asb", VerdictGroup::kCertified},
+      {"incompatible", VerdictGroup::kFinding}, {"asb_required", VerdictGroup::kFinding},
+      {"invalid", VerdictGroup::kFinding},      {"inconclusive", VerdictGroup::kInconclusive},
+  };
+  for (const auto& [name, group] : kGroups)
+    if (name == verdict) return group;
+  return VerdictGroup::kUnknown;
 }
 
 const Json& Array(const Json& j, std::string_view key) {

@@ -1,6 +1,7 @@
-// Reading report.json for the renderers that derive from it (Markdown, JUnit, CSV): parsing,
-// and accessors that tolerate absent or mistyped fields, so a renderer never depends on a
-// field that a newer or older report may lack. Private to reports/ (uses nlohmann-json).
+// Reading report.json for the renderers that derive from it (Markdown, HTML, JUnit, CSV):
+// parsing, the verdict groups, and accessors that tolerate absent or mistyped fields, so a
+// renderer never depends on a field that a newer or older report may lack. Private to reports/
+// (uses nlohmann-json).
 #pragma once
 
 #include <optional>
@@ -20,8 +21,16 @@ using Json = nlohmann::ordered_json;
 /// with "ccert_report": 1.
 Json ParseReport(std::string_view report_json);
 
+/// Parses any JSON text (for a renderer that shows whatever it can of a broken report);
+/// nullopt when it is not JSON.
+std::optional<Json> ParseJson(std::string_view text);
+
 /// The member `key` of `j`, or nullptr when `j` is not an object or has no such member.
 const Json* Find(const Json& j, std::string_view key);
+/// Find in `*j`; nullptr also when `j` is nullptr, so look-ups chain.
+const Json* Find(const Json* j, std::string_view key);
+/// The member `key` when it is an object, else nullptr.
+const Json* FindObject(const Json& j, std::string_view key);
 
 /// The string member `key`, or `fallback` when absent or not a string.
 std::string String(const Json& j, std::string_view key, std::string_view fallback = "");
@@ -34,6 +43,29 @@ std::optional<double> Number(const Json& j, std::string_view key);
 
 /// The strings of the array member `key` (other elements are skipped).
 std::vector<std::string> Strings(const Json& j, std::string_view key);
+
+/// A value shown as text: a string as it is, another value as JSON text (objects with their
+/// keys sorted); nullopt for null.
+std::optional<std::string> TextOf(const Json& value);
+/// TextOf the member `key`; nullopt when absent.
+std::optional<std::string> Text(const Json& j, std::string_view key);
+/// TextOf every non-null element of the array member `key` (unlike Strings, a number shows).
+std::vector<std::string> Texts(const Json& j, std::string_view key);
+
+/// The boolean member `key`; nullopt when absent or not a boolean.
+std::optional<bool> Bool(const Json& j, std::string_view key);
+
+/// NumberOf every element of the array member `key`, NaN where an element is no number.
+std::vector<double> NumbersOrNaN(const Json& j, std::string_view key);
+
+/// The verdicts of DESIGN.md §6 by what they tell a reader; kUnknown for any other text.
+enum class VerdictGroup {
+  kCertified,     // certified, certified_with_asb: may deploy
+  kFinding,       // incompatible, asb_required, invalid: a finding, exit 1
+  kInconclusive,  // inconclusive: not proved, exit 3
+  kUnknown,       // not a verdict of this format version
+};
+VerdictGroup GroupOf(std::string_view verdict);
 
 /// The array member `key`, or an empty array.
 const Json& Array(const Json& j, std::string_view key);

@@ -103,11 +103,10 @@ double PlotArea::Y(double y) const { return top_ + (y_.hi - y) / (y_.hi - y_.lo)
 
 std::string PlotArea::Axes(std::string_view x_label, std::string_view y_label) const {
   std::string s = "<g class=\"axes\">";
-  const double right = left_ + width_, bottom = top_ + height_;
+  const double bottom = top_ + height_;
   for (double t : NiceTicks(x_.lo, x_.hi, 8)) {
     const std::string x = Coord(X(t));
-    s += "<line class=\"grid\" x1=\"" + x + "\" y1=\"" + Coord(top_) + "\" x2=\"" + x + "\" y2=\"" +
-         Coord(bottom) + "\"/>";
+    s += VerticalLine("grid", t);
     s += "<line class=\"tick\" x1=\"" + x + "\" y1=\"" + Coord(bottom) + "\" x2=\"" + x +
          "\" y2=\"" + Coord(bottom + 5) + "\"/>";
     s += "<text class=\"tick-label\" x=\"" + x + "\" y=\"" + Coord(bottom + 18) +
@@ -115,8 +114,7 @@ std::string PlotArea::Axes(std::string_view x_label, std::string_view y_label) c
   }
   for (double t : NiceTicks(y_.lo, y_.hi, 6)) {
     const std::string y = Coord(Y(t));
-    s += "<line class=\"grid\" x1=\"" + Coord(left_) + "\" y1=\"" + y + "\" x2=\"" + Coord(right) +
-         "\" y2=\"" + y + "\"/>";
+    s += HorizontalLine("grid", t);
     s += "<line class=\"tick\" x1=\"" + Coord(left_ - 5) + "\" y1=\"" + y + "\" x2=\"" +
          Coord(left_) + "\" y2=\"" + y + "\"/>";
     s += "<text class=\"tick-label\" x=\"" + Coord(left_ - 8) + "\" y=\"" + Coord(Y(t) + 4) +
@@ -133,6 +131,18 @@ std::string PlotArea::Axes(std::string_view x_label, std::string_view y_label) c
        Escape(y_label, Escaping::kHtml) + "</text>";
   s += "</g>";
   return s;
+}
+
+std::string PlotArea::VerticalLine(std::string_view css_class, double x) const {
+  const std::string xs = Coord(X(x));
+  return "<line class=\"" + std::string(css_class) + "\" x1=\"" + xs + "\" y1=\"" + Coord(top_) +
+         "\" x2=\"" + xs + "\" y2=\"" + Coord(top_ + height_) + "\"/>";
+}
+
+std::string PlotArea::HorizontalLine(std::string_view css_class, double y) const {
+  const std::string ys = Coord(Y(y));
+  return "<line class=\"" + std::string(css_class) + "\" x1=\"" + Coord(left_) + "\" y1=\"" + ys +
+         "\" x2=\"" + Coord(left_ + width_) + "\" y2=\"" + ys + "\"/>";
 }
 
 std::string PlotArea::ClipPath(std::string_view id) const {
@@ -155,6 +165,59 @@ std::string PlotArea::PathData(const std::vector<double>& xs, const std::vector<
     pen_down = true;
   }
   return d;
+}
+
+std::string PlotArea::BandPath(const std::vector<double>& xs, const std::vector<double>& lower,
+                               const std::vector<double>& upper,
+                               const std::vector<size_t>& indices) const {
+  auto usable = [&](size_t k) {
+    return k < xs.size() && k < lower.size() && k < upper.size() && std::isfinite(xs[k]) &&
+           std::isfinite(lower[k]) && std::isfinite(upper[k]) && lower[k] <= upper[k];
+  };
+  std::string d;
+  size_t i = 0;
+  while (i < indices.size()) {
+    if (!usable(indices[i])) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j + 1 < indices.size() && usable(indices[j + 1])) ++j;
+    d += d.empty() ? "M" : " M";
+    for (size_t k = i; k <= j; ++k)
+      d += (k == i ? "" : " L") + Coord(X(xs[indices[k]])) + " " + Coord(Y(upper[indices[k]]));
+    for (size_t k = j + 1; k-- > i;)
+      d += " L" + Coord(X(xs[indices[k]])) + " " + Coord(Y(lower[indices[k]]));
+    d += " Z";
+    i = j + 1;
+  }
+  return d;
+}
+
+std::string Legend(const std::vector<LegendEntry>& entries, double x0, double y0, int columns,
+                   double column_width) {
+  std::string s = "<g class=\"legend\">";
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const double x = x0 + static_cast<double>(i % static_cast<size_t>(columns)) * column_width;
+    const double y = y0 + static_cast<double>(i / static_cast<size_t>(columns)) * 20.0;
+    s += "<g class=\"legend-item\" data-item=\"" + entries[i].item + "\" transform=\"translate(" +
+         Coord(x) + " " + Coord(y) + ")\">" + entries[i].swatch + "<text x=\"32\" y=\"11\">" +
+         entries[i].label + "</text></g>";
+  }
+  return s + "</g>";
+}
+
+int LegendRows(size_t entries, int columns) {
+  return static_cast<int>((entries + static_cast<size_t>(columns) - 1) /
+                          static_cast<size_t>(columns));
+}
+
+std::string RectSwatch(std::string_view css_class) {
+  return "<rect class=\"" + std::string(css_class) + "\" width=\"24\" height=\"14\"/>";
+}
+
+std::string LineSwatch(std::string_view css_class) {
+  return "<line class=\"" + std::string(css_class) + "\" x1=\"0\" y1=\"7\" x2=\"24\" y2=\"7\"/>";
 }
 
 }  // namespace ccert::reports::internal

@@ -1,6 +1,6 @@
-// Drawing helpers for the HTML report (reports/html_report.cc): data ranges
-// with nice ticks, a linear data-to-SVG mapping with axes, and the decimation of long series for
-// drawing. Standard library only; knows nothing of report.json.
+// Drawing helpers for the HTML report (reports/html_report.cc): data ranges with nice ticks, a
+// linear data-to-SVG mapping with axes, lines and bands, legends, and the decimation of long
+// series for drawing. Standard library only; knows nothing of report.json.
 #pragma once
 
 #include <cstddef>
@@ -51,12 +51,21 @@ class PlotArea {
 
   /// Grid, frame, ticks with their values and the two axis labels (escaped here).
   std::string Axes(std::string_view x_label, std::string_view y_label) const;
+  /// A <line class="`css_class`"> across the whole plot area at data x = `x` (vertical) or
+  /// data y = `y` (horizontal).
+  std::string VerticalLine(std::string_view css_class, double x) const;
+  std::string HorizontalLine(std::string_view css_class, double y) const;
   /// A <clipPath id="`id`"> of the plot area.
   std::string ClipPath(std::string_view id) const;
   /// Path data "M x y L x y …" through the points `indices` of (xs, ys); a non-finite
   /// coordinate breaks the line. Empty when no point is finite.
   std::string PathData(const std::vector<double>& xs, const std::vector<double>& ys,
                        const std::vector<size_t>& indices) const;
+  /// Path data of closed polygons between `lower` and `upper` over `xs`: for each run of
+  /// consecutive `indices` where x, lower and upper are finite and lower <= upper, the upper
+  /// boundary forwards and the lower one backwards. Empty when there is no such point.
+  std::string BandPath(const std::vector<double>& xs, const std::vector<double>& lower,
+                       const std::vector<double>& upper, const std::vector<size_t>& indices) const;
 
  private:
   double left_, top_, width_, height_;
@@ -65,5 +74,21 @@ class PlotArea {
 
 /// An SVG coordinate with one decimal.
 std::string Coord(double v);
+
+/// One entry of a plot's legend.
+struct LegendEntry {
+  std::string item;    // data-item
+  std::string swatch;  // SVG drawn in a 24 × 14 box at the origin
+  std::string label;   // already escaped
+};
+
+/// The legend at (x0, y0): `columns` entries a row, rows 20 apart, columns `column_width` apart.
+std::string Legend(const std::vector<LegendEntry>& entries, double x0, double y0, int columns,
+                   double column_width);
+/// How many rows Legend draws for `entries` entries.
+int LegendRows(size_t entries, int columns);
+/// Swatches: a 24 × 14 rectangle, or a horizontal line through its middle, of `css_class`.
+std::string RectSwatch(std::string_view css_class);
+std::string LineSwatch(std::string_view css_class);
 
 }  // namespace ccert::reports::internal
