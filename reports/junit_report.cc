@@ -25,15 +25,6 @@ std::string Xml(std::string_view s, bool attribute = true) {
       s, attribute ? internal::Escaping::kXmlAttribute : internal::Escaping::kXmlText);
 }
 
-enum class Outcome { kPass, kFailure, kError };
-
-Outcome OutcomeOf(const std::string& verdict) {
-  if (verdict == "certified" || verdict == "certified_with_asb") return Outcome::kPass;
-  if (verdict == "incompatible" || verdict == "asb_required" || verdict == "invalid")
-    return Outcome::kFailure;
-  return Outcome::kError;
-}
-
 std::string StateText(const Json* state) {
   if (state == nullptr) return "?";
   const auto v = [&](const char* key) {
@@ -53,13 +44,9 @@ std::string Body(const Json& a) {
   if (const Json* w = Find(a, "witness")) {
     if (const Json* c = Find(*w, "crossing")) {
       o << "conflicting constraints:\n";
-      for (const char* side : {"lower", "upper"}) {
-        const std::string name = String(*c, std::string(side) + "_bound_constraint");
-        if (name.empty()) continue;
-        const std::string where = String(*c, std::string(side) + "_bound_where");
-        o << "  " << name << (where.empty() ? "" : " (" + where + ")") << ": " << side
+      for (const internal::CrossingBound& b : internal::CrossingBounds(*c))
+        o << "  " << b.constraint << (b.where.empty() ? "" : " (" + b.where + ")") << ": " << b.side
           << " bound on u\n";
-      }
       if (const std::optional<double> x = Number(*c, "crossing_rad_per_s"))
         o << "  crossing by " << Short(*x) << " rad/s\n";
     }
@@ -98,8 +85,8 @@ std::string RenderJunitReport(std::string_view report_json) {
     const std::string name = String(a, "name", "analysis " + std::to_string(tests));
     cases << "    <testcase classname=\"" << Xml(case_name) << "\" name=\"" << Xml(name)
           << "\" time=\"0\"";
-    const Outcome outcome = OutcomeOf(verdict);
-    if (outcome == Outcome::kPass) {
+    const internal::VerdictGroup group = internal::GroupOf(verdict);
+    if (group == internal::VerdictGroup::kCertified) {
       const std::vector<std::string> warnings = Strings(a, "warnings");
       if (warnings.empty()) {
         cases << "/>\n";
@@ -109,8 +96,10 @@ std::string RenderJunitReport(std::string_view report_json) {
       cases << ">\n      <system-out>" << Xml(Body(a), false) << "</system-out>\n    </testcase>\n";
       continue;
     }
-    const char* element = outcome == Outcome::kFailure ? "failure" : "error";
-    (outcome == Outcome::kFailure ? failures : errors) += 1;
+    // Findings fail; anything else not certified (inconclusive, unknown) is an error.
+    const bool failure = group == internal::VerdictGroup::kFinding;
+    const char* element = failure ? "failure" : "error";
+    (failure ? failures : errors) += 1;
     cases << ">\n      <" << element << " type=\"" << Xml(verdict) << "\" message=\""
           << Xml(verdict + ": " + String(a, "reason")) << "\">" << Xml(Body(a), false) << "</"
           << element << ">\n    </testcase>\n";

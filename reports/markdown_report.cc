@@ -5,6 +5,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "reports/csv_traces.h"
@@ -26,10 +28,10 @@ std::string Text(std::string_view s) { return internal::Escape(s, internal::Esca
 std::string Code(std::string_view s) { return internal::MarkdownCode(s); }
 
 bool IsFindingVerdict(const std::string& v) {
-  return v == "incompatible" || v == "asb_required" || v == "invalid";
+  return internal::GroupOf(v) == internal::VerdictGroup::kFinding;
 }
 bool IsCertifiedVerdict(const std::string& v) {
-  return v == "certified" || v == "certified_with_asb";
+  return internal::GroupOf(v) == internal::VerdictGroup::kCertified;
 }
 
 const char* Mark(const std::string& verdict) {
@@ -38,25 +40,30 @@ const char* Mark(const std::string& verdict) {
   return "⚠️";
 }
 
-// The answer to "can I deploy?" for the overall verdict.
+// The answer to "can I deploy?" for each overall verdict.
+constexpr std::pair<std::string_view, const char*> kHeadlines[] = {
+    {"certified", "✅ Can deploy: the constraint set is certified compatible."},
+    {"certified_with_asb",
+     "✅ Can deploy with the configured ASB: certified with a verified alternative safe "
+     "behaviour."},
+    {"incompatible",
+     "❌ Do not deploy: incompatible. The controller can reach a state with no admissible "
+     "control; a known reformulation removes the conflict."},
+    {"asb_required",
+     "❌ Do not deploy without an ASB: asb_required. The constraints cannot be shown "
+     "compatible and no reformulation is known; configure and verify an alternative safe "
+     "behaviour."},
+    {"invalid",
+     "❌ Do not deploy: invalid. A constraint does not keep the robot within its limits "
+     "between control steps."},
+    {"inconclusive",
+     "⚠️ Do not deploy yet: inconclusive. Nothing was found, but compatibility is not "
+     "proved."},
+};
+
 std::string Headline(const std::string& verdict) {
-  if (verdict == "certified") return "✅ Can deploy: the constraint set is certified compatible.";
-  if (verdict == "certified_with_asb")
-    return "✅ Can deploy with the configured ASB: certified with a verified alternative safe "
-           "behaviour.";
-  if (verdict == "incompatible")
-    return "❌ Do not deploy: incompatible. The controller can reach a state with no admissible "
-           "control; a known reformulation removes the conflict.";
-  if (verdict == "asb_required")
-    return "❌ Do not deploy without an ASB: asb_required. The constraints cannot be shown "
-           "compatible and no reformulation is known; configure and verify an alternative safe "
-           "behaviour.";
-  if (verdict == "invalid")
-    return "❌ Do not deploy: invalid. A constraint does not keep the robot within its limits "
-           "between control steps.";
-  if (verdict == "inconclusive")
-    return "⚠️ Do not deploy yet: inconclusive. Nothing was found, but compatibility is not "
-           "proved.";
+  for (const auto& [name, headline] : kHeadlines)
+    if (name == verdict) return headline;
   return "⚠️ Do not deploy: unknown verdict " + Code(verdict) + ".";
 }
 
@@ -100,13 +107,9 @@ void WriteStateRow(std::ostringstream& o, const std::string& label, const Json& 
 
 void WriteConflict(std::ostringstream& o, const Json& crossing) {
   std::string items;
-  for (const char* side : {"lower", "upper"}) {
-    const std::string name = String(crossing, std::string(side) + "_bound_constraint");
-    if (name.empty()) continue;
-    const std::string where = String(crossing, std::string(side) + "_bound_where");
-    items += "- " + Code(name) + (where.empty() ? "" : " at " + Code(where)) + ": sets the " +
-             side + " bound on u\n";
-  }
+  for (const internal::CrossingBound& b : internal::CrossingBounds(crossing))
+    items += "- " + Code(b.constraint) + (b.where.empty() ? "" : " at " + Code(b.where)) +
+             ": sets the " + b.side + " bound on u\n";
   if (items.empty()) return;
   o << "**Conflicting constraints** (they admit no common control at the final state of the "
        "witness):\n\n"
@@ -117,8 +120,7 @@ void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_n
   const std::string joint = String(w, "joint");
   const size_t steps = Array(w, "controls_rad_per_s").size();
   o << "**Witness**";
-  if (const Json* r = Find(w, "replayed"); r != nullptr && r->is_boolean() && r->get<bool>())
-    o << " (replayed)";
+  if (internal::Bool(w, "replayed").value_or(false)) o << " (replayed)";
   if (!joint.empty()) o << " on joint " << Code(joint);
   o << ": " << steps << " admissible steps";
   const std::string strategy = String(w, "strategy");
@@ -136,8 +138,7 @@ void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_n
       WriteStateRow(o, "final (step " + std::to_string(steps) + ")", *final_state);
     o << "\n";
   }
-  if (const Json* ivs = Find(w, "initial_state_is_ivs");
-      ivs != nullptr && ivs->is_boolean() && ivs->get<bool>())
+  if (internal::Bool(w, "initial_state_is_ivs").value_or(false))
     o << "- The initial state already has an empty admissible set.\n";
   if (const Json* crossing = Find(w, "crossing"))
     if (const std::optional<double> c = Number(*crossing, "crossing_rad_per_s"))

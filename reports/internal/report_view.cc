@@ -107,6 +107,17 @@ VerdictGroup GroupOf(std::string_view verdict) {
   return VerdictGroup::kUnknown;
 }
 
+std::vector<CrossingBound> CrossingBounds(const Json& crossing) {
+  std::vector<CrossingBound> out;
+  for (const char* side : {"lower", "upper"}) {
+    std::string constraint = String(crossing, std::string(side) + "_bound_constraint");
+    if (constraint.empty()) continue;
+    out.push_back(
+        {side, std::move(constraint), String(crossing, std::string(side) + "_bound_where")});
+  }
+  return out;
+}
+
 const Json& Array(const Json& j, std::string_view key) {
   static const Json kEmpty = Json::array();
   const Json* v = Find(j, key);

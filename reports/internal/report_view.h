@@ -67,6 +67,16 @@ enum class VerdictGroup {
 };
 VerdictGroup GroupOf(std::string_view verdict);
 
+/// One of the two rows that cross at a witness's final state.
+struct CrossingBound {
+  std::string side;        // "lower" or "upper": the bound on u it sets
+  std::string constraint;  // its label, e.g. "F_P(joint1, upper)"
+  std::string where;       // "FILE:LINE" in the case file; empty when not given
+};
+/// The rows of witness.crossing `crossing`, lower bound first; a side whose label is absent or
+/// empty is left out.
+std::vector<CrossingBound> CrossingBounds(const Json& crossing);
+
 /// The array member `key`, or an empty array.
 const Json& Array(const Json& j, std::string_view key);
 
