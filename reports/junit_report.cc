@@ -69,66 +69,71 @@ std::string Body(const Json& a) {
   return o.str();
 }
 
+struct Counts {
+  int tests = 0, failures = 0, errors = 0;
+};
+
+// The <testcase> of analysis `a`, the `Counts::tests`-th (from 1) of the suite.
+std::string Testcase(const Json& a, const std::string& case_name, Counts* counts) {
+  ++counts->tests;
+  const std::string verdict = String(a, "verdict", "unknown");
+  const std::string name = String(a, "name", "analysis " + std::to_string(counts->tests));
+  std::string s =
+      "    <testcase classname=\"" + Xml(case_name) + "\" name=\"" + Xml(name) + "\" time=\"0\"";
+  const internal::VerdictGroup group = internal::GroupOf(verdict);
+  if (group == internal::VerdictGroup::kCertified) {
+    if (Strings(a, "warnings").empty()) return s + "/>\n";
+    // A pass can still carry warnings (e.g. a tight bound); keep them visible.
+    return s + ">\n      <system-out>" + Xml(Body(a), false) + "</system-out>\n    </testcase>\n";
+  }
+  // Findings fail; anything else not certified (inconclusive, unknown) is an error.
+  const bool failure = group == internal::VerdictGroup::kFinding;
+  const std::string element = failure ? "failure" : "error";
+  (failure ? counts->failures : counts->errors) += 1;
+  return s + ">\n      <" + element + " type=\"" + Xml(verdict) + "\" message=\"" +
+         Xml(verdict + ": " + String(a, "reason")) + "\">" + Xml(Body(a), false) + "</" + element +
+         ">\n    </testcase>\n";
+}
+
+// The error testcase "not_analysed" listing the rows no analysis covered.
+std::string NotAnalysedTestcase(const std::vector<std::string>& not_analysed,
+                                const std::string& case_name, Counts* counts) {
+  ++counts->tests;
+  ++counts->errors;
+  std::string body = "these constraint rows were not analysed:\n";
+  for (const std::string& n : not_analysed) body += "  " + n + "\n";
+  return "    <testcase classname=\"" + Xml(case_name) +
+         "\" name=\"not_analysed\" time=\"0\">\n      <error type=\"not_analysed\" message=\"" +
+         Xml(std::to_string(not_analysed.size()) +
+             " constraint rows were not analysed, so the case cannot be certified") +
+         "\">" + Xml(body, false) + "</error>\n    </testcase>\n";
+}
+
 }  // namespace
 
 std::string RenderJunitReport(std::string_view report_json) {
   const Json report = internal::ParseReport(report_json);
   const std::string case_name = String(report, "case", "unnamed");
-  const Json& analyses = Array(report, "analyses");
-  const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
-
-  std::ostringstream cases;
-  int tests = 0, failures = 0, errors = 0;
-  for (const Json& a : analyses) {
-    ++tests;
-    const std::string verdict = String(a, "verdict", "unknown");
-    const std::string name = String(a, "name", "analysis " + std::to_string(tests));
-    cases << "    <testcase classname=\"" << Xml(case_name) << "\" name=\"" << Xml(name)
-          << "\" time=\"0\"";
-    const internal::VerdictGroup group = internal::GroupOf(verdict);
-    if (group == internal::VerdictGroup::kCertified) {
-      const std::vector<std::string> warnings = Strings(a, "warnings");
-      if (warnings.empty()) {
-        cases << "/>\n";
-        continue;
-      }
-      // A pass can still carry warnings (e.g. a tight bound); keep them visible.
-      cases << ">\n      <system-out>" << Xml(Body(a), false) << "</system-out>\n    </testcase>\n";
-      continue;
-    }
-    // Findings fail; anything else not certified (inconclusive, unknown) is an error.
-    const bool failure = group == internal::VerdictGroup::kFinding;
-    const char* element = failure ? "failure" : "error";
-    (failure ? failures : errors) += 1;
-    cases << ">\n      <" << element << " type=\"" << Xml(verdict) << "\" message=\""
-          << Xml(verdict + ": " + String(a, "reason")) << "\">" << Xml(Body(a), false) << "</"
-          << element << ">\n    </testcase>\n";
-  }
-  if (!not_analysed.empty()) {
-    ++tests;
-    ++errors;
-    std::string body = "these constraint rows were not analysed:\n";
-    for (const std::string& n : not_analysed) body += "  " + n + "\n";
-    cases << "    <testcase classname=\"" << Xml(case_name)
-          << "\" name=\"not_analysed\" time=\"0\">\n      <error type=\"not_analysed\" message=\""
-          << Xml(std::to_string(not_analysed.size()) +
-                 " constraint rows were not analysed, so the case cannot be certified")
-          << "\">" << Xml(body, false) << "</error>\n    </testcase>\n";
-  }
+  Counts counts;
+  std::string cases;
+  for (const Json& a : Array(report, "analyses")) cases += Testcase(a, case_name, &counts);
+  if (const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
+      !not_analysed.empty())
+    cases += NotAnalysedTestcase(not_analysed, case_name, &counts);
 
   std::ostringstream o;
-  const std::string counts = " tests=\"" + std::to_string(tests) + "\" failures=\"" +
-                             std::to_string(failures) + "\" errors=\"" + std::to_string(errors) +
-                             "\" skipped=\"0\"";
+  const std::string totals = " tests=\"" + std::to_string(counts.tests) + "\" failures=\"" +
+                             std::to_string(counts.failures) + "\" errors=\"" +
+                             std::to_string(counts.errors) + "\" skipped=\"0\"";
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << "<testsuites name=\"ccert\"" << counts << ">\n"
-    << "  <testsuite name=\"" << Xml(case_name) << "\"" << counts << " time=\"0\">\n"
+    << "<testsuites name=\"ccert\"" << totals << ">\n"
+    << "  <testsuite name=\"" << Xml(case_name) << "\"" << totals << " time=\"0\">\n"
     << "    <properties>\n";
   for (const char* key : {"verdict", "reason", "case_file", "case_hash", "certificate"})
     if (Find(report, key) != nullptr)
       o << "      <property name=\"" << key << "\" value=\"" << Xml(String(report, key))
         << "\"/>\n";
-  o << "    </properties>\n" << cases.str() << "  </testsuite>\n</testsuites>\n";
+  o << "    </properties>\n" << cases << "  </testsuite>\n</testsuites>\n";
   return o.str();
 }
 

@@ -232,13 +232,9 @@ void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_
   WriteList(o, "Warnings", Strings(a, "warnings"), false);
 }
 
-}  // namespace
-
-std::string RenderMarkdownReport(std::string_view report_json) {
-  const Json report = internal::ParseReport(report_json);
-  const std::string verdict = String(report, "verdict", "unknown");
-  std::ostringstream o;
-  o << "## " << Headline(verdict) << "\n\n";
+// The verdict, the reason, and what was checked (case, file, hash, certificate).
+void WriteHeadline(std::ostringstream& o, const Json& report) {
+  o << "## " << Headline(String(report, "verdict", "unknown")) << "\n\n";
   const std::string reason = String(report, "reason");
   if (!reason.empty()) o << Text(reason) << "\n\n";
   o << "Case " << Code(String(report, "case", "unnamed"));
@@ -250,37 +246,43 @@ std::string RenderMarkdownReport(std::string_view report_json) {
   if (const std::string certificate = String(report, "certificate"); !certificate.empty())
     o << "Proof certificate: " << Code(certificate) << " (re-checked independently by "
       << Code("ccert verify-cert") << ").\n\n";
+}
 
-  const Json& analyses = Array(report, "analyses");
-  // RenderWitnessCsvs names one trace per analysis with a witness, in order.
+// The file RenderWitnessCsvs names for each analysis' witness ("" for one without), in order.
+std::vector<std::string> CsvNames(std::string_view report_json, const Json& analyses) {
   std::vector<std::string> csv_names(analyses.size());
-  {
-    const std::vector<CsvTrace> traces = RenderWitnessCsvs(report_json);
-    size_t next = 0;
-    for (size_t i = 0; i < analyses.size() && next < traces.size(); ++i) {
-      const Json* w = Find(analyses[i], "witness");
-      if (w != nullptr && w->is_object()) csv_names[i] = traces[next++].file_name;
-    }
+  const std::vector<CsvTrace> traces = RenderWitnessCsvs(report_json);
+  size_t next = 0;
+  for (size_t i = 0; i < analyses.size() && next < traces.size(); ++i) {
+    const Json* w = Find(analyses[i], "witness");
+    if (w != nullptr && w->is_object()) csv_names[i] = traces[next++].file_name;
   }
+  return csv_names;
+}
+
+void WriteAnalysesTable(std::ostringstream& o, const Json& analyses) {
   o << "### Analyses\n\n";
   if (analyses.empty()) {
     o << "No analysis ran.\n\n";
-  } else {
-    o << "| analysis | constraint set | evidence | verdict | key metric |\n"
-         "|---|---|---|---|---|\n";
-    for (const Json& a : analyses) {
-      const std::vector<std::string> constraints = Strings(a, "constraints");
-      std::string set;
-      for (size_t i = 0; i < constraints.size(); ++i) set += (i ? ", " : "") + Code(constraints[i]);
-      const std::string v = String(a, "verdict", "unknown");
-      o << "| " << Code(String(a, "name", "analysis")) << " | " << (set.empty() ? "—" : set)
-        << " | " << Text(String(a, "evidence", "—")) << " | " << Mark(v) << " " << Text(v) << " | "
-        << KeyMetric(a) << " |\n";
-    }
-    o << "\n";
+    return;
   }
+  o << "| analysis | constraint set | evidence | verdict | key metric |\n"
+       "|---|---|---|---|---|\n";
+  for (const Json& a : analyses) {
+    const std::vector<std::string> constraints = Strings(a, "constraints");
+    std::string set;
+    for (size_t i = 0; i < constraints.size(); ++i) set += (i ? ", " : "") + Code(constraints[i]);
+    const std::string v = String(a, "verdict", "unknown");
+    o << "| " << Code(String(a, "name", "analysis")) << " | " << (set.empty() ? "—" : set) << " | "
+      << Text(String(a, "evidence", "—")) << " | " << Mark(v) << " " << Text(v) << " | "
+      << KeyMetric(a) << " |\n";
+  }
+  o << "\n";
+}
 
-  // Findings first, then what is not decided, then notes on what passed.
+// Findings first, then what is not decided, then notes on what passed.
+void WriteSections(std::ostringstream& o, const Json& analyses,
+                   const std::vector<std::string>& csv_names) {
   const auto section = [&](const char* title, auto select) {
     bool any = false;
     for (size_t i = 0; i < analyses.size(); ++i) {
@@ -299,7 +301,17 @@ std::string RenderMarkdownReport(std::string_view report_json) {
     return IsCertifiedVerdict(String(a, "verdict")) &&
            (!Array(a, "warnings").empty() || !Array(a, "recommendations").empty());
   });
+}
 
+}  // namespace
+
+std::string RenderMarkdownReport(std::string_view report_json) {
+  const Json report = internal::ParseReport(report_json);
+  std::ostringstream o;
+  WriteHeadline(o, report);
+  const Json& analyses = Array(report, "analyses");
+  WriteAnalysesTable(o, analyses);
+  WriteSections(o, analyses, CsvNames(report_json, analyses));
   const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
   if (!not_analysed.empty()) {
     o << "## Not analysed\n\n"

@@ -84,16 +84,14 @@ AnalysisView ReadAnalysis(const Json& a, size_t index) {
 }
 
 const char* Tone(std::string_view verdict) {
-  switch (GroupOf(verdict)) {
-    case VerdictGroup::kCertified:
-      return "good";
-    case VerdictGroup::kFinding:
-      return "bad";
-    case VerdictGroup::kInconclusive:
-      return "warn";
-    case VerdictGroup::kUnknown:
-      break;
-  }
+  static constexpr std::pair<VerdictGroup, const char*> kTones[] = {
+      {VerdictGroup::kCertified, "good"},
+      {VerdictGroup::kFinding, "bad"},
+      {VerdictGroup::kInconclusive, "warn"},
+  };
+  const VerdictGroup group = GroupOf(verdict);
+  for (const auto& [g, tone] : kTones)
+    if (g == group) return tone;
   return "unknown";
 }
 
