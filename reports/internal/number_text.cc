@@ -1,15 +1,20 @@
 #include "reports/internal/number_text.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
-#include "model/diagnostics.h"
-
 namespace ccert::reports::internal {
 
-std::string Short(double x) { return std::isnan(x) ? "nan" : model::FormatNineDigits(x); }
+std::string Short(double x) { return Significant(x, 9); }
 
-std::string Exact(double x) { return model::FormatShortest(x); }
+// std::to_chars, as model::FormatShortest (which reports/ may not include: it sees the
+// analyzer's report types only, tests/layering_test.cc).
+std::string Exact(double x) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
+}
 
 std::string Significant(double x, int digits) {
   if (std::isnan(x)) return "nan";

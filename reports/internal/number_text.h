@@ -1,6 +1,7 @@
 // The number formats of the rendered reports (Markdown, HTML, JUnit, CSV): %.9g for people, the
-// shortest exact text for replay, and fewer digits for plot labels. Standard library only (the
-// %.9g and shortest formats themselves are model/diagnostics.h's, shared with the CLI).
+// shortest exact text for replay, and fewer digits for plot labels. Standard library only; the
+// same formats as model/diagnostics.h's FormatNineDigits and FormatShortest, which reports/ may
+// not include.
 #pragma once
 
 #include <string>
