@@ -5,9 +5,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "reports/csv_traces.h"
+#include "reports/internal/escape.h"
 #include "reports/internal/report_view.h"
 
 namespace ccert::reports {
@@ -21,75 +24,14 @@ using internal::Short;
 using internal::String;
 using internal::Strings;
 
-bool IsAlnum(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
-}
-
-// Backslash-escapes the ASCII punctuation that GitHub Markdown can read as markup (inline
-// HTML, emphasis, links, table cells), and folds line breaks so one field stays one line. An
-// underscore between two letters or digits is never emphasis (GFM), so F_P stays readable.
-std::string Text(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    if (c == '_' && i > 0 && i + 1 < s.size() && IsAlnum(s[i - 1]) && IsAlnum(s[i + 1])) {
-      out += c;
-      continue;
-    }
-    switch (c) {
-      case '\\':
-      case '`':
-      case '*':
-      case '_':
-      case '[':
-      case ']':
-      case '<':
-      case '>':
-      case '|':
-      case '~':
-      case '&':
-      case '#':
-        out += '\\';
-        out += c;
-        break;
-      case '\n':
-      case '\r':
-        out += ' ';
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-// A code span holding `s` literally: the fence is one backtick longer than the longest run
-// inside. Pipes are escaped because GitHub splits table cells on them even in code spans.
-std::string Code(std::string_view s) {
-  std::string body;
-  size_t run = 0, longest = 0;
-  for (char c : s) {
-    run = c == '`' ? run + 1 : 0;
-    longest = std::max(longest, run);
-    if (c == '\n' || c == '\r')
-      body += ' ';
-    else if (c == '|')
-      body += "\\|";
-    else
-      body += c;
-  }
-  if (body.empty()) return "` `";
-  const std::string fence(longest + 1, '`');
-  const bool pad = body.front() == '`' || body.back() == '`';
-  return fence + (pad ? " " : "") + body + (pad ? " " : "") + fence;
-}
+std::string Text(std::string_view s) { return internal::Escape(s, internal::Escaping::kMarkdown); }
+std::string Code(std::string_view s) { return internal::MarkdownCode(s); }
 
 bool IsFindingVerdict(const std::string& v) {
-  return v == "incompatible" || v == "asb_required" || v == "invalid";
+  return internal::GroupOf(v) == internal::VerdictGroup::kFinding;
 }
 bool IsCertifiedVerdict(const std::string& v) {
-  return v == "certified" || v == "certified_with_asb";
+  return internal::GroupOf(v) == internal::VerdictGroup::kCertified;
 }
 
 const char* Mark(const std::string& verdict) {
@@ -98,25 +40,30 @@ const char* Mark(const std::string& verdict) {
   return "⚠️";
 }
 
-// The answer to "can I deploy?" for the overall verdict.
+// The answer to "can I deploy?" for each overall verdict.
+constexpr std::pair<std::string_view, const char*> kHeadlines[] = {
+    {"certified", "✅ Can deploy: the constraint set is certified compatible."},
+    {"certified_with_asb",
+     "✅ Can deploy with the configured ASB: certified with a verified alternative safe "
+     "behaviour."},
+    {"incompatible",
+     "❌ Do not deploy: incompatible. The controller can reach a state with no admissible "
+     "control; a known reformulation removes the conflict."},
+    {"asb_required",
+     "❌ Do not deploy without an ASB: asb_required. The constraints cannot be shown "
+     "compatible and no reformulation is known; configure and verify an alternative safe "
+     "behaviour."},
+    {"invalid",
+     "❌ Do not deploy: invalid. A constraint does not keep the robot within its limits "
+     "between control steps."},
+    {"inconclusive",
+     "⚠️ Do not deploy yet: inconclusive. Nothing was found, but compatibility is not "
+     "proved."},
+};
+
 std::string Headline(const std::string& verdict) {
-  if (verdict == "certified") return "✅ Can deploy: the constraint set is certified compatible.";
-  if (verdict == "certified_with_asb")
-    return "✅ Can deploy with the configured ASB: certified with a verified alternative safe "
-           "behaviour.";
-  if (verdict == "incompatible")
-    return "❌ Do not deploy: incompatible. The controller can reach a state with no admissible "
-           "control; a known reformulation removes the conflict.";
-  if (verdict == "asb_required")
-    return "❌ Do not deploy without an ASB: asb_required. The constraints cannot be shown "
-           "compatible and no reformulation is known; configure and verify an alternative safe "
-           "behaviour.";
-  if (verdict == "invalid")
-    return "❌ Do not deploy: invalid. A constraint does not keep the robot within its limits "
-           "between control steps.";
-  if (verdict == "inconclusive")
-    return "⚠️ Do not deploy yet: inconclusive. Nothing was found, but compatibility is not "
-           "proved.";
+  for (const auto& [name, headline] : kHeadlines)
+    if (name == verdict) return headline;
   return "⚠️ Do not deploy: unknown verdict " + Code(verdict) + ".";
 }
 
@@ -160,13 +107,9 @@ void WriteStateRow(std::ostringstream& o, const std::string& label, const Json& 
 
 void WriteConflict(std::ostringstream& o, const Json& crossing) {
   std::string items;
-  for (const char* side : {"lower", "upper"}) {
-    const std::string name = String(crossing, std::string(side) + "_bound_constraint");
-    if (name.empty()) continue;
-    const std::string where = String(crossing, std::string(side) + "_bound_where");
-    items += "- " + Code(name) + (where.empty() ? "" : " at " + Code(where)) + ": sets the " +
-             side + " bound on u\n";
-  }
+  for (const internal::CrossingBound& b : internal::CrossingBounds(crossing))
+    items += "- " + Code(b.constraint) + (b.where.empty() ? "" : " at " + Code(b.where)) +
+             ": sets the " + b.side + " bound on u\n";
   if (items.empty()) return;
   o << "**Conflicting constraints** (they admit no common control at the final state of the "
        "witness):\n\n"
@@ -177,8 +120,7 @@ void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_n
   const std::string joint = String(w, "joint");
   const size_t steps = Array(w, "controls_rad_per_s").size();
   o << "**Witness**";
-  if (const Json* r = Find(w, "replayed"); r != nullptr && r->is_boolean() && r->get<bool>())
-    o << " (replayed)";
+  if (internal::Bool(w, "replayed").value_or(false)) o << " (replayed)";
   if (!joint.empty()) o << " on joint " << Code(joint);
   o << ": " << steps << " admissible steps";
   const std::string strategy = String(w, "strategy");
@@ -196,8 +138,7 @@ void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_n
       WriteStateRow(o, "final (step " + std::to_string(steps) + ")", *final_state);
     o << "\n";
   }
-  if (const Json* ivs = Find(w, "initial_state_is_ivs");
-      ivs != nullptr && ivs->is_boolean() && ivs->get<bool>())
+  if (internal::Bool(w, "initial_state_is_ivs").value_or(false))
     o << "- The initial state already has an empty admissible set.\n";
   if (const Json* crossing = Find(w, "crossing"))
     if (const std::optional<double> c = Number(*crossing, "crossing_rad_per_s"))
@@ -291,13 +232,9 @@ void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_
   WriteList(o, "Warnings", Strings(a, "warnings"), false);
 }
 
-}  // namespace
-
-std::string RenderMarkdownReport(std::string_view report_json) {
-  const Json report = internal::ParseReport(report_json);
-  const std::string verdict = String(report, "verdict", "unknown");
-  std::ostringstream o;
-  o << "## " << Headline(verdict) << "\n\n";
+// The verdict, the reason, and what was checked (case, file, hash, certificate).
+void WriteHeadline(std::ostringstream& o, const Json& report) {
+  o << "## " << Headline(String(report, "verdict", "unknown")) << "\n\n";
   const std::string reason = String(report, "reason");
   if (!reason.empty()) o << Text(reason) << "\n\n";
   o << "Case " << Code(String(report, "case", "unnamed"));
@@ -309,37 +246,43 @@ std::string RenderMarkdownReport(std::string_view report_json) {
   if (const std::string certificate = String(report, "certificate"); !certificate.empty())
     o << "Proof certificate: " << Code(certificate) << " (re-checked independently by "
       << Code("ccert verify-cert") << ").\n\n";
+}
 
-  const Json& analyses = Array(report, "analyses");
-  // RenderWitnessCsvs names one trace per analysis with a witness, in order.
+// The file RenderWitnessCsvs names for each analysis' witness ("" for one without), in order.
+std::vector<std::string> CsvNames(std::string_view report_json, const Json& analyses) {
   std::vector<std::string> csv_names(analyses.size());
-  {
-    const std::vector<CsvTrace> traces = RenderWitnessCsvs(report_json);
-    size_t next = 0;
-    for (size_t i = 0; i < analyses.size() && next < traces.size(); ++i) {
-      const Json* w = Find(analyses[i], "witness");
-      if (w != nullptr && w->is_object()) csv_names[i] = traces[next++].file_name;
-    }
+  const std::vector<CsvTrace> traces = RenderWitnessCsvs(report_json);
+  size_t next = 0;
+  for (size_t i = 0; i < analyses.size() && next < traces.size(); ++i) {
+    const Json* w = Find(analyses[i], "witness");
+    if (w != nullptr && w->is_object()) csv_names[i] = traces[next++].file_name;
   }
+  return csv_names;
+}
+
+void WriteAnalysesTable(std::ostringstream& o, const Json& analyses) {
   o << "### Analyses\n\n";
   if (analyses.empty()) {
     o << "No analysis ran.\n\n";
-  } else {
-    o << "| analysis | constraint set | evidence | verdict | key metric |\n"
-         "|---|---|---|---|---|\n";
-    for (const Json& a : analyses) {
-      const std::vector<std::string> constraints = Strings(a, "constraints");
-      std::string set;
-      for (size_t i = 0; i < constraints.size(); ++i) set += (i ? ", " : "") + Code(constraints[i]);
-      const std::string v = String(a, "verdict", "unknown");
-      o << "| " << Code(String(a, "name", "analysis")) << " | " << (set.empty() ? "—" : set)
-        << " | " << Text(String(a, "evidence", "—")) << " | " << Mark(v) << " " << Text(v) << " | "
-        << KeyMetric(a) << " |\n";
-    }
-    o << "\n";
+    return;
   }
+  o << "| analysis | constraint set | evidence | verdict | key metric |\n"
+       "|---|---|---|---|---|\n";
+  for (const Json& a : analyses) {
+    const std::vector<std::string> constraints = Strings(a, "constraints");
+    std::string set;
+    for (size_t i = 0; i < constraints.size(); ++i) set += (i ? ", " : "") + Code(constraints[i]);
+    const std::string v = String(a, "verdict", "unknown");
+    o << "| " << Code(String(a, "name", "analysis")) << " | " << (set.empty() ? "—" : set) << " | "
+      << Text(String(a, "evidence", "—")) << " | " << Mark(v) << " " << Text(v) << " | "
+      << KeyMetric(a) << " |\n";
+  }
+  o << "\n";
+}
 
-  // Findings first, then what is not decided, then notes on what passed.
+// Findings first, then what is not decided, then notes on what passed.
+void WriteSections(std::ostringstream& o, const Json& analyses,
+                   const std::vector<std::string>& csv_names) {
   const auto section = [&](const char* title, auto select) {
     bool any = false;
     for (size_t i = 0; i < analyses.size(); ++i) {
@@ -358,7 +301,17 @@ std::string RenderMarkdownReport(std::string_view report_json) {
     return IsCertifiedVerdict(String(a, "verdict")) &&
            (!Array(a, "warnings").empty() || !Array(a, "recommendations").empty());
   });
+}
 
+}  // namespace
+
+std::string RenderMarkdownReport(std::string_view report_json) {
+  const Json report = internal::ParseReport(report_json);
+  std::ostringstream o;
+  WriteHeadline(o, report);
+  const Json& analyses = Array(report, "analyses");
+  WriteAnalysesTable(o, analyses);
+  WriteSections(o, analyses, CsvNames(report_json, analyses));
   const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
   if (!not_analysed.empty()) {
     o << "## Not analysed\n\n"
