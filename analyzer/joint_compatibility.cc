@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <optional>
 
 #include "analyzer/reformulation.h"
@@ -155,6 +154,51 @@ void RecommendBrakingBounds(const constraints::Case& loaded,
       "double-precision controller can find it empty by rounding; add a slack");
 }
 
+// ---- The braking region of the phase plane ---------------------------------------------
+
+// Whether the joint has a position limit above (below) and a finite acceleration that brakes
+// towards it.
+bool BrakesTowardsMax(const JointInfo& info) {
+  return std::isfinite(info.upper[0]) && std::isfinite(info.lower[2]) && info.lower[2] < 0;
+}
+bool BrakesTowardsMin(const JointInfo& info) {
+  return std::isfinite(info.lower[0]) && std::isfinite(info.upper[2]) && info.upper[2] > 0;
+}
+
+// The continuous braking bound: a state moving towards a position limit that cannot stop
+// before it even at full deceleration (q + q̇²/(2|q̈_m|) > q_M, and the mirror for q̇ < 0).
+bool InContinuousIvs(const JointInfo& info, double q, double qd) {
+  if (qd > 0 && BrakesTowardsMax(info)) return q + qd * qd / (2 * -info.lower[2]) > info.upper[0];
+  if (qd < 0 && BrakesTowardsMin(info)) return q - qd * qd / (2 * info.upper[2]) < info.lower[0];
+  return false;
+}
+
+// The boundary of that region towards `q_limit` from q̇ = 0 to `qd_edge` (the velocity
+// limit), never beyond `q_other`: 121 points.
+PhaseCurve IvsBoundary(double q_limit, double q_other, double decel, double qd_edge) {
+  constexpr int kSegments = 120;
+  const double direction = qd_edge > 0 ? 1.0 : -1.0;  // towards q_max or q_min
+  PhaseCurve curve;
+  for (int i = 0; i <= kSegments; ++i) {
+    const double qd = qd_edge * i / kSegments;
+    const double q = q_limit - direction * qd * qd / (2 * decel);
+    curve.q.push_back(direction > 0 ? std::max(q, q_other) : std::min(q, q_other));
+    curve.qd.push_back(qd);
+  }
+  return curve;
+}
+
+// The first state of a witness inside the region of the continuous braking bound.
+std::optional<size_t> IvsEntry(const JointInfo& info, const WitnessReport& w) {
+  const TraceColumn* q = w.Column("q_rad");
+  const TraceColumn* qd = w.Column("qd_rad_per_s");
+  for (size_t k = 0; q != nullptr && qd != nullptr && k < q->values.size(); ++k)
+    if (std::isfinite(q->values[k]) && std::isfinite(qd->values[k]) &&
+        InContinuousIvs(info, q->values[k], qd->values[k]))
+      return k;
+  return std::nullopt;
+}
+
 // ---- Outcomes ---------------------------------------------------------------------------
 
 std::string WitnessReason(const reachability::JointWitness& w, const WitnessReport& trace) {
@@ -195,6 +239,7 @@ void ReportFalsified(const constraints::Case& loaded, const reachability::JointS
   rep.metrics.push_back({"crossing_rad_per_s", w.crossing});
   rep.metrics.push_back({"max_overshoot_rad", w.overshoot});
   rep.reason = WitnessReason(w, *rep.witness);
+  if (rep.phase_plane) rep.phase_plane->witness_ivs_entry = IvsEntry(*rep.joint, *rep.witness);
   const bool reformulable =
       (w.upper_row >= 0 && !ReformulationsOf(RowOf(set, w.upper_row).builtin).empty()) ||
       (w.lower_row >= 0 && !ReformulationsOf(RowOf(set, w.lower_row).builtin).empty());
@@ -281,7 +326,7 @@ JointInfo InfoOf(const constraints::EStateSchema& schema, const reachability::Jo
 }
 
 // The phase plane of the report at q̈ = 0 on a 201 × 401 grid over the position and velocity
-// limits; none when either is unbounded.
+// limits, with the region of the continuous braking bound; none when either is unbounded.
 std::optional<PhasePlane> SamplePhasePlane(const constraints::ConstraintSet& set,
                                            const reachability::JointSystem& system,
                                            const JointInfo& info) {
@@ -311,6 +356,11 @@ std::optional<PhasePlane> SamplePhasePlane(const constraints::ConstraintSet& set
     plane.q.push_back(q);
     plane.qd_range.push_back(range);
   }
+  if (BrakesTowardsMax(info) && info.upper[1] > 0)
+    plane.ivs_towards_max =
+        IvsBoundary(info.upper[0], info.lower[0], -info.lower[2], info.upper[1]);
+  if (BrakesTowardsMin(info) && info.lower[1] < 0)
+    plane.ivs_towards_min = IvsBoundary(info.lower[0], info.upper[0], info.upper[2], info.lower[1]);
   return plane;
 }
 

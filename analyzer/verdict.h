@@ -109,14 +109,26 @@ struct JointInfo {
   std::vector<double> lower = std::vector<double>(4), upper = std::vector<double>(4);
 };
 
-/// The (q, q̇) states at q̈ = `qdd` where the admissible interval is non-empty and the e-state
-/// limits hold, sampled on a grid: for each q[i], the smallest and largest such q̇ of the
-/// grid (nullopt where there is none). An illustration (evidence: sampled), not a proof.
-/// The joint analysis' own optional payload.
+/// A curve in the phase plane: q [rad] against q̇ [rad/s], point by point.
+struct PhaseCurve {
+  std::vector<double> q, qd;
+};
+
+/// The joint analysis' own optional payload, an illustration (evidence: sampled), not a proof:
+/// - the (q, q̇) states at q̈ = `qdd` where the admissible interval is non-empty and the
+///   e-state limits hold, sampled on a grid: for each q[i], the smallest and largest such q̇
+///   of the grid (nullopt where there is none);
+/// - the boundary of the inevitable-violation region of the continuous braking bound
+///   (q + q̇²/(2|q̈_m|) > q_M for q̇ > 0, q − q̇²/(2 q̈_M) < q_m for q̇ < 0), towards each
+///   position limit: 121 points from q̇ = 0 to the velocity limit, never beyond the other
+///   position limit; absent where the joint cannot brake towards that limit;
+/// - the first witness state inside that region, when a witness enters it.
 struct PhasePlane {
   double qdd = 0.0;
   std::vector<double> q;
   std::vector<std::optional<std::pair<double, double>>> qd_range;
+  std::optional<PhaseCurve> ivs_towards_max, ivs_towards_min;
+  std::optional<size_t> witness_ivs_entry;
 };
 
 /// One analysis (e.g. the decoupled compatibility of one joint).

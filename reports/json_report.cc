@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -106,6 +107,18 @@ ordered_json Plane(const analyzer::PhasePlane& plane) {
   j["q_rad"] = q;
   j["qd_lower_rad_per_s"] = lower;
   j["qd_upper_rad_per_s"] = upper;
+  for (const auto& [key, curve] : {std::pair{"ivs_towards_max", &plane.ivs_towards_max},
+                                   std::pair{"ivs_towards_min", &plane.ivs_towards_min}}) {
+    if (!*curve) continue;
+    ordered_json c = ordered_json::object(), cq = ordered_json::array(),
+                 cqd = ordered_json::array();
+    for (double x : (*curve)->q) cq.push_back(ExactNumber(x));
+    for (double x : (*curve)->qd) cqd.push_back(ExactNumber(x));
+    c["q_rad"] = cq;
+    c["qd_rad_per_s"] = cqd;
+    j[key] = c;
+  }
+  if (plane.witness_ivs_entry) j["witness_ivs_entry_step"] = *plane.witness_ivs_entry;
   return j;
 }
 

@@ -1,5 +1,6 @@
 #include "reports/internal/html_analysis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -44,6 +45,18 @@ std::optional<WitnessData> ReadSeries(const Json& witness) {
   return w;
 }
 
+// A curve with at least one point; its two arrays cut to the shorter.
+std::optional<PhaseCurveData> ReadCurve(const Json& plane, std::string_view key) {
+  const Json* c = Find(plane, key);
+  if (c == nullptr || !c->is_object()) return std::nullopt;
+  PhaseCurveData out{NumbersOrNaN(*c, "q_rad"), NumbersOrNaN(*c, "qd_rad_per_s")};
+  const size_t n = std::min(out.q.size(), out.qd.size());
+  if (n == 0) return std::nullopt;
+  out.q.resize(n);
+  out.qd.resize(n);
+  return out;
+}
+
 std::optional<PhasePlaneData> ReadPhasePlane(const Json& analysis) {
   const Json* pp = Find(analysis, "phase_plane");
   const Json* q = Find(pp, "q_rad");
@@ -56,6 +69,11 @@ std::optional<PhasePlaneData> ReadPhasePlane(const Json& analysis) {
   out.upper.resize(out.q.size(), kNaN);
   out.qdd = Number(*pp, "qdd_rad_per_s2");
   out.evidence = Text(*pp, "evidence");
+  out.ivs_towards_max = ReadCurve(*pp, "ivs_towards_max");
+  out.ivs_towards_min = ReadCurve(*pp, "ivs_towards_min");
+  const std::optional<double> entry = Number(*pp, "witness_ivs_entry_step");
+  if (entry && *entry >= 0 && *entry == std::floor(*entry))
+    out.witness_ivs_entry = static_cast<size_t>(*entry);
   return out;
 }
 

@@ -30,11 +30,19 @@ struct WitnessData {
   std::vector<double> u;                         // per control u_0 … u_{N−1}
 };
 
-/// phase_plane: q_rad with its q̇ range, one entry per grid point.
+/// A phase_plane curve: q_rad against qd_rad_per_s, point by point.
+struct PhaseCurveData {
+  std::vector<double> q, qd;  // of equal length; NaN where the report has no number
+};
+
+/// phase_plane: q_rad with its q̇ range, one entry per grid point; the boundary of the
+/// inevitable-violation region towards each limit, and the witness's entry into it.
 struct PhasePlaneData {
   std::vector<double> q, lower, upper;  // NaN where the report has null
   std::optional<double> qdd;
   std::optional<std::string> evidence;
+  std::optional<PhaseCurveData> ivs_towards_max, ivs_towards_min;
+  std::optional<size_t> witness_ivs_entry;
 };
 
 /// One analysis of the report as the page shows it.

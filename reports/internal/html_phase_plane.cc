@@ -10,29 +10,13 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Continuous braking bound: a state moving towards a position limit that cannot stop before it
-// even at full deceleration (q + q̇²/(2|q̈_m|) > q_M, and the mirror for q̇ < 0).
-bool InContinuousIvs(const JointLimits& l, double q, double qd) {
-  if (qd > 0 && l.q_max && l.qdd_min && *l.qdd_min < 0)
-    return q + qd * qd / (2 * -*l.qdd_min) > *l.q_max;
-  if (qd < 0 && l.q_min && l.qdd_max && *l.qdd_max > 0)
-    return q - qd * qd / (2 * *l.qdd_max) < *l.q_min;
-  return false;
-}
-
-// The region of the continuous braking bound between q̇ = 0 and `qd_edge` (the velocity limit
-// or the plot edge), towards the limit `q_limit`, never beyond `q_other` on the far side.
-std::vector<PhasePoint> IvsPolygon(double q_limit, double q_other, double decel, double qd_edge) {
-  constexpr int kSegments = 120;
-  const double direction = qd_edge > 0 ? 1.0 : -1.0;  // towards q_max or q_min
-  std::vector<PhasePoint> polygon = {{q_limit, 0}};
-  for (int i = 0; i <= kSegments; ++i) {
-    const double qd = qd_edge * i / kSegments;
-    double q = q_limit - direction * qd * qd / (2 * decel);
-    q = direction > 0 ? std::max(q, q_other) : std::min(q, q_other);
-    polygon.push_back({q, qd});
-  }
-  polygon.push_back({q_limit, qd_edge});
+// A boundary closed along the position limit it starts at.
+std::optional<std::vector<PhasePoint>> IvsPolygon(const PhaseCurveData& boundary) {
+  std::vector<PhasePoint> polygon = {{boundary.q.front(), 0}};
+  for (size_t i = 0; i < boundary.q.size(); ++i) polygon.push_back({boundary.q[i], boundary.qd[i]});
+  polygon.push_back({boundary.q.front(), boundary.qd.back()});
+  for (const PhasePoint& pt : polygon)
+    if (!pt.Finite()) return std::nullopt;
   return polygon;
 }
 
@@ -148,11 +132,13 @@ bool DrawIvsRegion(const PlotArea& p, const AnalysisView& a, const JointLimits& 
                    const ContinuousIvsRegion& ivs, bool admissible_drawn, Drawing* out,
                    std::vector<std::string>* notes) {
   if (ivs.polygons.empty()) {
-    notes->push_back(a.limits
+    notes->push_back(!a.limits ? "The report gives no joint limits for this analysis: neither the "
+                                 "instant-safe box nor the inevitable-violation region is drawn."
+                     : a.phase_plane
                          ? "The joint limits lack a position limit or a braking acceleration: the "
                            "inevitable-violation region is not drawn."
-                         : "The report gives no joint limits for this analysis: neither the "
-                           "instant-safe box nor the inevitable-violation region is drawn.");
+                         : "The report gives no phase_plane for this analysis: the "
+                           "inevitable-violation region is not drawn.");
     return false;
   }
   std::string d;
@@ -289,29 +275,15 @@ std::string PhasePlaneCaption(const AnalysisView& a, const std::pair<PhasePoint,
 
 bool PhasePoint::Finite() const { return std::isfinite(q) && std::isfinite(qd); }
 
-ContinuousIvsRegion ComputeContinuousIvsRegion(const JointLimits& l, const Range& q_extent,
-                                               const Range& qd_extent,
-                                               const std::vector<double>& witness_q,
-                                               const std::vector<double>& witness_qd) {
+ContinuousIvsRegion IvsRegionOf(const AnalysisView& a) {
   ContinuousIvsRegion out;
-  if (l.q_max && l.qdd_min && *l.qdd_min < 0) {
-    const double top = l.qd_max ? *l.qd_max : qd_extent.hi;
-    if (top > 0)
-      out.polygons.push_back(IvsPolygon(*l.q_max, l.q_min.value_or(q_extent.lo), -*l.qdd_min, top));
-  }
-  if (l.q_min && l.qdd_max && *l.qdd_max > 0) {
-    const double bottom = l.qd_min ? *l.qd_min : qd_extent.lo;
-    if (bottom < 0)
-      out.polygons.push_back(
-          IvsPolygon(*l.q_min, l.q_max.value_or(q_extent.hi), *l.qdd_max, bottom));
-  }
-  for (size_t k = 0; k < witness_q.size() && k < witness_qd.size(); ++k) {
-    if (std::isfinite(witness_q[k]) && std::isfinite(witness_qd[k]) &&
-        InContinuousIvs(l, witness_q[k], witness_qd[k])) {
-      out.witness_entry = k;
-      break;
-    }
-  }
+  if (!a.phase_plane) return out;
+  for (const auto* boundary : {&a.phase_plane->ivs_towards_max, &a.phase_plane->ivs_towards_min})
+    if (*boundary)
+      if (auto polygon = IvsPolygon(**boundary)) out.polygons.push_back(std::move(*polygon));
+  if (a.series && a.phase_plane->witness_ivs_entry &&
+      *a.phase_plane->witness_ivs_entry < a.series->q.size())
+    out.witness_entry = a.phase_plane->witness_ivs_entry;
   return out;
 }
 
@@ -327,10 +299,7 @@ std::optional<PhasePlaneFigure> PhasePlane(const AnalysisView& a, std::vector<st
   }
   constexpr double kWidth = 760, kLeft = 80, kTop = 20, kPlotW = 640, kPlotH = 380;
   const PlotArea p(kLeft, kTop, kPlotW, kPlotH, extent->first, extent->second);
-  const std::vector<double> none;
-  const ContinuousIvsRegion ivs =
-      ComputeContinuousIvsRegion(l, extent->first, extent->second, a.series ? a.series->q : none,
-                                 a.series ? a.series->qd : none);
+  const ContinuousIvsRegion ivs = IvsRegionOf(a);
   const bool final_empty = a.series && a.series->lower.back() > a.series->upper.back();
 
   Drawing drawing;

@@ -21,7 +21,7 @@ struct PhasePoint {
 };
 
 /// The inevitable-violation (IVS) region of the continuous braking bound and the witness's
-/// entry into it.
+/// entry into it, as the report gives them.
 struct ContinuousIvsRegion {
   /// Closed polygons in (q, q̇): towards q_max (q̇ > 0) first when drawn, then towards q_min.
   std::vector<std::vector<PhasePoint>> polygons;
@@ -29,20 +29,10 @@ struct ContinuousIvsRegion {
   std::optional<size_t> witness_entry;
 };
 
-/// Physics in a renderer: to move into the analysis' phase-plane payload (report.json's
-/// phase_plane), after which the page only draws what the report gives.
-///
-/// The states moving towards a position limit that cannot stop before it even braking at full
-/// rate in continuous time: q + q̇²/(2|q̈_m|) > q_M for q̇ > 0, and the mirror
-/// q − q̇²/(2 q̈_M) < q_m for q̇ < 0 (a sampled boundary: 120 segments from q̇ = 0 to the
-/// velocity limit, or to the edge of `qd_extent` where the case gives none; q never beyond
-/// the other position limit, or the edge of `q_extent`). Inputs: the joint's position,
-/// velocity and acceleration limits [rad, rad/s, rad/s²], the drawn extents, and the witness
-/// states (q, q̇) (empty when there is none). The jerk limits are not used (they enlarge it).
-ContinuousIvsRegion ComputeContinuousIvsRegion(const JointLimits& limits, const Range& q_extent,
-                                               const Range& qd_extent,
-                                               const std::vector<double>& witness_q,
-                                               const std::vector<double>& witness_qd);
+/// The region of phase_plane's ivs_towards_max and ivs_towards_min boundaries (computed by
+/// the analysis): each closed along the position limit it starts at, (q_limit, 0) … boundary
+/// … (q_limit, q̇_end); a boundary with a non-finite point is not drawn. No physics here.
+ContinuousIvsRegion IvsRegionOf(const AnalysisView& a);
 
 struct PhasePlaneFigure {
   std::string svg;

@@ -53,6 +53,51 @@ const Metric* Find(const AnalysisReport& a, const std::string& key) {
   return nullptr;
 }
 
+TEST(Check, ThePhasePlaneCarriesTheBrakingRegionAndWhereTheWitnessEntersIt) {
+  // ±1 rad, ±1.5 rad/s, ±2 rad/s²: at q̇ = 1.5 rad/s the joint needs 0.5625 rad to stop
+  // (DESIGN.md §2), so the boundary towards q_M ends at q = 0.4375, and its mirror at −0.4375.
+  const CheckReport r = Analyze(OneJointCase("F_P", "  q: [0]\n"));
+  ASSERT_EQ(r.analyses.size(), 1u);
+  const AnalysisReport& a = r.analyses[0];
+  ASSERT_TRUE(a.phase_plane.has_value());
+  ASSERT_TRUE(a.phase_plane->ivs_towards_max.has_value());
+  ASSERT_TRUE(a.phase_plane->ivs_towards_min.has_value());
+  const PhaseCurve& up = *a.phase_plane->ivs_towards_max;
+  ASSERT_EQ(up.q.size(), 121u);
+  ASSERT_EQ(up.qd.size(), 121u);
+  EXPECT_EQ(up.q.front(), 1.0);
+  EXPECT_EQ(up.qd.front(), 0.0);
+  EXPECT_DOUBLE_EQ(up.qd.back(), 1.5);
+  EXPECT_DOUBLE_EQ(up.q.back(), 1.0 - 0.5625);
+  for (size_t i = 0; i < up.q.size(); ++i)  // on q + q̇²/4 = 1
+    EXPECT_NEAR(up.q[i] + up.qd[i] * up.qd[i] / 4.0, 1.0, 1e-15) << i;
+  EXPECT_DOUBLE_EQ(a.phase_plane->ivs_towards_min->q.back(), -1.0 + 0.5625);
+  EXPECT_DOUBLE_EQ(a.phase_plane->ivs_towards_min->qd.back(), -1.5);
+  // The naive witness from rest enters the region before its admissible set empties: the
+  // entry is the first state with q + q̇²/4 > 1.
+  ASSERT_TRUE(a.witness.has_value());
+  ASSERT_TRUE(a.phase_plane->witness_ivs_entry.has_value());
+  const size_t k = *a.phase_plane->witness_ivs_entry;
+  const std::vector<double>& q = a.witness->Column("q_rad")->values;
+  const std::vector<double>& qd = a.witness->Column("qd_rad_per_s")->values;
+  ASSERT_LT(k, q.size());
+  ASSERT_GT(k, 0u);
+  EXPECT_GT(q[k] + qd[k] * qd[k] / 4.0, 1.0);
+  EXPECT_LE(q[k - 1] + qd[k - 1] * qd[k - 1] / 4.0, 1.0);
+}
+
+TEST(Check, ABoundOnTheOtherSideStopsTheBrakingRegion) {
+  // q ∈ [0.9, 1]: the boundary towards q_M would reach q = 0.4375; it stops at q_m = 0.9.
+  std::string text = OneJointCase("F_P'", "  q: [0.95]\n");
+  const std::string range = "position: {min: -1, max: 1}";
+  ASSERT_NE(text.find(range), std::string::npos) << text;
+  text.replace(text.find(range), range.size(), "position: {min: 0.9, max: 1}");
+  const CheckReport r = Analyze(text);
+  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_TRUE(r.analyses[0].phase_plane.has_value());
+  for (double q : r.analyses[0].phase_plane->ivs_towards_max->q) EXPECT_GE(q, 0.9);
+}
+
 TEST(Check, NaivePositionLimitIsIncompatibleWithAWitnessFromRest) {
   const CheckReport r = Analyze(OneJointCase("F_P", "  q: [0]\n"));
   EXPECT_EQ(r.verdict, Verdict::kIncompatible);

@@ -1,6 +1,6 @@
-// The braking (IVS) region the HTML phase plane still computes from the joint limits, pinned
-// down before it moves into the analysis' phase_plane payload: its boundary, where it stops
-// and where a witness enters it.
+// The braking (IVS) region on the HTML phase plane is drawn from what the analysis gives in
+// phase_plane (ivs_towards_max, ivs_towards_min, witness_ivs_entry_step): closed along the
+// limit it starts at, left out when the report has none or a point is not finite.
 #include "reports/internal/html_phase_plane.h"
 
 #include <gtest/gtest.h>
@@ -11,70 +11,50 @@
 namespace ccert::reports::internal {
 namespace {
 
-JointLimits PaperLimits() {  // ±1 rad, ±1.5 rad/s, ±2 rad/s²
-  JointLimits l;
-  l.q_min = -1.0;
-  l.q_max = 1.0;
-  l.qd_min = -1.5;
-  l.qd_max = 1.5;
-  l.qdd_min = -2.0;
-  l.qdd_max = 2.0;
-  return l;
+// Three points of a boundary towards q_M = 1 up to q̇_M = 1.5 (|q̈| = 2) and its mirror.
+AnalysisView WithBoundaries() {
+  AnalysisView a;
+  PhasePlaneData plane;
+  plane.ivs_towards_max = PhaseCurveData{{1.0, 0.859375, 0.4375}, {0.0, 0.75, 1.5}};
+  plane.ivs_towards_min = PhaseCurveData{{-1.0, -0.859375, -0.4375}, {0.0, -0.75, -1.5}};
+  a.phase_plane = plane;
+  return a;
 }
 
-Range Span(double lo, double hi) {
-  Range r;
-  r.Include(lo);
-  r.Include(hi);
-  return r;
-}
-
-TEST(ContinuousIvsRegion, IsBoundedByTheStopDistanceTowardsEachLimit) {
-  const ContinuousIvsRegion ivs =
-      ComputeContinuousIvsRegion(PaperLimits(), Span(-2, 2), Span(-2, 2), {}, {});
+TEST(IvsRegionOf, ClosesEachBoundaryAlongItsLimit) {
+  const ContinuousIvsRegion ivs = IvsRegionOf(WithBoundaries());
   ASSERT_EQ(ivs.polygons.size(), 2u);
   const std::vector<PhasePoint>& up = ivs.polygons[0];
-  ASSERT_EQ(up.size(), 123u);  // (q_M, 0), 121 boundary points, (q_M, q̇_M)
+  ASSERT_EQ(up.size(), 5u);  // (q_M, 0), the 3 boundary points, (q_M, q̇_M)
   EXPECT_EQ(up.front().q, 1.0);
   EXPECT_EQ(up.front().qd, 0.0);
+  EXPECT_EQ(up[3].q, 0.4375);
   EXPECT_EQ(up.back().q, 1.0);
   EXPECT_EQ(up.back().qd, 1.5);
-  // At q̇ = 1.5 rad/s the joint needs 0.5625 rad to stop at 2 rad/s² (DESIGN.md §2).
-  EXPECT_DOUBLE_EQ(up[121].qd, 1.5);
-  EXPECT_DOUBLE_EQ(up[121].q, 1.0 - 0.5625);
-  const std::vector<PhasePoint>& down = ivs.polygons[1];
-  EXPECT_EQ(down.back().q, -1.0);
-  EXPECT_EQ(down.back().qd, -1.5);
-  EXPECT_DOUBLE_EQ(down[121].q, -1.0 + 0.5625);
+  EXPECT_EQ(ivs.polygons[1].back().q, -1.0);
+  EXPECT_EQ(ivs.polygons[1].back().qd, -1.5);
   EXPECT_FALSE(ivs.witness_entry);
 }
 
-TEST(ContinuousIvsRegion, StopsAtTheOtherLimitAndUsesTheExtentWhereALimitIsMissing) {
-  JointLimits l = PaperLimits();
-  l.q_min = 0.9;  // the braking curve at q̇_M reaches q = 0.4375, beyond this
-  l.qd_max.reset();
-  const ContinuousIvsRegion ivs = ComputeContinuousIvsRegion(l, Span(-2, 2), Span(-3, 1.5), {}, {});
-  ASSERT_FALSE(ivs.polygons.empty());
-  for (const PhasePoint& pt : ivs.polygons[0]) EXPECT_GE(pt.q, 0.9);
-  EXPECT_EQ(ivs.polygons[0].back().qd, 1.5);  // the extent's top, not a limit
+TEST(IvsRegionOf, DrawsNothingTheReportDoesNotGive) {
+  EXPECT_TRUE(IvsRegionOf(AnalysisView{}).polygons.empty());
+  AnalysisView a = WithBoundaries();
+  a.phase_plane->ivs_towards_max->q[1] = NAN;  // a boundary with a hole is left out
+  a.phase_plane->ivs_towards_min.reset();
+  EXPECT_TRUE(IvsRegionOf(a).polygons.empty());
 }
 
-TEST(ContinuousIvsRegion, IsEmptyWithoutAPositionLimitOrABrakingAcceleration) {
-  JointLimits l = PaperLimits();
-  l.qdd_min.reset();
-  l.qdd_max = -1.0;  // no braking towards q_min
-  EXPECT_TRUE(ComputeContinuousIvsRegion(l, Span(-2, 2), Span(-2, 2), {}, {}).polygons.empty());
-  EXPECT_TRUE(
-      ComputeContinuousIvsRegion(JointLimits{}, Span(-2, 2), Span(-2, 2), {}, {}).polygons.empty());
-}
-
-TEST(ContinuousIvsRegion, FindsTheFirstWitnessStateThatCannotStopInTime) {
-  // q + q̇²/4 > 1: false at (0, 1.5) (0.5625), true at (0.5, 1.5) (1.0625).
-  const std::vector<double> q = {0.0, NAN, 0.5, 0.9}, qd = {1.5, 1.5, 1.5, 0.0};
-  const ContinuousIvsRegion ivs =
-      ComputeContinuousIvsRegion(PaperLimits(), Span(-2, 2), Span(-2, 2), q, qd);
-  ASSERT_TRUE(ivs.witness_entry);
-  EXPECT_EQ(*ivs.witness_entry, 2u);
+TEST(IvsRegionOf, TakesTheWitnessEntryWhenTheWitnessHasThatState) {
+  AnalysisView a = WithBoundaries();
+  a.phase_plane->witness_ivs_entry = 2;
+  EXPECT_FALSE(IvsRegionOf(a).witness_entry);  // no witness states
+  a.series = WitnessData{};
+  a.series->q = {0.0, 0.1, 0.5};
+  a.series->qd = {1.5, 1.5, 1.5};
+  ASSERT_TRUE(IvsRegionOf(a).witness_entry);
+  EXPECT_EQ(*IvsRegionOf(a).witness_entry, 2u);
+  a.phase_plane->witness_ivs_entry = 3;  // past the last state: ignored
+  EXPECT_FALSE(IvsRegionOf(a).witness_entry);
 }
 
 }  // namespace

@@ -115,34 +115,42 @@ json JointReport() {
                  {"qdd_max_rad_per_s2", 2.0},
                  {"qddd_min_rad_per_s3", nullptr},
                  {"qddd_max_rad_per_s3", nullptr}};
-  json analysis = {{"name", "joint_compatibility(j0)"},
-                   {"verdict", "incompatible"},
-                   {"evidence", "falsified"},
-                   {"reason", "they cross"},
-                   {"constraints", {"F_P(j0, upper)", "F_A(j0, lower)"}},
-                   {"metrics", {{"max_overshoot_rad", 0.56}, {"margin", "-inf"}}},
-                   {"witness",
-                    {{"joint", "j0"},
-                     {"initial_state", states.front()},
-                     {"controls_rad_per_s", {0.3, 0.6, 0.9, 1.2}},
-                     {"states", states},
-                     {"final_state", states.back()},
-                     {"crossing",
-                      {{"lower_bound_constraint", "F_A(j0, lower)"},
-                       {"lower_bound_where", "case.yaml:16"},
-                       {"upper_bound_constraint", "F_P(j0, upper)"},
-                       {"upper_bound_where", "case.yaml:14"},
-                       {"crossing_rad_per_s", 0.69}}}}},
-                   {"warnings", json::array()},
-                   {"recommendations", {"replace F_P by F_P'"}},
-                   {"kind", "joint_compatibility"},
-                   {"joint", {{"name", "j0"}, {"dt_s", 0.01}, {"limits", limits}}},
-                   {"phase_plane",
-                    {{"evidence", "sampled"},
-                     {"qdd_rad_per_s2", 0.0},
-                     {"q_rad", {-1.0, 0.0, 1.0}},
-                     {"qd_lower_rad_per_s", {-1.5, -1.5, nullptr}},
-                     {"qd_upper_rad_per_s", {1.5, 1.5, nullptr}}}}};
+  json analysis = {
+      {"name", "joint_compatibility(j0)"},
+      {"verdict", "incompatible"},
+      {"evidence", "falsified"},
+      {"reason", "they cross"},
+      {"constraints", {"F_P(j0, upper)", "F_A(j0, lower)"}},
+      {"metrics", {{"max_overshoot_rad", 0.56}, {"margin", "-inf"}}},
+      {"witness",
+       {{"joint", "j0"},
+        {"initial_state", states.front()},
+        {"controls_rad_per_s", {0.3, 0.6, 0.9, 1.2}},
+        {"states", states},
+        {"final_state", states.back()},
+        {"crossing",
+         {{"lower_bound_constraint", "F_A(j0, lower)"},
+          {"lower_bound_where", "case.yaml:16"},
+          {"upper_bound_constraint", "F_P(j0, upper)"},
+          {"upper_bound_where", "case.yaml:14"},
+          {"crossing_rad_per_s", 0.69}}}}},
+      {"warnings", json::array()},
+      {"recommendations", {"replace F_P by F_P'"}},
+      {"kind", "joint_compatibility"},
+      {"joint", {{"name", "j0"}, {"dt_s", 0.01}, {"limits", limits}}},
+      {"phase_plane",
+       {{"evidence", "sampled"},
+        {"qdd_rad_per_s2", 0.0},
+        {"q_rad", {-1.0, 0.0, 1.0}},
+        {"qd_lower_rad_per_s", {-1.5, -1.5, nullptr}},
+        {"qd_upper_rad_per_s", {1.5, 1.5, nullptr}},
+        // The braking region's boundaries (three points each; the analysis
+        // gives 121), and the witness's entry into it.
+        {"ivs_towards_max",
+         {{"q_rad", {1.0, 0.859375, 0.4375}}, {"qd_rad_per_s", {0.0, 0.75, 1.5}}}},
+        {"ivs_towards_min",
+         {{"q_rad", {-1.0, -0.859375, -0.4375}}, {"qd_rad_per_s", {0.0, -0.75, -1.5}}}},
+        {"witness_ivs_entry_step", 4}}}};
   return {{"ccert_report", 1},         {"case", "one_joint"},
           {"case_file", "case.yaml"},  {"case_hash", "0123456789abcdef"},
           {"verdict", "incompatible"}, {"reason", "a joint's constraints conflict"},
@@ -320,6 +328,8 @@ TEST(HtmlReport, DrawsOnlyTheLimitsTheCaseGives) {
   limits["qd_min_rad_per_s"] = nullptr;
   limits["qd_max_rad_per_s"] = nullptr;
   limits["qdd_min_rad_per_s2"] = nullptr;
+  // Without q̈_m the analysis gives no braking boundary towards q_max.
+  r["analyses"][0]["phase_plane"].erase("ivs_towards_max");
   const std::string svg = PhasePlaneOf(RenderHtmlReport(r.dump()), "j0");
   ASSERT_FALSE(svg.empty());
   EXPECT_EQ(svg.find("instant-safe-box"), std::string::npos);
