@@ -65,6 +65,9 @@ model::LoadResult<CertificateFile> ParseCertificateFile(const std::string& text,
   CertificateSection* open = nullptr;
   while (std::getline(in, line)) {
     ++line_no;
+    // CRLF line ends and trailing blanks (an editor's, a transfer's) change nothing.
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
+      line.pop_back();
     const auto [key, rest] = Words(line);
     if (open != nullptr) {
       if (key == "end_section") {

@@ -1,5 +1,7 @@
 // `ccert verify-cert CASE CERTIFICATE`: loads both files and re-checks the certificate
 // (analyzer/verify_cert.h).
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <ostream>
@@ -14,9 +16,35 @@
 namespace ccert::cli {
 namespace {
 
-std::optional<std::string> ReadFile(const std::string& path) {
+// The largest certificate read [bytes]: far above any proof the box budgets let a search
+// keep (a few MB for the bundled cases), far below what would exhaust memory.
+constexpr std::uintmax_t kMaxCertificateBytes = std::uintmax_t{1} << 30;
+
+// The text of a regular file of at most kMaxCertificateBytes; otherwise nullopt with the
+// reason. A FIFO or a device (/dev/zero) is never opened, so it can neither block nor run on.
+std::optional<std::string> ReadCertificate(const std::string& path, std::string* why) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    *why = "cannot open the certificate file" + (ec ? ": " + ec.message() : std::string());
+    return std::nullopt;
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    *why = "not a regular file: a certificate is the certificate.txt of a report directory";
+    return std::nullopt;
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxCertificateBytes) {
+    *why = ec ? "cannot read the certificate file: " + ec.message()
+              : "the file has " + std::to_string(size) + " bytes, more than the " +
+                    std::to_string(kMaxCertificateBytes) + " a certificate may have";
+    return std::nullopt;
+  }
   std::ifstream f(path, std::ios::binary);
-  if (!f) return std::nullopt;
+  if (!f) {
+    *why = "cannot open the certificate file";
+    return std::nullopt;
+  }
   std::ostringstream text;
   text << f.rdbuf();
   return text.str();
@@ -31,9 +59,10 @@ int RunVerifyCert(const std::string& case_path, const std::string& certificate_p
     err << loaded.diagnostics.Format();
     return analyzer::kExitBadInput;
   }
-  const std::optional<std::string> text = ReadFile(certificate_path);
+  std::string why;
+  const std::optional<std::string> text = ReadCertificate(certificate_path, &why);
   if (!text) {
-    err << certificate_path << ":1:1: error: cannot open the certificate file\n";
+    err << certificate_path << ":1:1: error: " << why << "\n";
     return analyzer::kExitBadInput;
   }
   const model::LoadResult<analyzer::CertificateFile> parsed =

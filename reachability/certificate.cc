@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "reachability/interval_jet.h"
 #include "reachability/parallel.h"
@@ -18,6 +20,81 @@ std::string Hex(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%a", x);
   return buf;
+}
+
+// A name as a double-quoted string: \\, \" and every control character escaped (\n, \r,
+// \t, else \xHH), so that any joint name (spaces, quotes, newlines) reads back exactly.
+std::string QuotedName(const std::string& name) {
+  std::string out = "\"";
+  for (const char c : name) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\\' || c == '"') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+int HexDigit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// Reads QuotedName's text, which must make up the rest of `text`; nullopt when malformed.
+std::optional<std::string> UnquotedName(std::string_view text) {
+  if (text.size() < 2 || text.front() != '"' || text.back() != '"') return std::nullopt;
+  std::string out;
+  for (size_t i = 1; i + 1 < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') return std::nullopt;  // an unescaped quote inside
+    if (c != '\\') {
+      out += c;
+      continue;
+    }
+    if (++i + 1 >= text.size()) return std::nullopt;
+    switch (text[i]) {
+      case '\\':
+      case '"':
+        out += text[i];
+        break;
+      case 'n':
+        out += '\n';
+        break;
+      case 'r':
+        out += '\r';
+        break;
+      case 't':
+        out += '\t';
+        break;
+      case 'x': {
+        if (i + 3 >= text.size()) return std::nullopt;
+        const int hi = HexDigit(text[i + 1]), lo = HexDigit(text[i + 2]);
+        if (hi < 0 || lo < 0) return std::nullopt;
+        out += static_cast<char>(hi * 16 + lo);
+        i += 2;
+        break;
+      }
+      default:
+        return std::nullopt;
+    }
+  }
+  return out;
 }
 
 // Whitespace-separated words of a line with the column (1-based) where each starts.
@@ -82,7 +159,7 @@ std::string FormatJointProofs(const std::vector<JointCertificate>& joints) {
        "# preorder: S dim at (split), C step side rows… (binding-row cases), P margin\n"
        "# (proved), X (pruned).\n";
   for (const JointCertificate& j : joints) {
-    o << "joint " << j.joint << " " << j.joint_name << "\n";
+    o << "joint " << j.joint << " " << QuotedName(j.joint_name) << "\n";
     o << "k " << j.k << "\n";
     for (size_t m = 0; m < j.obligations.size(); ++m) {
       o << "obligation " << m << " " << j.obligations[m].size() << "\n";
@@ -160,12 +237,21 @@ model::LoadResult<std::vector<JointCertificate>> ParseJointProofs(const std::str
       --nodes_left;
       continue;
     }
-    if (key == "joint" && w.size() == 3 && joint == nullptr) {
+    if (key == "joint" && w.size() >= 3 && joint == nullptr) {
       joints.emplace_back();
       joint = &joints.back();
       if (!ParseInt(w[1].text, &joint->joint) || joint->joint < 0)
         return fail(w[1].column, "expected a joint index");
-      joint->joint_name = w[2].text;
+      // The name is the rest of the line, quoted (it may hold blanks).
+      std::string_view rest = std::string_view(line).substr(static_cast<size_t>(w[2].column - 1));
+      while (!rest.empty() && (rest.back() == ' ' || rest.back() == '\t' || rest.back() == '\r'))
+        rest.remove_suffix(1);
+      const std::optional<std::string> name = UnquotedName(rest);
+      if (!name)
+        return fail(w[2].column,
+                    "expected the joint name in double quotes (\\\\, \\\", \\n, \\r, \\t, \\xHH "
+                    "escaped)");
+      joint->joint_name = *name;
     } else if (key == "k" && w.size() == 2 && joint != nullptr && joint->k == 0) {
       if (!ParseInt(w[1].text, &joint->k) || joint->k < 1 || joint->k > kMaxJetDims)
         return fail(w[1].column, "expected k between 1 and " + std::to_string(kMaxJetDims));

@@ -32,6 +32,17 @@ TEST(CertificateFile, RoundTripsItsSections) {
   EXPECT_EQ(FormatCertificateFile(*parsed.value), text);
 }
 
+TEST(CertificateFile, AcceptsCrlfLineEndsAndTrailingBlanks) {
+  const auto parsed = ParseCertificateFile(
+      "ccert-certificate 2 \r\ncase_hash 0123456789abcdef\t\r\nsection joint_compatibility\r\n"
+      "joint 0 \"j0\"\r\nend_section joint_compatibility  \r\n",
+      "cert.txt");
+  ASSERT_TRUE(parsed.ok()) << parsed.diagnostics.Format();
+  EXPECT_EQ(parsed.value->case_hash, "0123456789abcdef");
+  ASSERT_EQ(parsed.value->sections.size(), 1u);
+  EXPECT_EQ(parsed.value->sections[0].body, "joint 0 \"j0\"\n");
+}
+
 TEST(CertificateFile, AnEmptySectionIsLeftOut) {
   CertificateFile file;
   file.case_hash = "0123456789abcdef";

@@ -131,6 +131,48 @@ TEST(Certificate, AProofOfAnotherConstraintSetDoesNotCheck) {
   EXPECT_FALSE(checks[0].ok);
 }
 
+TEST(Certificate, AnyJointNameRoundTrips) {
+  // Blanks, quotes, backslashes, control characters and UTF-8: the name reads back exactly.
+  const std::vector<std::string> names = {"a b",       "say \"hi\"",      "back\\slash",
+                                          "tab\there", "line\nbreak\r",   std::string("nul\0x", 5),
+                                          "\x1b[31m",  "gelenk_\xc3\xa4", " edge "};
+  std::vector<JointCertificate> joints;
+  for (size_t i = 0; i < names.size(); ++i) {
+    JointCertificate j;
+    j.joint = static_cast<int>(i);
+    j.joint_name = names[i];
+    j.k = 1;
+    ProofNode leaf;
+    leaf.kind = ProofNode::kPruned;
+    j.obligations = {{leaf}, {leaf}};
+    joints.push_back(j);
+  }
+  const std::string text = FormatJointProofs(joints);
+  const auto parsed = ParseJointProofs(text, "cert.txt");
+  ASSERT_TRUE(parsed.ok()) << parsed.diagnostics.Format();
+  ASSERT_EQ(parsed.value->size(), names.size());
+  for (size_t i = 0; i < names.size(); ++i) EXPECT_EQ((*parsed.value)[i].joint_name, names[i]);
+  EXPECT_EQ(FormatJointProofs(*parsed.value), text);
+  // CRLF line ends and trailing blanks are accepted.
+  std::string crlf;
+  for (char c : text) crlf += c == '\n' ? std::string("  \r\n") : std::string(1, c);
+  const auto again = ParseJointProofs(crlf, "cert.txt");
+  ASSERT_TRUE(again.ok()) << again.diagnostics.Format();
+  EXPECT_EQ((*again.value)[0].joint_name, "a b");
+}
+
+TEST(Certificate, AnUnquotedOrBadlyEscapedNameIsALocatedError) {
+  for (const char* line : {"joint 0 j0", "joint 0 \"a\" b\"", "joint 0 \"bad \\q\"",
+                           "joint 0 \"cut \\x4\"", "joint 0 \"open"}) {
+    const auto r = ParseJointProofs(std::string(line) + "\n", "cert.txt");
+    EXPECT_FALSE(r.ok()) << line;
+    EXPECT_NE(r.diagnostics.Format().find("cert.txt:1:9: error: expected the joint name in "
+                                          "double quotes"),
+              std::string::npos)
+        << line << ": " << r.diagnostics.Format();
+  }
+}
+
 TEST(Certificate, MalformedFilesGiveLineAndColumn) {
   const Proof& p = MakeProof();
   const std::string text = FormatJointProofs(p.certificate);
