@@ -1,8 +1,12 @@
 #include "reports/report_writer.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <algorithm>
+
 #include <cerrno>
-#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <set>
@@ -30,20 +34,40 @@ bool IsReportFile(const std::string& name) {
 
 std::string ErrnoText() { return std::strerror(errno); }
 
-bool WriteFile(const fs::path& path, const std::string& text, std::string* error) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) {
-    *error = path.string() + ": cannot open for writing: " + ErrnoText();
+// Writes `text` to a new file ".NAME.XXXXXX" in `dir` (mkstemp: a fresh name created with
+// O_EXCL, so a file or symlink planted at a predictable name is never written through),
+// readable like the files beside it, flushed to the disk; its path in `path`. `fault`: fail
+// as a full disk would (fault injection for tests).
+bool WriteTemporary(const fs::path& dir, const std::string& name, const std::string& text,
+                    bool fault, fs::path* path, std::string* error) {
+  std::string name_template = (dir / ("." + name + ".XXXXXX")).string();
+  const int fd = mkstemp(name_template.data());
+  if (fd < 0) {
+    *error = name_template + ": cannot create a temporary file: " + ErrnoText();
     return false;
   }
-  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const std::string write_error = written ? "" : ErrnoText();
-  // fclose flushes: a full disk can surface only here.
-  if (std::fclose(f) != 0 || !written) {
-    *error = path.string() + ": write failed: " + (written ? ErrnoText() : write_error);
+  *path = name_template;
+  const mode_t mask = umask(0);
+  umask(mask);
+  bool ok = fchmod(fd, 0666 & ~mask) == 0;
+  for (size_t done = 0; ok && done < text.size();) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) done += static_cast<size_t>(n);
+  }
+  if (ok && fault) {
+    errno = ENOSPC;
+    ok = false;
+  }
+  ok = ok && fsync(fd) == 0;
+  const std::string write_error = ok ? "" : ErrnoText();
+  if (close(fd) != 0 && ok) {
+    *error = path->string() + ": write failed: " + ErrnoText();
     return false;
   }
-  return true;
+  if (!ok) *error = path->string() + ": write failed: " + write_error;
+  return ok;
 }
 
 // The report files in `dir`, listed before any is removed (removing while iterating a
@@ -99,7 +123,7 @@ std::vector<ReportFormat> AllReportFormats() {
 
 bool WriteReports(const analyzer::CheckReport& report, const std::string& certificate,
                   const std::string& dir, const std::vector<ReportFormat>& formats,
-                  std::string* error) {
+                  std::string* error, const WriteFaults& faults) {
   const fs::path root(dir);
   std::error_code ec;
   fs::create_directories(root, ec);
@@ -135,9 +159,13 @@ bool WriteReports(const analyzer::CheckReport& report, const std::string& certif
     RemoveReportFiles(root, temporaries);
     return false;
   };
-  for (const auto& [name, text] : files) {
-    temporaries.push_back(root / ("." + name + ".tmp"));
-    if (!WriteFile(temporaries.back(), text, error)) return fail();
+  for (size_t i = 0; i < files.size(); ++i) {
+    fs::path temporary;
+    const bool written =
+        WriteTemporary(root, files[i].first, files[i].second,
+                       faults.fail_write == static_cast<int>(i), &temporary, error);
+    if (!temporary.empty()) temporaries.push_back(temporary);
+    if (!written) return fail();
   }
   std::set<std::string> written;
   for (const auto& file : files) written.insert(file.first);
@@ -155,7 +183,10 @@ bool WriteReports(const analyzer::CheckReport& report, const std::string& certif
     }
   }
   for (size_t i = 0; i < files.size(); ++i) {
-    fs::rename(temporaries[i], root / files[i].first, ec);
+    if (faults.fail_rename == static_cast<int>(i))
+      ec = std::make_error_code(std::errc::io_error);
+    else
+      fs::rename(temporaries[i], root / files[i].first, ec);
     if (ec) {
       *error = (root / files[i].first).string() + ": " + ec.message();
       return fail();

@@ -57,16 +57,47 @@ TEST(WriteReports, WritesOnlyTheChosenFormatsAndRemovesThoseOfAnEarlierRun) {
 }
 
 TEST(WriteReports, AFailedWriteLeavesNoReportThatLooksComplete) {
-  const std::string dir = FreshDir("writer_fail");
-  WriteText(dir + "/report.json", "{\"from\": \"an earlier run\"}");
-  WriteText(dir + "/notes.txt", "not ours");
-  // The temporary of report.md cannot be opened as a file: report.json's temporary is written
-  // by then and must not be renamed into place.
-  std::filesystem::create_directories(dir + "/.report.md.tmp/blocker");
+  // Every write and every rename of the set fails in turn (fault injection): each time the
+  // directory keeps no report file (neither this run's nor the earlier one's) and no
+  // temporary, and the other files are untouched.
+  const analyzer::CheckReport report = testing::Proved();
+  const std::vector<ReportFormat> formats = AllReportFormats();
+  const size_t files = formats.size() + 1;  // and the certificate
+  for (int fail_rename = 0; fail_rename < 2; ++fail_rename) {
+    for (size_t at = 0; at < files; ++at) {
+      const std::string dir = FreshDir("writer_fail");
+      WriteText(dir + "/report.json", "{\"from\": \"an earlier run\"}");
+      WriteText(dir + "/certificate.txt", "an earlier proof");
+      WriteText(dir + "/notes.txt", "not ours");
+      WriteFaults faults;
+      (fail_rename ? faults.fail_rename : faults.fail_write) = static_cast<int>(at);
+      std::string error;
+      EXPECT_FALSE(WriteReports(report, "the proof\n", dir, formats, &error, faults));
+      EXPECT_NE(error.find(fail_rename ? "Input/output error" : "write failed: No space left"),
+                std::string::npos)
+          << error;
+      EXPECT_EQ(Files(dir), (std::set<std::string>{"notes.txt"})) << at << " " << fail_rename;
+      EXPECT_EQ(ReadText(dir + "/notes.txt"), "not ours");
+    }
+  }
+}
+
+TEST(WriteReports, AFileOrSymlinkPlantedAtATemporaryNameIsNotWrittenThrough) {
+  const std::string dir = FreshDir("writer_planted");
+  const std::string outside = FreshDir("writer_planted_outside") + "/victim.txt";
+  WriteText(outside, "precious");
+  // The names an earlier ccert used for its temporaries, and the report names themselves.
+  for (const char* name : {".report.json.tmp", ".certificate.txt.tmp", ".junit.xml.tmp",
+                           "report.md", "certificate.txt"})
+    std::filesystem::create_symlink(outside, dir + "/" + name);
   std::string error;
-  EXPECT_FALSE(WriteReports(Falsified(), "", dir, AllReportFormats(), &error));
-  EXPECT_EQ(error.rfind(dir + "/.report.md.tmp: cannot open for writing: ", 0), 0u) << error;
-  EXPECT_EQ(Files(dir), (std::set<std::string>{".report.md.tmp", "notes.txt"}));
+  ASSERT_TRUE(WriteReports(testing::Proved(), "the proof\n", dir, AllReportFormats(), &error))
+      << error;
+  EXPECT_EQ(ReadText(outside), "precious");
+  for (const char* name : {"report.md", "certificate.txt", "report.json"})
+    EXPECT_TRUE(std::filesystem::is_regular_file(std::filesystem::symlink_status(dir + "/" + name)))
+        << name;
+  EXPECT_EQ(ReadText(dir + "/certificate.txt"), "the proof\n");
 }
 
 TEST(WriteReports, AnUnusableDirectoryIsAnError) {
