@@ -1,6 +1,7 @@
 #include "reports/report_writer.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <algorithm>
@@ -70,6 +71,32 @@ bool WriteTemporary(const fs::path& dir, const std::string& name, const std::str
   return ok;
 }
 
+// An exclusive, non-blocking flock on the directory itself (no lock file is left behind).
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir)
+      : fd_(open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) {
+      why_ = ErrnoText();
+    } else if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      why_ = ErrnoText();
+      close(fd_);
+      fd_ = -1;
+    }
+  }
+  ~DirectoryLock() {
+    if (fd_ >= 0) close(fd_);
+  }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+  bool held() const { return fd_ >= 0; }
+  const std::string& why() const { return why_; }
+
+ private:
+  int fd_;
+  std::string why_;
+};
+
 // The report files in `dir`, listed before any is removed (removing while iterating a
 // directory leaves unspecified which entries are seen).
 std::vector<fs::path> ReportFilesIn(const fs::path& dir, std::error_code& ec) {
@@ -129,6 +156,14 @@ bool WriteReports(const analyzer::CheckReport& report, const std::string& certif
   fs::create_directories(root, ec);
   if (ec) {
     *error = dir + ": " + ec.message();
+    return false;
+  }
+  // One writer at a time: a second run into the same directory fails instead of mixing its
+  // files with the first's (the lock is released when the descriptor closes).
+  const DirectoryLock lock(root);
+  if (!lock.held()) {
+    *error = dir + ": another ccert check is writing this report directory (" + lock.why() +
+             "); nothing was written";
     return false;
   }
   // Render everything before touching the directory.

@@ -2,6 +2,10 @@
 // them), no stale files from an earlier run.
 #include "reports/report_writer.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -98,6 +102,25 @@ TEST(WriteReports, AFileOrSymlinkPlantedAtATemporaryNameIsNotWrittenThrough) {
     EXPECT_TRUE(std::filesystem::is_regular_file(std::filesystem::symlink_status(dir + "/" + name)))
         << name;
   EXPECT_EQ(ReadText(dir + "/certificate.txt"), "the proof\n");
+}
+
+TEST(WriteReports, ASecondWriterIntoTheSameDirectoryFailsAndWritesNothing) {
+  const std::string dir = FreshDir("writer_locked");
+  std::string error;
+  ASSERT_TRUE(WriteReports(Falsified(), "", dir, {ReportFormat::kJson}, &error)) << error;
+  const std::string first = ReadText(dir + "/report.json");
+  // Another run holds the directory (as WriteReports does while it writes).
+  const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_FALSE(WriteReports(testing::Proved(), "the proof\n", dir, AllReportFormats(), &error));
+  EXPECT_NE(error.find("another ccert check is writing this report directory"), std::string::npos)
+      << error;
+  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.json", "witness_j0.csv"}));
+  EXPECT_EQ(ReadText(dir + "/report.json"), first);
+  close(fd);
+  EXPECT_TRUE(WriteReports(testing::Proved(), "the proof\n", dir, AllReportFormats(), &error))
+      << error;
 }
 
 TEST(WriteReports, AnUnusableDirectoryIsAnError) {
