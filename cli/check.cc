@@ -26,6 +26,23 @@ std::vector<std::string_view> SplitCommas(std::string_view list) {
 
 }  // namespace
 
+std::string TerminalSafe(std::string_view text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if ((byte < 0x20 && c != '\n' && c != '\t') || byte == 0x7f) {
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::vector<analyzer::Verdict> CheckCommand::DefaultFailOn() {
   return {analyzer::Verdict::kIncompatible, analyzer::Verdict::kAsbRequired,
           analyzer::Verdict::kInvalid, analyzer::Verdict::kInconclusive};
@@ -85,25 +102,27 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
   }
   model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(command.case_path);
   if (!loaded.ok()) {
-    err << loaded.diagnostics.Format();
+    err << TerminalSafe(loaded.diagnostics.Format());
     return analyzer::kExitBadInput;
   }
   const bool progress = command.progress.value_or(isatty(2) != 0);
   analyzer::ProgressSink sink;
   if (progress)
-    sink = [&err](const std::string& line) { err << "\r" << line << "\x1b[K" << std::flush; };
+    sink = [&err](const std::string& line) {
+      err << "\r" << TerminalSafe(line) << "\x1b[K" << std::flush;
+    };
   analyzer::CheckResult result = analyzer::AnalyzeCase(*loaded.value, command.analysis, sink);
   if (progress) err << "\r\x1b[K" << std::flush;
   analyzer::CheckReport& report = result.report;
   const bool write = !command.report_dir.empty();
   if (write && result.has_certificate()) report.certificate_file = reports::kCertificateFileName;
-  out << analyzer::FormatCheckSummary(report);
+  out << TerminalSafe(analyzer::FormatCheckSummary(report));
   if (write) {
     const std::string certificate =
         report.certificate_file.empty() ? "" : analyzer::FormatCertificateFile(result.certificate);
     std::string error;
     if (!reports::WriteReports(report, certificate, command.report_dir, command.formats, &error)) {
-      err << "ccert: error: cannot write the report: " << error << "\n";
+      err << "ccert: error: cannot write the report: " << TerminalSafe(error) << "\n";
       return analyzer::kExitInternalError;
     }
   }

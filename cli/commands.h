@@ -17,6 +17,11 @@
 
 namespace ccert::cli {
 
+/// `text` safe to print on a terminal: every control character but newline and tab (ESC,
+/// carriage return, backspace, DEL, …) written as \xHH, so that a name in a case file cannot
+/// move the cursor, recolour or rewrite what ccert prints. Everything else passes unchanged.
+std::string TerminalSafe(std::string_view text);
+
 /// `ccert check CASE [--report-dir DIR] [--format …] [--fail-on …] [budgets]`.
 struct CheckCommand {
   std::string case_path;

@@ -10,13 +10,14 @@ namespace ccert::cli {
 
 int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err) {
   model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(case_path);
-  err << loaded.diagnostics.Format();
+  err << TerminalSafe(loaded.diagnostics.Format());
   if (!loaded.ok()) {
     const int errors = loaded.diagnostics.error_count();
-    err << case_path << ": " << errors << " error" << (errors == 1 ? "" : "s") << "\n";
+    err << TerminalSafe(case_path) << ": " << errors << " error" << (errors == 1 ? "" : "s")
+        << "\n";
     return analyzer::kExitBadInput;
   }
-  out << analyzer::FormatLint(*loaded.value);
+  out << TerminalSafe(analyzer::FormatLint(*loaded.value));
   return analyzer::kExitCertified;
 }
 

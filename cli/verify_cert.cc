@@ -56,23 +56,27 @@ int RunVerifyCert(const std::string& case_path, const std::string& certificate_p
                   std::ostream& out, std::ostream& err) {
   model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(case_path);
   if (!loaded.ok()) {
-    err << loaded.diagnostics.Format();
+    err << TerminalSafe(loaded.diagnostics.Format());
     return analyzer::kExitBadInput;
   }
   std::string why;
   const std::optional<std::string> text = ReadCertificate(certificate_path, &why);
   if (!text) {
-    err << certificate_path << ":1:1: error: " << why << "\n";
+    err << TerminalSafe(certificate_path) << ":1:1: error: " << why << "\n";
     return analyzer::kExitBadInput;
   }
   const model::LoadResult<analyzer::CertificateFile> parsed =
       analyzer::ParseCertificateFile(*text, certificate_path);
   if (!parsed.ok()) {
-    err << parsed.diagnostics.Format();
+    err << TerminalSafe(parsed.diagnostics.Format());
     return analyzer::kExitBadInput;
   }
-  return analyzer::VerifyCertificate(*loaded.value, case_path, *parsed.value, certificate_path, out,
-                                     err);
+  std::ostringstream checked, problems;
+  const int code = analyzer::VerifyCertificate(*loaded.value, case_path, *parsed.value,
+                                               certificate_path, checked, problems);
+  out << TerminalSafe(checked.str());
+  err << TerminalSafe(problems.str());
+  return code;
 }
 
 }  // namespace ccert::cli

@@ -123,6 +123,27 @@ TEST_F(Check, WritesTheChosenFormatsAndTheWitnessTrace) {
   EXPECT_EQ(ReadText(dir + "/report.md").rfind("## ❌ Do not deploy: incompatible.", 0), 0u);
 }
 
+TEST(TerminalSafe, EscapesControlCharactersButNewlinesAndTabs) {
+  EXPECT_EQ(TerminalSafe("joint \x1b[31mred\x1b[0m\r\b\x7f\n\tok \xc3\xa4"),
+            "joint \\x1b[31mred\\x1b[0m\\x0d\\x08\\x7f\n\tok \xc3\xa4");
+}
+
+TEST_F(Check, ANameWithAnEscapeSequenceIsPrintedEscaped) {
+  std::string text = testing::kCompatibleCase;
+  const std::string name = "name: one_joint_ok";
+  ASSERT_NE(text.find(name), std::string::npos);
+  text.replace(text.find(name), name.size(), "name: \"ok\\e[2J\"");  // YAML \e is ESC
+  const std::string dir = FreshDir("check_escape");
+  WriteText(dir + "/case.yaml", text);
+  CheckCommand command;
+  command.case_path = dir + "/case.yaml";
+  command.progress = false;
+  command.analysis.time_budget_s = 0.5;
+  RunCheck(command, out_, err_);
+  EXPECT_EQ(out_.str().find('\x1b'), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("case ok\\x1b[2J ("), std::string::npos) << out_.str() << err_.str();
+}
+
 TEST_F(Check, InvalidOptionsAreAUsageError) {
   CheckCommand command;
   command.case_path = "/nonexistent/case.yaml";
