@@ -19,6 +19,22 @@ const char* SeverityName(Severity severity) {
   return "error";
 }
 
+// A long source line cut to a window around the diagnostic's column.
+void ClipSourceLine(Diagnostic& d) {
+  if (d.source_line.size() <= kMaxSourceLineShown) return;
+  constexpr size_t kBefore = 60, kWindow = kMaxSourceLineShown - 6;  // room for two "..."
+  const size_t size = d.source_line.size();
+  const size_t caret =
+      d.where.column > 0 ? std::min(static_cast<size_t>(d.where.column - 1), size) : 0;
+  const size_t start = caret > kBefore ? std::min(caret - kBefore, size - kWindow) : 0;
+  const size_t end = std::min(size, start + kWindow);
+  std::string clipped = start > 0 ? "..." : "";
+  clipped += d.source_line.substr(start, end - start);
+  if (end < size) clipped += "...";
+  d.caret_index = static_cast<int>(caret - start + (start > 0 ? 3 : 0));
+  d.source_line = std::move(clipped);
+}
+
 }  // namespace
 
 std::string FormatShortest(double value) {
@@ -61,8 +77,9 @@ std::string FormatDiagnostic(const Diagnostic& diagnostic) {
     if (diagnostic.where.column > 0) {
       // Keep tabs so the caret lines up under the same character.
       std::string pad;
-      const int n = std::min<int>(diagnostic.where.column - 1,
-                                  static_cast<int>(diagnostic.source_line.size()));
+      const int n = std::min<int>(
+          diagnostic.caret_index >= 0 ? diagnostic.caret_index : diagnostic.where.column - 1,
+          static_cast<int>(diagnostic.source_line.size()));
       for (int i = 0; i < n; ++i) pad += diagnostic.source_line[i] == '\t' ? '\t' : ' ';
       out += "    " + pad + "^\n";
     }
@@ -70,18 +87,21 @@ std::string FormatDiagnostic(const Diagnostic& diagnostic) {
   return out;
 }
 
+void Diagnostics::Add(Diagnostic diagnostic) {
+  ClipSourceLine(diagnostic);
+  items_.push_back(std::move(diagnostic));
+}
+
 void Diagnostics::Error(SourceLocation where, std::string message, std::string source_line) {
-  items_.push_back(
-      {Severity::kError, std::move(where), std::move(message), std::move(source_line)});
+  Add({Severity::kError, std::move(where), std::move(message), std::move(source_line)});
 }
 
 void Diagnostics::Warning(SourceLocation where, std::string message, std::string source_line) {
-  items_.push_back(
-      {Severity::kWarning, std::move(where), std::move(message), std::move(source_line)});
+  Add({Severity::kWarning, std::move(where), std::move(message), std::move(source_line)});
 }
 
 void Diagnostics::Note(SourceLocation where, std::string message, std::string source_line) {
-  items_.push_back({Severity::kNote, std::move(where), std::move(message), std::move(source_line)});
+  Add({Severity::kNote, std::move(where), std::move(message), std::move(source_line)});
 }
 
 void Diagnostics::Append(const Diagnostics& other) {
@@ -98,7 +118,11 @@ int Diagnostics::error_count() const {
 
 std::string Diagnostics::Format() const {
   std::string out;
-  for (const Diagnostic& d : items_) out += FormatDiagnostic(d);
+  for (size_t i = 0; i < items_.size() && i < kMaxDiagnosticsShown; ++i)
+    out += FormatDiagnostic(items_[i]);
+  if (items_.size() > kMaxDiagnosticsShown)
+    out += "... and " + std::to_string(items_.size() - kMaxDiagnosticsShown) +
+           " more diagnostics (" + std::to_string(error_count()) + " errors in all)\n";
   return out;
 }
 

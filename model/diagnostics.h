@@ -3,6 +3,7 @@
 // Depends on nothing but the standard library.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
@@ -26,7 +27,16 @@ struct Diagnostic {
   SourceLocation where;
   std::string message;
   std::string source_line;
+  /// Where the caret goes in source_line (0-based), when it was clipped around the column;
+  /// −1: at where.column.
+  int caret_index = -1;
 };
+
+/// Source lines longer than this are kept as a window around the column ("..." marks the
+/// cut), so that a huge one-line file cannot make every diagnostic copy it [bytes].
+inline constexpr size_t kMaxSourceLineShown = 160;
+/// Diagnostics::Format prints at most this many, then how many more there are.
+inline constexpr size_t kMaxDiagnosticsShown = 50;
 
 /// The shortest decimal text that reads back to the same double ("inf", "-inf", "nan" for
 /// those): the one number format of messages, so that a value quoted in an error can be
@@ -53,7 +63,7 @@ class Diagnostics {
   void Error(SourceLocation where, std::string message, std::string source_line = {});
   void Warning(SourceLocation where, std::string message, std::string source_line = {});
   void Note(SourceLocation where, std::string message, std::string source_line = {});
-  void Add(Diagnostic diagnostic) { items_.push_back(std::move(diagnostic)); }
+  void Add(Diagnostic diagnostic);
   void Append(const Diagnostics& other);
 
   bool has_errors() const;
@@ -61,7 +71,8 @@ class Diagnostics {
   bool empty() const { return items_.empty(); }
   const std::vector<Diagnostic>& items() const { return items_; }
 
-  /// Every diagnostic, in the order added, formatted by FormatDiagnostic.
+  /// The diagnostics in the order added, formatted by FormatDiagnostic: the first
+  /// kMaxDiagnosticsShown, then one line saying how many more there are.
   std::string Format() const;
 
  private:
