@@ -1,0 +1,228 @@
+// CGAL's LP solver (QP_solver, exact type Gmpzf: exact for double input) on a u ≤ b with
+// free variables; every verdict is re-checked in GMP rationals before it is returned.
+#include "reachability/internal/exact_lp.h"
+
+#include <CGAL/Gmpzf.h>
+#include <CGAL/QP_functions.h>
+#include <CGAL/QP_models.h>
+#include <gmpxx.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ccert::reachability::internal {
+namespace {
+
+using Et = CGAL::Gmpzf;
+using Program = CGAL::Quadratic_program<double>;
+using Solution = CGAL::Quadratic_program_solution<Et>;
+
+mpq_class ToRational(const Et& value) {
+  mpz_class mantissa(value.man());
+  mpq_class q(mantissa);
+  const long exponent = value.exp();
+  if (exponent >= 0) {
+    mpq_mul_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(exponent));
+  } else {
+    mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(-exponent));
+  }
+  return q;
+}
+
+// The rows of `system` listed in `subset`, exactly as rationals (mpq_class(double) is exact).
+struct RationalRows {
+  int n = 0;
+  std::vector<mpq_class> a;  // subset.size() × n
+  std::vector<mpq_class> b;
+};
+
+RationalRows Rationalise(const ExactSystem& system, const std::vector<int>& subset) {
+  RationalRows rows;
+  rows.n = system.num_joints;
+  const size_t n = static_cast<size_t>(rows.n);
+  for (int i : subset) {
+    for (size_t j = 0; j < n; ++j) rows.a.emplace_back(system.a[static_cast<size_t>(i) * n + j]);
+    rows.b.emplace_back(system.b[static_cast<size_t>(i)]);
+  }
+  return rows;
+}
+
+struct Feasibility {
+  bool feasible = false;
+  std::vector<mpq_class> lambda;  // when infeasible: per row of the subset, Σλ = 1
+};
+
+// Exact feasibility of the rows `subset` of `system` (all b finite).
+Feasibility SolveFeasibility(const ExactSystem& system, const std::vector<int>& subset,
+                             int* solves) {
+  const int n = system.num_joints;
+  const size_t nn = static_cast<size_t>(n);
+  Program lp(CGAL::SMALLER, false, 0.0, false, 0.0);  // free variables, rows a u ≤ b
+  for (size_t r = 0; r < subset.size(); ++r) {
+    const size_t i = static_cast<size_t>(subset[r]);
+    for (size_t j = 0; j < nn; ++j) {
+      const double v = system.a[i * nn + j];
+      if (v != 0.0) lp.set_a(static_cast<int>(j), static_cast<int>(r), v);
+    }
+    lp.set_b(static_cast<int>(r), system.b[i]);
+  }
+  // Make the program's size explicit even where trailing columns are all zero.
+  lp.set_c(n - 1, 0.0);
+  ++*solves;
+  const Solution s = CGAL::solve_linear_program(lp, Et());
+  const RationalRows rows = Rationalise(system, subset);
+  Feasibility out;
+  if (s.is_infeasible()) {
+    std::vector<mpq_class> lambda;
+    for (auto it = s.infeasibility_certificate_begin(); it != s.infeasibility_certificate_end();
+         ++it)
+      lambda.push_back(ToRational(*it));
+    lambda.resize(subset.size());
+    mpq_class sum = 0;
+    for (const mpq_class& l : lambda) sum += l;
+    if (sgn(sum) == 0) throw std::logic_error("exact LP: empty infeasibility certificate");
+    for (mpq_class& l : lambda) l /= sum;
+    // Re-check Farkas: λ ≥ 0, Σλ a = 0, Σλ b < 0.
+    mpq_class lb = 0;
+    for (size_t r = 0; r < subset.size(); ++r) {
+      if (sgn(lambda[r]) < 0) throw std::logic_error("exact LP: negative Farkas multiplier");
+      lb += lambda[r] * rows.b[r];
+    }
+    for (size_t j = 0; j < nn; ++j) {
+      mpq_class la = 0;
+      for (size_t r = 0; r < subset.size(); ++r) la += lambda[r] * rows.a[r * nn + j];
+      if (sgn(la) != 0) throw std::logic_error("exact LP: Farkas combination of a is not 0");
+    }
+    if (sgn(lb) >= 0) throw std::logic_error("exact LP: Farkas combination of b is not < 0");
+    out.lambda = std::move(lambda);
+    return out;
+  }
+  if (!s.is_optimal()) throw std::logic_error("exact LP: feasibility program not optimal");
+  // Re-check the point: every row holds exactly.
+  const mpq_class denominator = ToRational(s.variables_common_denominator());
+  std::vector<mpq_class> u;
+  for (auto it = s.variable_numerators_begin(); it != s.variable_numerators_end(); ++it)
+    u.push_back(ToRational(*it) / denominator);
+  u.resize(nn);
+  for (size_t r = 0; r < subset.size(); ++r) {
+    mpq_class lhs = 0;
+    for (size_t j = 0; j < nn; ++j) lhs += rows.a[r * nn + j] * u[j];
+    if (lhs > rows.b[r]) throw std::logic_error("exact LP: solution violates a row");
+  }
+  out.feasible = true;
+  return out;
+}
+
+// Sign of max r s.t. a_i u + ‖a_i‖∞ r ≤ b_i, r ≤ 1, on a feasible system: > 0 iff the set
+// has an interior point (the sign does not depend on the positive weights, and ‖a‖∞ is an
+// exact double). Rows with a = 0 (and b ≥ 0) were removed by the caller.
+bool HasInterior(const ExactSystem& system, const std::vector<int>& subset, int* solves) {
+  const int n = system.num_joints;
+  const size_t nn = static_cast<size_t>(n);
+  Program lp(CGAL::SMALLER, false, 0.0, false, 0.0);
+  for (size_t r = 0; r < subset.size(); ++r) {
+    const size_t i = static_cast<size_t>(subset[r]);
+    double weight = 0.0;
+    for (size_t j = 0; j < nn; ++j) {
+      const double v = system.a[i * nn + j];
+      weight = std::max(weight, std::abs(v));
+      if (v != 0.0) lp.set_a(static_cast<int>(j), static_cast<int>(r), v);
+    }
+    lp.set_a(n, static_cast<int>(r), weight);
+    lp.set_b(static_cast<int>(r), system.b[i]);
+  }
+  lp.set_u(n, true, 1.0);
+  lp.set_c(n, -1.0);  // minimise −r
+  ++*solves;
+  const Solution s = CGAL::solve_linear_program(lp, Et());
+  if (!s.is_optimal()) throw std::logic_error("exact LP: margin program not optimal");
+  // objective = −r*; the quotient's sign is that of numerator × denominator.
+  const auto objective = s.objective_value();
+  return CGAL::sign(objective.numerator()) * CGAL::sign(objective.denominator()) < 0;
+}
+
+}  // namespace
+
+ExactLpResult SolveExact(const ExactSystem& system) {
+  ExactLpResult result;
+  const size_t nn = static_cast<size_t>(system.num_joints);
+  const int m = static_cast<int>(system.members.size());
+  std::vector<int> subset;
+  for (int i = 0; i < m; ++i) {
+    const double* a = system.a.data() + static_cast<size_t>(i) * nn;
+    const bool zero = std::all_of(a, a + nn, [](double v) { return v == 0.0; });
+    const double b = system.b[static_cast<size_t>(i)];
+    if (b == -std::numeric_limits<double>::infinity() || (zero && b < 0.0)) {
+      // Infeasible on its own: a u ≤ −∞, or 0 ≤ b < 0 (λ = 1 certifies the latter).
+      result.empty = true;
+      result.shape = ExactShape::kEmpty;
+      ConflictMember member = system.members[static_cast<size_t>(i)];
+      member.multiplier = mpq_class(1).get_str();  // (= "1" trips GCC 12's -Wrestrict bug)
+      result.conflict.push_back(std::move(member));
+      return result;
+    }
+    if (!zero) subset.push_back(i);
+  }
+  Feasibility f = SolveFeasibility(system, subset, &result.exact_solves);
+  if (f.feasible) {
+    result.empty = false;
+    result.shape = HasInterior(system, subset, &result.exact_solves) ? ExactShape::kFullDimensional
+                                                                     : ExactShape::kNoInterior;
+    return result;
+  }
+  // Deletion filter on the Farkas support: a member whose removal leaves an infeasible
+  // system goes (and the set shrinks to the new certificate's support); one whose removal
+  // makes it feasible is needed. Each member is tested at most once, so this costs at most
+  // |support| exact solves; the result is irreducible because a subset of a feasible system
+  // is feasible.
+  auto support = [](const std::vector<int>& rows, const std::vector<mpq_class>& lambda) {
+    std::vector<int> kept;
+    for (size_t r = 0; r < rows.size(); ++r)
+      if (sgn(lambda[r]) > 0) kept.push_back(rows[r]);
+    return kept;
+  };
+  std::vector<int> current = support(subset, f.lambda);
+  std::vector<mpq_class> lambda;
+  for (size_t r = 0; r < subset.size(); ++r)
+    if (sgn(f.lambda[r]) > 0) lambda.push_back(f.lambda[r]);
+  std::vector<int> needed;
+  for (;;) {
+    auto untested = std::find_if(current.begin(), current.end(), [&](int i) {
+      return std::find(needed.begin(), needed.end(), i) == needed.end();
+    });
+    if (untested == current.end()) break;
+    const int candidate = *untested;
+    if (current.size() == 1) {
+      needed.push_back(candidate);  // the empty system is feasible
+      continue;
+    }
+    std::vector<int> without;
+    for (int i : current)
+      if (i != candidate) without.push_back(i);
+    Feasibility g = SolveFeasibility(system, without, &result.exact_solves);
+    if (g.feasible) {
+      needed.push_back(candidate);
+    } else {
+      current = support(without, g.lambda);
+      lambda.clear();
+      for (size_t r = 0; r < without.size(); ++r)
+        if (sgn(g.lambda[r]) > 0) lambda.push_back(g.lambda[r]);
+    }
+  }
+  result.empty = true;
+  result.shape = ExactShape::kEmpty;
+  for (size_t r = 0; r < current.size(); ++r) {
+    ConflictMember member = system.members[static_cast<size_t>(current[r])];
+    member.multiplier = lambda[r].get_str();
+    result.conflict.push_back(std::move(member));
+  }
+  return result;
+}
+
+}  // namespace ccert::reachability::internal
