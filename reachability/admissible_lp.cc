@@ -41,14 +41,18 @@ FastLpResult Failure(FastLpStatus status) {
 }
 
 // ‖a‖₂ without overflow or underflow for any finite a; NaN if an entry is NaN, +∞ if one is ±∞.
+// The plain sum of squares is used when it is safely inside the normal range.
 double Norm(const double* a, int n) {
+  double sum = 0.0;
+  for (int j = 0; j < n; ++j) sum += a[j] * a[j];
+  if (sum > 1e-280 && sum < 1e280) return std::sqrt(sum);
   double scale = 0.0;
   for (int j = 0; j < n; ++j) {
     if (std::isnan(a[j])) return kNaN;
     scale = std::max(scale, std::abs(a[j]));
   }
   if (scale == 0.0 || std::isinf(scale)) return scale;
-  double sum = 0.0;
+  sum = 0.0;
   for (int j = 0; j < n; ++j) {
     const double s = a[j] / scale;
     sum += s * s;
@@ -116,6 +120,12 @@ LpWorkspace::LpWorkspace(int num_joints, int max_rows)
   alpha_.assign(d, 0.0);
   slot_.assign(d, 0);
   in_working_.assign(ids, 0);
+  slack_.assign(ids, 0.0);
+  candidates_.assign(ids, 0);
+  lo_.assign(static_cast<size_t>(num_joints), 0.0);
+  hi_.assign(static_cast<size_t>(num_joints), 0.0);
+  gcol_.assign(m * static_cast<size_t>(num_joints), 0.0);
+  gp_.assign(ids, 0.0);
 }
 
 // Inequality-form simplex on x = (u, r) ∈ R^d, d = n + 1: maximise c·x = r subject to
@@ -147,6 +157,17 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
     if (!(u_bound >= 0.0)) return Failure(FastLpStatus::kBadInput);
 
   FastLpResult result;
+  auto u_bound = [&](int j) {
+    return bounds.u_bound.empty() ? kInf : bounds.u_bound[static_cast<size_t>(j)];
+  };
+  // Per-joint interval [lo_j, hi_j] of the box and the rows on one joint only (F_P, F_V, F_A
+  // are of that kind): its centre is the starting point.
+  double* lo = w.lo_.data();
+  double* hi = w.hi_.data();
+  for (int j = 0; j < n; ++j) {
+    hi[j] = u_bound(j);
+    lo[j] = -hi[j];
+  }
   // Normalise the rows that take part.
   int mm = 0;
   for (int i = 0; i < m; ++i) {
@@ -170,7 +191,25 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
       return Failure(FastLpStatus::kNumericalTrouble);
     }
     double* g = w.g_.data() + static_cast<size_t>(mm) * static_cast<size_t>(d);
-    for (int j = 0; j < n; ++j) g[j] = a[j] / norm;
+    const double inverse = 1.0 / norm;
+    int nonzeros = 0;
+    int joint = 0;
+    for (int j = 0; j < n; ++j) {
+      g[j] = a[j] * inverse;
+      if (a[j] != 0.0) {
+        ++nonzeros;
+        joint = j;
+      }
+      w.gcol_[static_cast<size_t>(j) * static_cast<size_t>(w.max_rows_) + static_cast<size_t>(mm)] =
+          g[j];
+    }
+    if (nonzeros == 1) {  // â_j = ±1 exactly: u_j ≤ h or u_j ≥ −h
+      if (a[joint] > 0.0) {
+        hi[joint] = std::min(hi[joint], h);
+      } else {
+        lo[joint] = std::max(lo[joint], -h);
+      }
+    }
     g[n] = 1.0;
     w.h_[static_cast<size_t>(mm)] = h;
     w.source_row_[static_cast<size_t>(mm)] = i;
@@ -178,9 +217,6 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
   }
   const int num_ids = mm + 2 * n + 1;
   const int cap_id = mm + 2 * n;
-  auto u_bound = [&](int j) {
-    return bounds.u_bound.empty() ? kInf : bounds.u_bound[static_cast<size_t>(j)];
-  };
   auto rhs = [&](int k) {
     if (k < mm) return w.h_[static_cast<size_t>(k)];
     if (k < cap_id) return u_bound((k - mm) % n);
@@ -232,14 +268,30 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
     return Invert(bm, binv, d);
   };
 
-  // Start: u = 0, r = min(cap, min_k h_k); working set = pseudo u_j = 0 and the tightest row.
+  // Start: u_j = the centre of [lo_j, hi_j] (inside the box), r = min(cap, min_k slack_k);
+  // working set = pseudo u_j fixed and the tightest row. A joint that no tight row involves
+  // keeps its pseudo-constraint (λ = 0), so separable sets need few pivots.
   double* x = w.x_.data();
-  for (int j = 0; j < d; ++j) x[j] = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double bound = u_bound(j);
+    double centre = 0.0;
+    if (std::isfinite(lo[j]) && std::isfinite(hi[j])) {
+      centre = 0.5 * lo[j] + 0.5 * hi[j];
+    } else if (std::isfinite(lo[j])) {
+      centre = std::max(lo[j], 0.0);
+    } else if (std::isfinite(hi[j])) {
+      centre = std::min(hi[j], 0.0);
+    }
+    x[j] = std::clamp(centre, -bound, bound);
+  }
   int first = cap_id;
   double r0 = cap;
   for (int k = 0; k < mm; ++k) {
-    if (w.h_[static_cast<size_t>(k)] < r0) {
-      r0 = w.h_[static_cast<size_t>(k)];
+    const double* g = w.g_.data() + static_cast<size_t>(k) * static_cast<size_t>(d);
+    double s = 0.0;
+    for (int j = 0; j < n; ++j) s += g[j] * x[j];
+    if (w.h_[static_cast<size_t>(k)] - s < r0) {
+      r0 = w.h_[static_cast<size_t>(k)] - s;
       first = k;
     }
   }
@@ -255,6 +307,14 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
     const double* g = w.g_.data() + static_cast<size_t>(first) * static_cast<size_t>(d);
     for (int j = 0; j < n; ++j) binv[n * d + j] = -g[j];
   }
+
+  // Slacks h_k − g_k·x of every constraint (+∞ for an infinite box face), kept up to date.
+  double* slack = w.slack_.data();
+  double* gps = w.gp_.data();
+  int* candidates = w.candidates_.data();
+  const double* gcol = w.gcol_.data();
+  const size_t max_rows = static_cast<size_t>(w.max_rows_);
+  for (int k = 0; k < num_ids; ++k) slack[k] = rhs(k) - dot(k, x);
 
   const int max_iterations = 20 * num_ids + 100;
   bool bland = false;
@@ -296,41 +356,57 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
       p[j] = sign * binv[j * d + leave];
       p_norm = std::max(p_norm, std::abs(p[j]));
     }
-    // Ratio test (Harris two-pass; plain with smallest-id ties in Bland mode).
+    // Ratio test (Harris two-pass; plain with smallest-id ties in Bland mode). g_k·p is
+    // computed once per constraint (for the rows as a column-major product) and kept for the
+    // slack update; the step to each blocking constraint is kept for the second pass.
     const double pivot_floor = kPivotTolerance * std::max(1.0, p_norm);
     const double relax = bland ? 0.0 : kPrimalTolerance;
-    double t_bound = kInf;
-    for (int k = 0; k < num_ids; ++k) {
-      if (w.in_working_[static_cast<size_t>(k)]) continue;
-      const double h = rhs(k);
-      if (h == kInf) continue;
-      const double gp = dot(k, p);
-      if (gp <= pivot_floor) continue;
-      const double slack = std::max(0.0, h - dot(k, x));
-      t_bound = std::min(t_bound, (slack + relax) / gp);
+    {
+      double* __restrict out = gps;
+      for (int k = 0; k < mm; ++k) out[k] = p[n];
+      for (int j = 0; j < n; ++j) {
+        const double pj = p[j];
+        const double* __restrict column = gcol + static_cast<size_t>(j) * max_rows;
+        for (int k = 0; k < mm; ++k) out[k] += column[k] * pj;
+      }
     }
-    if (t_bound == kInf) return Failure(FastLpStatus::kNumericalTrouble);  // cannot happen
+    for (int k = mm; k < num_ids; ++k) gps[k] = dot(k, p);
+    // t_bound = min over blocking k of (room_k + relax)/gp_k, kept as the fraction
+    // bound_num/bound_den (gp > 0) so that the ratio test needs a single division.
+    int num_candidates = 0;
+    double bound_num = kInf;
+    double bound_den = 1.0;
+    for (int k = 0; k < num_ids; ++k) {
+      const double gp = gps[k];
+      if (!(gp > pivot_floor) || w.in_working_[static_cast<size_t>(k)] || slack[k] == kInf)
+        continue;
+      candidates[num_candidates++] = k;
+      const double room = std::max(0.0, slack[k]) + relax;
+      if (room * bound_den < bound_num * gp) {
+        bound_num = room;
+        bound_den = gp;
+      }
+    }
+    if (num_candidates == 0) return Failure(FastLpStatus::kNumericalTrouble);  // cannot happen
     int enter = -1;
     double enter_gp = 0.0;
-    double step = 0.0;
-    const double tie = bland ? t_bound * 1e-12 : 0.0;
-    for (int k = 0; k < num_ids; ++k) {
-      if (w.in_working_[static_cast<size_t>(k)]) continue;
-      const double h = rhs(k);
-      if (h == kInf) continue;
-      const double gp = dot(k, p);
-      if (gp <= pivot_floor) continue;
-      const double t = std::max(0.0, h - dot(k, x)) / gp;
-      if (t > t_bound + tie) continue;
+    const double widen = bland ? 1.0 + 1e-12 : 1.0;
+    for (int c = 0; c < num_candidates; ++c) {
+      const int k = candidates[c];
+      const double gp = gps[k];
+      if (std::max(0.0, slack[k]) * bound_den > bound_num * gp * widen) continue;
       if (enter < 0 || (!bland && gp > enter_gp)) {  // Bland: ids ascend, keep the first
         enter = k;
         enter_gp = gp;
-        step = t;
       }
     }
     if (enter < 0) return Failure(FastLpStatus::kNumericalTrouble);
+    const double step = std::max(0.0, slack[enter]) / enter_gp;
     bland = step <= kDegenerateStep;
     for (int j = 0; j < d; ++j) x[j] += step * p[j];
+    for (int k = 0; k < num_ids; ++k)
+      if (slack[k] != kInf) slack[k] -= step * gps[k];
+    slack[enter] = 0.0;
     // Product-form update of B⁻¹ for row `leave` of B replaced by g_enter.
     for (int v = 0; v < d; ++v) alpha[v] = dot_column(enter, v);
     const double pivot = alpha[leave];
@@ -348,6 +424,8 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
     if (++since_refactor >= kRefactorEvery) {
       since_refactor = 0;
       if (!refactor()) return Failure(FastLpStatus::kNumericalTrouble);
+      for (int k = 0; k < num_ids; ++k)
+        if (slack[k] != kInf) slack[k] = rhs(k) - dot(k, x);
     }
   }
   if (!converged) return Failure(FastLpStatus::kNumericalTrouble);

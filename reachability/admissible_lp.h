@@ -91,6 +91,11 @@ class LpWorkspace {
   std::vector<double> alpha_;     // g_k^T B^{-1} of the entering row
   std::vector<int> slot_;         // constraint id in each working-set slot (< 0: pseudo)
   std::vector<char> in_working_;  // per constraint id
+  std::vector<double> slack_;     // h_k − g_k·x per constraint id
+  std::vector<double> gp_;        // g_k·p per constraint id
+  std::vector<int> candidates_;   // blocking constraint ids of one ratio test
+  std::vector<double> lo_, hi_;   // per-joint interval of the one-joint rows and the box
+  std::vector<double> gcol_;      // the â of g_, column-major (n × max_rows)
 };
 
 /// Chebyshev margin r* = max r s.t. â_i·u + r ≤ b̂_i (â_i = a_i/‖a_i‖₂, b̂_i = b_i/‖a_i‖₂), u in
