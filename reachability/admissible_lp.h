@@ -113,7 +113,7 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
 /// Exact shape of C_A ∩ box.
 enum class ExactShape {
   kEmpty,
-  kNoInterior,       // non-empty but lower-dimensional (a point, a segment, …): margin 0
+  kNoInterior,       // non-empty, lower-dimensional (a point, a segment, …): margin 0
   kFullDimensional,  // contains a ball of positive radius: margin > 0
 };
 
@@ -128,6 +128,9 @@ struct ConflictMember {
 struct ExactLpResult {
   ExactShape shape = ExactShape::kEmpty;
   bool empty = false;
+  /// Dimension of the affine hull of C_A ∩ box: −1 when empty, 0 for a single point,
+  /// num_joints when full-dimensional.
+  int dimension = -1;
   /// When empty: a minimal (irreducible) infeasible subset — dropping any one member leaves a
   /// feasible system — with multipliers λ (Σλ = 1) such that Σλ·a = 0 and Σλ·b < 0 exactly.
   std::vector<ConflictMember> conflict;
@@ -138,11 +141,12 @@ struct ExactLpResult {
 
 /// Exact emptiness of C_A ∩ box with the rows converted exactly from the doubles (every
 /// double is a rational) and solved by CGAL's LP solver in exact arithmetic. The shape
-/// decides the sign of the margin exactly (kNoInterior is margin 0). Rows are skipped as in
-/// ChebyshevMargin; margin_cap is ignored. Cost: two exact solves when non-empty; when
-/// empty one solve plus at most one per member of the Farkas support (deletion filter),
-/// ~1 ms for 6 joints and 30 rows (RelWithDebInfo). Soundness: exact. Allocates. Throws
-/// std::invalid_argument when sizes do not match or an entry is NaN (or a is ±∞).
+/// decides the sign of the margin exactly (kNoInterior is margin 0) and the dimension of the
+/// set. Rows are skipped as in ChebyshevMargin; margin_cap is ignored. Cost: two exact
+/// solves when full-dimensional, plus one per row tight at the margin maximiser when there
+/// is no interior (implicit-equality test; up to one per row on a degenerate cone); when empty one
+/// solve plus at most one per member of the Farkas support (deletion filter). Soundness: exact.
+/// Allocates. Throws std::invalid_argument when sizes do not match or an entry is NaN (or a is ±∞).
 ExactLpResult ExactEmptiness(const AdmissibleRowsView& rows, const LpBounds& bounds);
 
 }  // namespace ccert::reachability

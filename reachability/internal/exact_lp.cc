@@ -119,10 +119,12 @@ Feasibility SolveFeasibility(const ExactSystem& system, const std::vector<int>& 
   return out;
 }
 
-// Sign of max r s.t. a_i u + ‖a_i‖∞ r ≤ b_i, r ≤ 1, on a feasible system: > 0 iff the set
-// has an interior point (the sign does not depend on the positive weights, and ‖a‖∞ is an
-// exact double). Rows with a = 0 (and b ≥ 0) were removed by the caller.
-bool HasInterior(const ExactSystem& system, const std::vector<int>& subset, int* solves) {
+// max r s.t. a_i u + ‖a_i‖∞ r ≤ b_i, r ≤ 1, on a feasible system: r* > 0 iff the set has an
+// interior point (the sign does not depend on the positive weights, and ‖a‖∞ is an exact
+// double). Rows with a = 0 (and b ≥ 0) were removed by the caller. Returns whether r* > 0
+// and the maximiser u* (a point of the set).
+bool HasInterior(const ExactSystem& system, const std::vector<int>& subset, int* solves,
+                 std::vector<mpq_class>* point) {
   const int n = system.num_joints;
   const size_t nn = static_cast<size_t>(n);
   Program lp(CGAL::SMALLER, false, 0.0, false, 0.0);
@@ -142,9 +144,65 @@ bool HasInterior(const ExactSystem& system, const std::vector<int>& subset, int*
   ++*solves;
   const Solution s = CGAL::solve_linear_program(lp, Et());
   if (!s.is_optimal()) throw std::logic_error("exact LP: margin program not optimal");
-  // objective = −r*; the quotient's sign is that of numerator × denominator.
+  const mpq_class denominator = ToRational(s.variables_common_denominator());
+  point->clear();
+  for (auto it = s.variable_numerators_begin(); it != s.variable_numerators_end(); ++it)
+    point->push_back(ToRational(*it) / denominator);
+  point->resize(nn + 1);
+  const mpq_class r = point->back();
+  point->pop_back();
+  return sgn(r) > 0;
+}
+
+// Whether a_row·u = b_row on the whole (feasible) set: min a_row·u over the set equals b_row.
+bool IsImplicitEquality(const ExactSystem& system, const std::vector<int>& subset, int row,
+                        int* solves) {
+  const size_t nn = static_cast<size_t>(system.num_joints);
+  Program lp(CGAL::SMALLER, false, 0.0, false, 0.0);
+  for (size_t r = 0; r < subset.size(); ++r) {
+    const size_t i = static_cast<size_t>(subset[r]);
+    for (size_t j = 0; j < nn; ++j) {
+      const double v = system.a[i * nn + j];
+      if (v != 0.0) lp.set_a(static_cast<int>(j), static_cast<int>(r), v);
+    }
+    lp.set_b(static_cast<int>(r), system.b[i]);
+  }
+  const size_t k = static_cast<size_t>(row);
+  for (size_t j = 0; j < nn; ++j) lp.set_c(static_cast<int>(j), system.a[k * nn + j]);
+  ++*solves;
+  const Solution s = CGAL::solve_linear_program(lp, Et());
+  if (s.is_unbounded()) return false;
+  if (!s.is_optimal()) throw std::logic_error("exact LP: slack program not optimal");
   const auto objective = s.objective_value();
-  return CGAL::sign(objective.numerator()) * CGAL::sign(objective.denominator()) < 0;
+  const mpq_class value = ToRational(objective.numerator()) / ToRational(objective.denominator());
+  if (value > mpq_class(system.b[k])) throw std::logic_error("exact LP: slack below zero");
+  return value == mpq_class(system.b[k]);
+}
+
+// Rank of the rows `rows` of a, by exact Gaussian elimination.
+int Rank(const ExactSystem& system, const std::vector<int>& rows) {
+  const size_t nn = static_cast<size_t>(system.num_joints);
+  std::vector<std::vector<mpq_class>> m;
+  for (int i : rows) {
+    std::vector<mpq_class> row;
+    for (size_t j = 0; j < nn; ++j) row.emplace_back(system.a[static_cast<size_t>(i) * nn + j]);
+    m.push_back(std::move(row));
+  }
+  int rank = 0;
+  for (size_t c = 0; c < nn && static_cast<size_t>(rank) < m.size(); ++c) {
+    size_t pivot = static_cast<size_t>(rank);
+    while (pivot < m.size() && sgn(m[pivot][c]) == 0) ++pivot;
+    if (pivot == m.size()) continue;
+    std::swap(m[pivot], m[static_cast<size_t>(rank)]);
+    const std::vector<mpq_class>& top = m[static_cast<size_t>(rank)];
+    for (size_t r = static_cast<size_t>(rank) + 1; r < m.size(); ++r) {
+      if (sgn(m[r][c]) == 0) continue;
+      const mpq_class f = m[r][c] / top[c];
+      for (size_t j = c; j < nn; ++j) m[r][j] -= f * top[j];
+    }
+    ++rank;
+  }
+  return rank;
 }
 
 }  // namespace
@@ -172,8 +230,28 @@ ExactLpResult SolveExact(const ExactSystem& system) {
   Feasibility f = SolveFeasibility(system, subset, &result.exact_solves);
   if (f.feasible) {
     result.empty = false;
-    result.shape = HasInterior(system, subset, &result.exact_solves) ? ExactShape::kFullDimensional
-                                                                     : ExactShape::kNoInterior;
+    std::vector<mpq_class> point;
+    if (HasInterior(system, subset, &result.exact_solves, &point)) {
+      result.shape = ExactShape::kFullDimensional;
+      result.dimension = system.num_joints;
+      return result;
+    }
+    // No interior: the implicit equalities are among the rows tight at `point`; the affine
+    // hull has dimension n − rank(implicit equalities).
+    result.shape = ExactShape::kNoInterior;
+    std::vector<int> equalities;
+    for (int i : subset) {
+      mpq_class lhs = 0;
+      for (size_t j = 0; j < nn; ++j)
+        lhs += mpq_class(system.a[static_cast<size_t>(i) * nn + j]) * point[j];
+      const mpq_class b(system.b[static_cast<size_t>(i)]);
+      if (lhs > b) throw std::logic_error("exact LP: margin solution violates a row");
+      if (lhs == b && IsImplicitEquality(system, subset, i, &result.exact_solves))
+        equalities.push_back(i);
+    }
+    result.dimension = system.num_joints - Rank(system, equalities);
+    if (result.dimension == system.num_joints)
+      throw std::logic_error("exact LP: no interior but no implicit equality");
     return result;
   }
   // Deletion filter on the Farkas support: a member whose removal leaves an infeasible

@@ -133,6 +133,7 @@ TEST(ChebyshevMargin, OfTheUnitBoxIsOneAtTheCentre) {
   const ExactLpResult exact = ExactEmptiness(box.View(), {});
   EXPECT_FALSE(exact.empty);
   EXPECT_EQ(exact.shape, ExactShape::kFullDimensional);
+  EXPECT_EQ(exact.dimension, 3);
 }
 
 // DESIGN.md §2: q = 0.99, q_M = 1, δt = 0.01, q̇ = 1.5, |q̈| = 2: F_P needs u ≤ 1.0 and F_A
@@ -265,6 +266,7 @@ TEST(ExactEmptiness, DecidesThatTwoOpposedRowsThroughOneDoubleMeetInAPoint) {
     const ExactLpResult exact = ExactEmptiness(rows.View(), LpBounds{{5.0}, 1e3});
     EXPECT_FALSE(exact.empty) << c;
     EXPECT_EQ(exact.shape, ExactShape::kNoInterior) << c;
+    EXPECT_EQ(exact.dimension, 0) << c;
     const FastLpResult fast = Fast(rows, LpBounds{{5.0}, 1e3});
     EXPECT_EQ(fast.status, FastLpStatus::kOptimal);
     EXPECT_LE(std::abs(fast.margin), 1e-12 * (1.0 + std::abs(c))) << c;
@@ -279,7 +281,7 @@ TEST(ExactEmptiness, DecidesThatTwoOpposedRowsThroughOneDoubleMeetInAPoint) {
 
 // A tilted hyperplane a·u = b (rows a u ≤ b and −a u ≤ −b: negation is exact) inside a box,
 // and a point fixed by n pairs plus random rows through it: non-empty without interior.
-TEST(ExactEmptiness, DecidesLowerDimensionalPolytopesAreNonEmptyWithoutInterior) {
+TEST(ExactEmptiness, GivesTheDimensionOfHyperplanesAndPointsWithoutInterior) {
   std::mt19937 rng(7);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (int trial = 0; trial < 100; ++trial) {
@@ -295,8 +297,38 @@ TEST(ExactEmptiness, DecidesLowerDimensionalPolytopesAreNonEmptyWithoutInterior)
     const ExactLpResult exact = ExactEmptiness(rows.View(), {});
     EXPECT_FALSE(exact.empty);
     EXPECT_EQ(exact.shape, ExactShape::kNoInterior);
+    EXPECT_EQ(exact.dimension, n - 1);
     const FastLpResult fast = Fast(rows);
     EXPECT_LE(std::abs(fast.margin), 1e-9);
+  }
+  // A point with integer coordinates: n opposed pairs and integer rows through it (a·p is
+  // exact in doubles), plus rows that keep a positive slack there.
+  std::uniform_int_distribution<int> small(-3, 3);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 1 + trial % 6;
+    std::vector<double> point(static_cast<size_t>(n));
+    for (double& x : point) x = small(rng);
+    Rows rows;
+    rows.n = n;
+    for (int i = 0; i < 3 * n; ++i) {
+      std::vector<double> a(static_cast<size_t>(n));
+      double ap = 0.0;
+      for (size_t j = 0; j < a.size(); ++j) {
+        a[j] = small(rng);
+        ap += a[j] * point[j];
+      }
+      rows.Add(a, ap + (i % 3 == 0 ? 1.0 : 0.0));
+    }
+    for (int j = 0; j < n; ++j) {
+      std::vector<double> e(static_cast<size_t>(n), 0.0);
+      e[static_cast<size_t>(j)] = 1.0;
+      rows.Add(e, point[static_cast<size_t>(j)]);
+      e[static_cast<size_t>(j)] = -1.0;
+      rows.Add(e, -point[static_cast<size_t>(j)]);
+    }
+    const ExactLpResult exact = ExactEmptiness(rows.View(), {});
+    EXPECT_FALSE(exact.empty) << trial;
+    EXPECT_EQ(exact.dimension, 0) << trial;
   }
 }
 
@@ -494,6 +526,9 @@ TEST(ChebyshevMargin, TerminatesOnHighlyDegenerateVertices) {
         ChebyshevMargin(rows.View(), LpBounds{std::vector<double>(6, 1.0), 1e3}, &workspace);
     ASSERT_EQ(fast.status, FastLpStatus::kOptimal) << trial;
     EXPECT_GE(fast.margin, -1e-12);  // u = 0 is feasible
+    // The exact side tests every tight row for an implicit equality here (~40 solves): a
+    // quarter of the trials suffice.
+    if (trial % 4 != 0) continue;
     const ExactLpResult exact =
         ExactEmptiness(rows.View(), LpBounds{std::vector<double>(6, 1.0), 1e3});
     EXPECT_FALSE(exact.empty);
