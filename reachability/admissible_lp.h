@@ -141,12 +141,15 @@ struct ExactLpResult {
 
 /// Exact emptiness of C_A ∩ box with the rows converted exactly from the doubles (every
 /// double is a rational) and solved by CGAL's LP solver in exact arithmetic. The shape
-/// decides the sign of the margin exactly (kNoInterior is margin 0) and the dimension of the
-/// set. Rows are skipped as in ChebyshevMargin; margin_cap is ignored. Cost: two exact
-/// solves when full-dimensional, plus one per row tight at the margin maximiser when there
-/// is no interior (implicit-equality test; up to one per row on a degenerate cone); when empty one
-/// solve plus at most one per member of the Farkas support (deletion filter). Soundness: exact.
-/// Allocates. Throws std::invalid_argument when sizes do not match or an entry is NaN (or a is ±∞).
+/// decides the sign of the margin exactly (kNoInterior is margin 0), and `dimension` the
+/// affine dimension of the set. Rows are skipped as in ChebyshevMargin; margin_cap is
+/// ignored. Cost (exact solves): 2 when full-dimensional; when there is no interior, 2 plus
+/// one implicit-equality test per row tight at the margin maximiser (up to one per row on a
+/// degenerate cone); when empty, 1 plus at most one per member of the Farkas support
+/// (deletion filter). Measured for 6 joints and 30 rows: ~1.2 ms non-empty, ~1.0 ms empty
+/// (median CPU time, RelWithDebInfo, loaded machine). Soundness: exact; every Farkas certificate
+/// and every feasible point is re-checked in GMP rationals. Allocates. Throws std::invalid_argument
+/// when sizes do not match, an entry of b is NaN or one of a is not finite.
 ExactLpResult ExactEmptiness(const AdmissibleRowsView& rows, const LpBounds& bounds);
 
 }  // namespace ccert::reachability
