@@ -3,10 +3,15 @@
 # private to this folder (added here by the code that uses them).
 file(GLOB reachability_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cc)
-# CGAL's exact LP (internal/exact_lp.cc, the only file that includes CGAL) with GMP; CGAL
-# adds -frounding-math, which stays inside this library because the link is private.
+# CGAL's exact LP: internal/exact_lp.cc is the only file that includes CGAL. It is compiled
+# on its own (an object library) so that the -frounding-math CGAL adds to what links it stays
+# on that file and off the interval and branch-and-bound code of the rest of the folder.
+list(FILTER reachability_sources EXCLUDE REGEX "/internal/exact_lp\\.cc$")
 find_package(CGAL REQUIRED)
+add_library(ccert_reachability_exact_lp OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/internal/exact_lp.cc)
+target_link_libraries(ccert_reachability_exact_lp PRIVATE ccert::options ccert::constraints
+                      CGAL::CGAL gmpxx gmp)
 ccert_add_library(reachability
   SOURCES ${reachability_sources}
   PUBLIC_DEPS ccert::constraints
-  PRIVATE_DEPS CGAL::CGAL gmpxx gmp)
+  PRIVATE_DEPS ccert_reachability_exact_lp gmpxx gmp)
