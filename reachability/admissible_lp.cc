@@ -366,6 +366,7 @@ FastLpResult ChebyshevMargin(const AdmissibleRowsView& rows, const LpBounds& bou
       for (int k = 0; k < mm; ++k) out[k] = p[n];
       for (int j = 0; j < n; ++j) {
         const double pj = p[j];
+        if (pj == 0.0) continue;  // early edges move few coordinates
         const double* __restrict column = gcol + static_cast<size_t>(j) * max_rows;
         for (int k = 0; k < mm; ++k) out[k] += column[k] * pj;
       }
