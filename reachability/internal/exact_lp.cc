@@ -58,12 +58,10 @@ struct Feasibility {
   std::vector<mpq_class> lambda;  // when infeasible: per row of the subset, Σλ = 1
 };
 
-// Exact feasibility of the rows `subset` of `system` (all b finite).
-Feasibility SolveFeasibility(const ExactSystem& system, const std::vector<int>& subset,
-                             int* solves) {
-  const int n = system.num_joints;
-  const size_t nn = static_cast<size_t>(n);
-  Program lp(CGAL::SMALLER, false, 0.0, false, 0.0);  // free variables, rows a u ≤ b
+// The rows `subset` of `system` as a program over free variables, a u ≤ b (no objective).
+Program SubsetProgram(const ExactSystem& system, const std::vector<int>& subset) {
+  const size_t nn = static_cast<size_t>(system.num_joints);
+  Program lp(CGAL::SMALLER, false, 0.0, false, 0.0);
   for (size_t r = 0; r < subset.size(); ++r) {
     const size_t i = static_cast<size_t>(subset[r]);
     for (size_t j = 0; j < nn; ++j) {
@@ -72,6 +70,15 @@ Feasibility SolveFeasibility(const ExactSystem& system, const std::vector<int>& 
     }
     lp.set_b(static_cast<int>(r), system.b[i]);
   }
+  return lp;
+}
+
+// Exact feasibility of the rows `subset` of `system` (all b finite).
+Feasibility SolveFeasibility(const ExactSystem& system, const std::vector<int>& subset,
+                             int* solves) {
+  const int n = system.num_joints;
+  const size_t nn = static_cast<size_t>(n);
+  Program lp = SubsetProgram(system, subset);
   // Make the program's size explicit even where trailing columns are all zero.
   lp.set_c(n - 1, 0.0);
   ++*solves;
@@ -158,15 +165,7 @@ bool HasInterior(const ExactSystem& system, const std::vector<int>& subset, int*
 bool IsImplicitEquality(const ExactSystem& system, const std::vector<int>& subset, int row,
                         int* solves) {
   const size_t nn = static_cast<size_t>(system.num_joints);
-  Program lp(CGAL::SMALLER, false, 0.0, false, 0.0);
-  for (size_t r = 0; r < subset.size(); ++r) {
-    const size_t i = static_cast<size_t>(subset[r]);
-    for (size_t j = 0; j < nn; ++j) {
-      const double v = system.a[i * nn + j];
-      if (v != 0.0) lp.set_a(static_cast<int>(j), static_cast<int>(r), v);
-    }
-    lp.set_b(static_cast<int>(r), system.b[i]);
-  }
+  Program lp = SubsetProgram(system, subset);
   const size_t k = static_cast<size_t>(row);
   for (size_t j = 0; j < nn; ++j) lp.set_c(static_cast<int>(j), system.a[k * nn + j]);
   ++*solves;
