@@ -28,12 +28,6 @@ bool AnalysisOptions::IsValid(std::string* error) const {
   return true;
 }
 
-const Analysis* FindAnalysis(AnalysisKind kind) {
-  for (const auto& analysis : AllAnalyses())
-    if (analysis->kind() == kind) return analysis.get();
-  return nullptr;
-}
-
 Coverage CoverageOf(const constraints::Case& loaded) {
   std::set<int> claimed;
   std::map<int, std::string> declined;  // the first reason given for each row

@@ -95,9 +95,6 @@ class Analysis {
 /// Every analysis, in report order (analyzer/analyses.cc: adding one is one line there).
 const std::vector<std::unique_ptr<Analysis>>& AllAnalyses();
 
-/// The analysis of `kind`, or null.
-const Analysis* FindAnalysis(AnalysisKind kind);
-
 /// Which rows of a case the analyses cover, computed once from their claims.
 struct Coverage {
   /// Rows no analysis claims, as "LABEL: REASON" in row order (the report's not_analysed).
