@@ -489,11 +489,13 @@ WitnessReport JointWitnessTrace(const constraints::ConstraintSet& set,
     r.annotations[1].values.push_back(ai.upper);
   }
   r.controls = {{"u_rad_per_s", w.controls}};
-  r.conflict = {{"lower_bound", "", ""}, {"upper_bound", "", ""}};
+  r.conflict = {{"lower_bound", "", "", ""}, {"upper_bound", "", "", ""}};
   if (w.lower_row >= 0)
-    r.conflict[0] = {"lower_bound", RowOf(set, w.lower_row).label, Where(RowOf(set, w.lower_row))};
+    r.conflict[0] = {"lower_bound", RowOf(set, w.lower_row).label, Where(RowOf(set, w.lower_row)),
+                     ""};
   if (w.upper_row >= 0)
-    r.conflict[1] = {"upper_bound", RowOf(set, w.upper_row).label, Where(RowOf(set, w.upper_row))};
+    r.conflict[1] = {"upper_bound", RowOf(set, w.upper_row).label, Where(RowOf(set, w.upper_row)),
+                     ""};
   r.crossing = {"crossing_rad_per_s", w.crossing};
   r.strategy = w.strategy;
   r.best_effort = "brake at full rate within the velocity, acceleration and jerk limits";

@@ -69,6 +69,8 @@ const char* AnalysisKindName(AnalysisKind kind) {
   switch (kind) {
     case AnalysisKind::kJointCompatibility:
       return "joint_compatibility";
+    case AnalysisKind::kCoupledCompatibility:
+      return "coupled_compatibility";
   }
   return "joint_compatibility";
 }

@@ -34,9 +34,10 @@ const char* EvidenceName(Evidence evidence);
 /// What an analysis is about; report.json's "kind". Adding an analysis adds a value here and
 /// its name in AnalysisKindName.
 enum class AnalysisKind {
-  kJointCompatibility,  // decoupled joint constraints, DESIGN.md §3.2
+  kJointCompatibility,    // decoupled joint constraints, DESIGN.md §3.2
+  kCoupledCompatibility,  // rows over several joints or the geometry (F_O, F_C), §3.3
 };
-/// "joint_compatibility".
+/// "joint_compatibility", "coupled_compatibility".
 const char* AnalysisKindName(AnalysisKind kind);
 
 /// What is known to fix a finding: it decides `incompatible` (a reformulation exists) against
@@ -69,17 +70,23 @@ struct TraceColumn {
 };
 
 /// A constraint row that takes part in a conflict, with its role ("lower_bound",
-/// "upper_bound") and where the case file writes it ("case.yaml:14", or empty).
+/// "upper_bound" for a joint's interval; "member" of a conflicting subset of a polytope) and
+/// where the case file writes it ("case.yaml:14", or empty). `multiplier` is the exact Farkas
+/// multiplier of a member ("p/q"), empty for a joint's bounds.
 struct ConflictRow {
   std::string role;
   std::string constraint;
   std::string where;
+  std::string multiplier;
 };
 
 /// A replayed witness of an empty admissible set, as a generic trace: renderers need no
 /// knowledge of what the columns mean.
 struct WitnessReport {
   std::string subject;  // what the trace is about, e.g. a joint name
+  /// What kind of thing `subject` names, the key report.json writes it under: "joint", or
+  /// "pair" for a (link, obstacle) pair's label.
+  std::string subject_kind = "joint";
   /// The e-state σ_0 … σ_N (N + 1 values per column) and, beside it at the same instants,
   /// quantities that are not part of σ (e.g. the admissible interval [L, U]).
   std::vector<TraceColumn> states, annotations;

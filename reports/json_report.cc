@@ -42,7 +42,7 @@ std::string ControlsKey(const std::string& key) {
 ordered_json Witness(const analyzer::WitnessReport& w) {
   ordered_json j = ordered_json::object();
   const size_t n = w.num_states();
-  j["joint"] = w.subject;
+  j[w.subject_kind] = w.subject;
   j["initial_state"] = StateAt(w.states, 0);
   j["initial_state_is_ivs"] = w.initial_state_empty;
   for (const analyzer::TraceColumn& c : w.controls) {
@@ -59,12 +59,22 @@ ordered_json Witness(const analyzer::WitnessReport& w) {
   j["states"] = states;
   j["final_state"] = StateAt(w.states, n - 1);
   ordered_json crossing = ordered_json::object();
+  ordered_json subset = ordered_json::array();
   for (const analyzer::ConflictRow& r : w.conflict) {
+    if (r.role == "member") {
+      ordered_json m = ordered_json::object();
+      m["constraint"] = r.constraint;
+      m["where"] = r.where;
+      m["farkas_multiplier"] = r.multiplier;
+      subset.push_back(m);
+      continue;
+    }
     crossing[r.role + "_constraint"] = r.constraint;
     crossing[r.role + "_where"] = r.where;
   }
   crossing[w.crossing.key] = Number(w.crossing.value);
   j["crossing"] = crossing;
+  if (!subset.empty()) j["conflicting_subset"] = subset;
   j["strategy"] = w.strategy;
   ordered_json best = ordered_json::object();
   best["description"] = w.best_effort;

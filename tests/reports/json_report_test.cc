@@ -33,7 +33,8 @@ analyzer::CheckReport Sample() {
   w.controls = {{"u_rad_per_s", {1.5}}};
   w.annotations = {{"admissible_lower_rad_per_s", {-0.004, 1.496}},
                    {"admissible_upper_rad_per_s", {0.004, 0.5}}};
-  w.conflict = {{"lower_bound", "F_A(j0, lower)", ""}, {"upper_bound", "F_P(j0, upper)", ""}};
+  w.conflict = {{"lower_bound", "F_A(j0, lower)", "", ""},
+                {"upper_bound", "F_P(j0, upper)", "", ""}};
   w.crossing = {"crossing_rad_per_s", 0.996};
   w.best_effort_metrics = {{"max_overshoot_rad", 0.56}};
   a.witness = w;

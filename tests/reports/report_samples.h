@@ -42,8 +42,8 @@ inline analyzer::CheckReport Falsified() {
   w.annotations = {{"admissible_lower_rad_per_s", {-0.004, 1.46, 1.496}},
                    {"admissible_upper_rad_per_s", {0.004, 1.5, 0.5}}};
   w.controls = {{"u_rad_per_s", {1.5 - 1e-12, 1.5}}};
-  w.conflict = {{"lower_bound", "F_A(j0, lower)", "cases/one_joint.yaml:16"},
-                {"upper_bound", "F_P(j0, upper)", "cases/one_joint.yaml:14"}};
+  w.conflict = {{"lower_bound", "F_A(j0, lower)", "cases/one_joint.yaml:16", ""},
+                {"upper_bound", "F_P(j0, upper)", "cases/one_joint.yaml:14", ""}};
   w.crossing = {"crossing_rad_per_s", 0.996};
   w.best_effort = "brake at full rate within the velocity, acceleration and jerk limits";
   w.best_effort_metrics = {{"max_overshoot_rad", 0.56}, {"steps", 375}};
