@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "analyzer/analysis.h"
+#include "analyzer/coupled_compatibility.h"
 #include "analyzer/joint_compatibility.h"
 
 namespace ccert::analyzer {
@@ -12,6 +13,7 @@ const std::vector<std::unique_ptr<Analysis>>& AllAnalyses() {
   static const std::vector<std::unique_ptr<Analysis>>* const all = [] {
     auto* list = new std::vector<std::unique_ptr<Analysis>>;
     list->push_back(MakeJointCompatibilityAnalysis());
+    list->push_back(MakeCoupledCompatibilityAnalysis());
     return list;
   }();
   return *all;
