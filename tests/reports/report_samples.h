@@ -1,7 +1,7 @@
 // What the reports/ tests render: constructed CheckReports (falsified with a witness, proved,
-// inconclusive with unanalysed rows), the optional per-joint fields ("joint", "phase_plane"),
-// two small case files that check in well under a second, and a helper that runs a command
-// (python3) and captures its output.
+// inconclusive with unanalysed rows, a coupled finding on three joints), the optional per-joint
+// fields ("joint", "phase_plane"), two small case files that check in well under a second, and a
+// helper that runs a command (python3) and captures its output.
 #pragma once
 
 #include <sys/wait.h>
@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "analyzer/verdict.h"
 
@@ -112,6 +113,68 @@ inline analyzer::CheckReport WithJointFields(analyzer::CheckReport r) {
     plane.qd_range = {std::nullopt, std::pair{-1.5, 1.5}, std::pair{-1.5, 0.0}};
     a.phase_plane = plane;
   }
+  return r;
+}
+
+// A coupled finding beside a proved joint analysis: three joints, three steps at δt = 0.01 s
+// (q(k+1) = q(k) + u δt, q̇(k+1) = u, q̈(k+1) = (u − q̇(k))/δt) towards the pair (body3, block),
+// where F_O and F_A(joint2, lower) admit no common control (Farkas multipliers 1/3 and 2/3).
+inline analyzer::CheckReport Coupled() {
+  analyzer::CheckReport r = Proved();
+  r.case_name = "three_joints_block";
+  r.case_file = "cases/coupled.yaml";
+  r.verdict = analyzer::Verdict::kAsbRequired;
+  r.reason = "a coupled conflict is falsified and no reformulation is known";
+  r.certificate_file.clear();
+  analyzer::AnalysisReport a;
+  a.kind = analyzer::AnalysisKind::kCoupledCompatibility;
+  a.name = "coupled_compatibility";
+  a.verdict = analyzer::Verdict::kAsbRequired;
+  a.evidence = analyzer::Evidence::kFalsified;
+  a.reason =
+      "after 3 admissible steps F_O(body3, block) and F_A(joint2, lower) admit no common "
+      "control";
+  a.constraints = {"F_V(joint1)", "F_A(joint2, lower)", "F_O(body3, block)"};
+  a.metrics = {{"witness_steps", 3},
+               {"margin_rad_per_s", -0.0121},
+               {"distance_m", 0.0004},
+               {"approach_speed_m_per_s", 0.61},
+               {"absorbable_speed_m_per_s", 0.0043},
+               {"allowed_approach_speed_m_per_s", 0.04}};
+  constexpr double kDt = 0.01;
+  const std::vector<std::string> joints = {"joint1", "joint2", "joint3"};
+  const std::vector<double> q0 = {0.0, 0.3, -0.2};
+  const std::vector<std::vector<double>> u = {
+      {0.5, 1.0, 1.5}, {-0.25, -0.5, -0.75}, {0.0, 0.1, 0.2}};
+  analyzer::WitnessReport w;
+  w.subject = "(body3, block)";
+  w.subject_kind = "pair";
+  for (size_t j = 0; j < joints.size(); ++j) {
+    std::vector<double> q = {q0[j]}, qd = {0.0}, qdd = {0.0};
+    for (double uk : u[j]) {
+      qdd.push_back((uk - qd.back()) / kDt);
+      q.push_back(q.back() + uk * kDt);
+      qd.push_back(uk);
+    }
+    w.states.push_back({"q_" + joints[j] + "_rad", q});
+    w.states.push_back({"qd_" + joints[j] + "_rad_per_s", qd});
+    w.states.push_back({"qdd_" + joints[j] + "_rad_per_s2", qdd});
+    w.controls.push_back({"u_" + joints[j] + "_rad_per_s", u[j]});
+  }
+  w.annotations = {{"distance_m", {0.05, 0.035, 0.015, 0.0004}},
+                   {"approach_speed_m_per_s", {0.0, 0.15, 0.3, 0.61}},
+                   {"allowed_approach_speed_m_per_s", {5.0, 3.5, 1.5, 0.04}},
+                   {"absorbable_speed_m_per_s", {0.004, 0.004, 0.0043, 0.0043}},
+                   {"margin_rad_per_s", {0.2, 0.1, 0.02, -0.0121}}};
+  w.conflict = {{"member", "F_O(body3, block)", "cases/coupled.yaml:33", "1/3"},
+                {"member", "F_A(joint2, lower)", "cases/coupled.yaml:32", "2/3"}};
+  w.crossing = {"margin_rad_per_s", -0.0121};
+  w.strategy = "approach (body3, block) as fast as the constraints admit";
+  w.best_effort = "brake every joint at full rate from the final state";
+  w.best_effort_metrics = {{"min_distance_m", -0.003}, {"steps", 240}};
+  a.witness = w;
+  a.recommendations = {"configure and verify an ASB (ASB1: full joint deceleration)"};
+  r.analyses.push_back(a);
   return r;
 }
 

@@ -20,6 +20,7 @@
 namespace ccert::reports {
 namespace {
 
+using testing::Coupled;
 using testing::Falsified;
 using testing::FreshDir;
 using testing::Incomplete;
@@ -71,6 +72,102 @@ TEST(ReportSchema, AcceptsWhatCcertCheckWrites) {
   }
   std::string output;
   EXPECT_EQ(Validate(reports, &output), 0) << output;
+}
+
+// Exit code of validating every document of `reports` against the schema alone (jsonschema,
+// as validate-report.py does, without its invariants: those read the joint witness's
+// controls_rad_per_s and do not know a coupled witness yet); one "DIR/STEM.json: /pointer:
+// message" line per error in `*output`.
+int ValidateSchemaOnly(const std::vector<std::pair<std::string, std::string>>& reports,
+                       std::string* output) {
+  const std::string dir = FreshDir("schema_test_coupled");
+  WriteText(dir + "/validate.py",
+            "import json, sys, jsonschema\n"
+            "v = jsonschema.Draft202012Validator(json.load(open(sys.argv[1])))\n"
+            "status = 0\n"
+            "for path in sys.argv[2:]:\n"
+            "    for e in v.iter_errors(json.load(open(path))):\n"
+            "        where = '/' + '/'.join(str(p) for p in e.absolute_path)\n"
+            "        print(f'{path}: {where}: {e.message}')\n"
+            "        status = 1\n"
+            "sys.exit(status)\n");
+  std::string files;
+  for (const auto& [stem, text] : reports) {
+    WriteText(dir + "/" + stem + ".json", text);
+    files += " " + dir + "/" + stem + ".json";
+  }
+  return RunCommand("python3 " + dir +
+                        "/validate.py " CCERT_SOURCE_DIR "/reports/report.schema.json" + files +
+                        " 2>&1",
+                    output);
+}
+
+// The invariants validate-report.py checks on a joint witness, for a coupled one: every joint's
+// controls one fewer than the states, initial_state and final_state the first and last states.
+void ExpectCoupledInvariants(const Json& w) {
+  const Json& states = w["states"];
+  ASSERT_FALSE(states.empty());
+  for (const auto& [key, value] : w.items()) {
+    if (key.rfind("controls_", 0) == 0) {
+      EXPECT_EQ(value.size() + 1, states.size()) << key;
+    }
+  }
+  for (const auto& [key, index] :
+       {std::pair{"initial_state", size_t{0}}, std::pair{"final_state", states.size() - 1}})
+    for (const auto& [k, v] : w[key].items()) {
+      EXPECT_EQ(states[index][k], v) << key << " " << k;
+    }
+}
+
+TEST(ReportSchema, AcceptsACoupledReportAndKeepsItsInvariants) {
+  const std::string text = FormatJsonReport(Coupled());
+  std::string output;
+  EXPECT_EQ(ValidateSchemaOnly({{"coupled", text}}, &output), 0) << output;
+  const Json j = Json::parse(text);
+  ASSERT_EQ(j["analyses"][1]["kind"], "coupled_compatibility");
+  ExpectCoupledInvariants(j["analyses"][1]["witness"]);
+  // The joint analysis of the same report still passes the whole validator.
+  Json joint_only = j;
+  joint_only["analyses"].erase(1);
+  joint_only["verdict"] = "certified";
+  EXPECT_EQ(Validate({{"joint_only", joint_only.dump(2)}}, &output), 0) << output;
+}
+
+TEST(ReportSchema, RejectsBrokenCoupledWitnessesAndKeepsTheJointWitnessStrict) {
+  const std::vector<std::pair<std::string, std::function<void(Json&)>>> broken_coupled = {
+      {"no_pair", [](Json& w) { w.erase("pair"); }},
+      {"joint_key", [](Json& w) { w["joint"] = "joint1"; }},
+      {"no_distance", [](Json& w) { w["states"][2].erase("distance_m"); }},
+      {"bare_state_key", [](Json& w) { w["initial_state"]["q_rad"] = 0; }},
+      {"crossing_bounds", [](Json& w) { w["crossing"]["lower_bound_constraint"] = "F_A"; }},
+      {"subset_row", [](Json& w) { w["conflicting_subset"][0].erase("farkas_multiplier"); }},
+      {"multiplier", [](Json& w) { w["conflicting_subset"][1]["farkas_multiplier"] = "two"; }},
+      {"joint_best_effort", [](Json& w) { w["best_effort"]["max_overshoot_rad"] = 0.1; }},
+      {"controls", [](Json& w) { w["controls_joint1_rad_per_s"] = 3; }},
+  };
+  std::vector<std::pair<std::string, std::string>> reports;
+  for (const auto& [stem, edit] : broken_coupled) {
+    Json j = Json::parse(FormatJsonReport(Coupled()));
+    edit(j["analyses"][1]["witness"]);
+    reports.emplace_back(stem, j.dump(2));
+  }
+  // A joint analysis's witness may not take the coupled form, nor carry a conflicting subset.
+  Json as_pair = Json::parse(FormatJsonReport(Coupled()));
+  as_pair["analyses"][1]["kind"] = "joint_compatibility";
+  reports.emplace_back("joint_kind_with_pair", as_pair.dump(2));
+  Json subset = Json::parse(FormatJsonReport(WithJointFields(Falsified())));
+  subset["analyses"][0]["witness"]["conflicting_subset"] =
+      as_pair["analyses"][1]["witness"]["conflicting_subset"];
+  reports.emplace_back("joint_with_subset", subset.dump(2));
+  std::string output;
+  EXPECT_EQ(ValidateSchemaOnly(reports, &output), 1) << output;
+  for (const auto& [stem, text] : reports) {
+    const std::string where =
+        stem == "joint_with_subset" ? "/analyses/0/witness" : "/analyses/1/witness";
+    EXPECT_NE(output.find("/" + stem + ".json: " + where), std::string::npos)
+        << stem << " not rejected at " << where << ":\n"
+        << output;
+  }
 }
 
 struct Broken {
