@@ -4,6 +4,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -41,6 +42,25 @@ Columns ColumnsOf(const Json& witness) {
       if (std::find(c.state.begin(), c.state.end(), item.key()) == c.state.end())
         c.annotation.push_back(item.key());
   return c;
+}
+
+// A pair's label "(body3, block)" as "body3_block": every run of bytes outside [A-Za-z0-9.-]
+// becomes one '_', none at either end.
+std::string PairStem(std::string_view pair) {
+  std::string stem;
+  bool gap = false;
+  for (char c : pair) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '.' || c == '-';
+    if (!keep) {
+      gap = true;
+      continue;
+    }
+    if (gap && !stem.empty()) stem += '_';
+    gap = false;
+    stem += c;
+  }
+  return stem;
 }
 
 std::string Trace(const Json& analysis, const Json& witness) {
@@ -90,6 +110,7 @@ std::vector<CsvTrace> RenderWitnessCsvs(std::string_view report_json) {
     std::string joint = internal::String(*w, "joint");
     if (const Json* j = Find(a, "joint"); joint.empty() && j != nullptr)
       joint = internal::String(*j, "name");
+    if (joint.empty()) joint = PairStem(internal::String(*w, "pair"));
     const std::string base = WitnessCsvFileName(joint);
     std::string name = base;
     for (int n = 2; taken.count(name) != 0; ++n)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "reports/internal/html_analysis.h"
+#include "reports/internal/html_coupled.h"
 #include "reports/internal/html_phase_plane.h"
 #include "reports/internal/html_witness.h"
 #include "reports/internal/report_view.h"
@@ -81,6 +82,12 @@ std::string MetricsInline(const Json* metrics) {
 }
 
 std::string ConflictSummary(const AnalysisView& a) {
+  if (a.coupled) {
+    std::string s;
+    for (const internal::SubsetMember& m : internal::ConflictingSubset(*a.witness))
+      s += (s.empty() ? "" : " with ") + Code(m.constraint);
+    return s.empty() ? "\xE2\x80\x94" : s;
+  }
   const Json* crossing = Find(a.witness, "crossing");
   const std::optional<std::string> lo =
       crossing ? Text(*crossing, "lower_bound_constraint") : std::nullopt;
@@ -204,6 +211,39 @@ std::string ConflictTable(const Json& crossing) {
   return s + "</table>";
 }
 
+// The conflicting subset of a coupled witness with config lines and Farkas multipliers, and
+// the margin of the admissible set at the final state.
+std::string SubsetTable(const Json& witness) {
+  const std::vector<internal::SubsetMember> subset = internal::ConflictingSubset(witness);
+  if (subset.empty()) return Missing("The witness names no conflicting subset.");
+  std::string s =
+      "<p>These constraints admit no common control at the final state of the witness:</p>"
+      "<table class=\"conflict subset\"><tr><th>constraint</th><th>where</th><th>Farkas "
+      "multiplier</th></tr>";
+  for (const internal::SubsetMember& m : subset)
+    s += "<tr><td>" + Code(m.constraint) + "</td><td class=\"where\">" +
+         (m.where.empty() ? std::string("(no config line)") : Html(m.where)) + "</td><td>" +
+         (m.multiplier.empty() ? std::string("(not given)") : Html(m.multiplier)) + "</td></tr>";
+  const Json* crossing = Find(witness, "crossing");
+  if (std::optional<double> margin =
+          crossing ? Number(*crossing, "margin_rad_per_s") : std::nullopt)
+    s += "<tr><th>margin</th><td colspan=\"2\">" + Short(*margin) +
+         " rad/s: the admissible set is " + (*margin < 0 ? "empty" : "not empty") + "</td></tr>";
+  return s + "</table>";
+}
+
+std::string CoupledBestEffort(const Json& witness) {
+  const Json* best = Find(witness, "best_effort");
+  const std::optional<double> d = best ? Number(*best, "min_distance_m") : std::nullopt;
+  if (!d) return "";
+  std::string s = "<p class=\"best-effort\">Best effort from the final state (" +
+                  Html(Text(*best, "description"), "braking") +
+                  "): the smallest distance of the pair is " + Short(*d) + " m";
+  if (std::optional<double> steps = Number(*best, "steps"))
+    s += " within " + Short(*steps) + " steps";
+  return s + ".</p>";
+}
+
 std::string BestEffort(const Json& witness) {
   const Json* best = Find(witness, "best_effort");
   const std::optional<double> over = best ? Number(*best, "max_overshoot_rad") : std::nullopt;
@@ -222,6 +262,8 @@ std::string Findings(const AnalysisView& a) {
     s += a.evidence == "falsified"
              ? Missing("The evidence is \"falsified\" but the report carries no witness.")
              : "<p class=\"none\">No witness: nothing was falsified.</p>";
+  } else if (a.coupled) {
+    s += SubsetTable(*a.witness) + CoupledBestEffort(*a.witness);
   } else {
     const Json* crossing = FindObject(*a.witness, "crossing");
     s += crossing == nullptr ? Missing("The witness names no crossing constraints.")
@@ -262,6 +304,46 @@ std::string WitnessDetails(const AnalysisView& a) {
   return s;
 }
 
+// A coupled state: the pair's distance and speeds, then every joint's q, q̇, q̈.
+std::string CoupledStateText(const AnalysisView& a, const Json* state) {
+  if (state == nullptr || !state->is_object()) return "(not given)";
+  const auto number = [&](const std::string& key) {
+    return Significant(Number(*state, key).value_or(std::nan("")), internal::kCaptionDigits);
+  };
+  std::string s;
+  if (Find(*state, "distance_m") != nullptr)
+    s += "d = " + number("distance_m") + " m, approach speed " + number("approach_speed_m_per_s") +
+         " m/s (allowed " + number("allowed_approach_speed_m_per_s") + " m/s, absorbable " +
+         number("absorbable_speed_m_per_s") + " m/s)<br>";
+  for (const std::string& j : a.coupled->joints)
+    s += Html(j) + ": q = " + number(internal::JointPositionKey(j)) +
+         " rad, q\xCC\x87 = " + number(internal::JointVelocityKey(j)) +
+         " rad/s, q\xCC\x88 = " + number(internal::JointAccelerationKey(j)) + " rad/s\xC2\xB2<br>";
+  return s;
+}
+
+std::string CoupledWitnessDetails(const AnalysisView& a) {
+  const Json& w = *a.witness;
+  const internal::CoupledWitnessData& c = *a.coupled;
+  std::string s = "<tr><th>witness</th><td>pair " + Html(Text(w, "pair"), "(not given)") + ", " +
+                  std::to_string(c.joints.size()) + " joints, " +
+                  std::to_string(c.distance.size()) + " states, " +
+                  std::to_string(internal::CoupledSteps(w)) + " controls</td></tr>";
+  if (std::optional<std::string> strategy = Text(w, "strategy"))
+    s += "<tr><th>strategy</th><td>" + Html(*strategy) + "</td></tr>";
+  const Json& states = internal::Array(w, "states");
+  s += "<tr><th>initial state</th><td>" +
+       CoupledStateText(a, states.empty() ? Find(w, "initial_state") : &states.front()) +
+       "</td></tr>";
+  s += "<tr><th>final state</th><td>" +
+       CoupledStateText(a, states.empty() ? Find(w, "final_state") : &states.back()) + "</td></tr>";
+  if (std::optional<bool> ivs = internal::Bool(w, "initial_state_is_ivs"))
+    s += "<tr><th>initial state already empty</th><td>" + YesNo(*ivs) + "</td></tr>";
+  if (std::optional<bool> replayed = internal::Bool(w, "replayed"))
+    s += "<tr><th>replayed</th><td>" + YesNo(*replayed) + "</td></tr>";
+  return s;
+}
+
 std::string Details(const AnalysisView& a) {
   std::string s = "<div class=\"details\"><h3>Details</h3><table class=\"details\">";
   const std::vector<std::string> constraints = Texts(*a.node, "constraints");
@@ -271,11 +353,16 @@ std::string Details(const AnalysisView& a) {
   s += "</td></tr>";
   for (const auto& [key, value] : SortedMetrics(Find(*a.node, "metrics")))
     s += "<tr><th>" + Code(key) + "</th><td>" + value + "</td></tr>";
-  if (a.witness != nullptr) s += WitnessDetails(a);
+  if (a.coupled) {
+    s += CoupledWitnessDetails(a);
+  } else if (a.witness != nullptr) {
+    s += WitnessDetails(a);
+  }
   return s + "</table></div>";
 }
 
-// The phase plane and the witness over time of a joint analysis; notes on what is not drawn.
+// The phase plane and the witness over time of a joint analysis, the witness over time of a
+// coupled one; notes on what is not drawn.
 std::string Plots(const AnalysisView& a, std::vector<std::string>* notes) {
   const bool joint_kind =
       a.kind ? *a.kind == "joint_compatibility" : (a.series || a.limits || a.phase_plane);
@@ -289,6 +376,12 @@ std::string Plots(const AnalysisView& a, std::vector<std::string>* notes) {
       plots += "<h3>Witness over time</h3>" + internal::WitnessOverTime(a, notes);
     } else if (a.witness != nullptr) {
       notes->push_back("The witness has no states: no time series.");
+    }
+  } else if (a.kind && *a.kind == "coupled_compatibility") {
+    if (a.coupled) {
+      plots += "<h3>Witness over time</h3>" + internal::CoupledOverTime(a, notes);
+    } else {
+      notes->push_back("No witness: nothing of this coupled analysis to plot.");
     }
   } else if (a.kind) {
     notes->push_back("No plot for analyses of kind \"" + *a.kind + "\" yet.");
@@ -381,14 +474,16 @@ svg .empty-interval circle { fill: #b00020; }
 footer { margin-top: 40px; color: #666; font-size: 0.85em; }
 )css";
 
-std::string Page(const std::string& title, const std::string& body) {
+// `extra_style`: rules appended to the style sheet (empty for a page of joint analyses only).
+std::string Page(const std::string& title, const std::string& body,
+                 const std::string& extra_style = "") {
   // The policy makes the browser refuse, and log, any load the page might attempt.
   return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
          "style-src 'unsafe-inline'\">"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
          "<title>" +
-         title + "</title><style>" + kStyle + "</style></head><body>" + body +
+         title + "</title><style>" + kStyle + extra_style + "</style></head><body>" + body +
          "<footer>Rendered by ccert from report.json. Self-contained: no script, no network. "
          "Regions marked \xE2\x80\x9C"
          "continuous braking bound\xE2\x80\x9D are computed here "
@@ -421,7 +516,9 @@ std::string RenderHtmlReport(std::string_view report_json) {
   for (const AnalysisView& a : analyses) body += AnalysisSection(a);
   const std::string title = "ccert " + Html(Text(report, "case"), "report") + ": " +
                             Html(Text(report, "verdict"), "no verdict");
-  return Page(title, body);
+  const bool any_coupled = std::any_of(analyses.begin(), analyses.end(),
+                                       [](const AnalysisView& a) { return a.coupled.has_value(); });
+  return Page(title, body, any_coupled ? internal::kCoupledStyle : "");
 }
 
 }  // namespace ccert::reports

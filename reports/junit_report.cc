@@ -35,13 +35,60 @@ std::string StateText(const Json* state) {
          " rad/s, qdd = " + v("qdd_rad_per_s2") + " rad/s^2";
 }
 
+std::string Value(const Json* state, const std::string& key, const char* unit) {
+  const std::optional<double> x = state ? Number(*state, key) : std::nullopt;
+  return (x ? Short(*x) : std::string("?")) + " " + unit;
+}
+
+// The conflicting subset of a coupled witness as "A (where), B (where)".
+std::string SubsetText(const Json& witness) {
+  std::string s;
+  for (const internal::SubsetMember& m : internal::ConflictingSubset(witness))
+    s += (s.empty() ? "" : ", ") + m.constraint + (m.where.empty() ? "" : " (" + m.where + ")");
+  return s;
+}
+
+// The witness of a coupled analysis: its conflicting subset, the pair and its geometry at the
+// final state, every joint's final state, and the best effort.
+void CoupledWitness(std::ostringstream& o, const Json& w) {
+  const std::vector<internal::SubsetMember> subset = internal::ConflictingSubset(w);
+  if (!subset.empty()) {
+    o << "conflicting constraints (no common control at the final state):\n";
+    for (const internal::SubsetMember& m : subset)
+      o << "  " << m.constraint << (m.where.empty() ? "" : " (" + m.where + ")")
+        << (m.multiplier.empty() ? "" : ", Farkas multiplier " + m.multiplier) << "\n";
+  }
+  if (const Json* c = Find(w, "crossing"))
+    if (const std::optional<double> x = Number(*c, "margin_rad_per_s"))
+      o << "  margin " << Short(*x) << " rad/s\n";
+  o << "witness";
+  if (const std::string pair = String(w, "pair"); !pair.empty()) o << " on pair " << pair;
+  o << ": " << internal::CoupledSteps(w) << " steps\n";
+  const Json& states = Array(w, "states");
+  const Json* last = states.empty() ? Find(w, "final_state") : &states.back();
+  o << "  final: distance " << Value(last, "distance_m", "m") << ", approach speed "
+    << Value(last, "approach_speed_m_per_s", "m/s") << ", allowed approach speed "
+    << Value(last, "allowed_approach_speed_m_per_s", "m/s") << ", absorbable speed "
+    << Value(last, "absorbable_speed_m_per_s", "m/s") << "\n";
+  for (const std::string& j : internal::CoupledJoints(w))
+    o << "  " << j << ": q = " << Value(last, internal::JointPositionKey(j), "rad")
+      << ", qd = " << Value(last, internal::JointVelocityKey(j), "rad/s")
+      << ", qdd = " << Value(last, internal::JointAccelerationKey(j), "rad/s^2") << "\n";
+  if (const Json* best = Find(w, "best_effort"))
+    if (const std::optional<double> d = Number(*best, "min_distance_m"))
+      o << "  braking from the final state, the pair's smallest distance is " << Short(*d)
+        << " m\n";
+}
+
 // The plain-text body of a failure or error: what a CI log or test-report view shows.
 std::string Body(const Json& a) {
   std::ostringstream o;
   o << String(a, "verdict", "unknown") << " (" << String(a, "evidence", "unknown evidence")
     << ")\n";
   if (const std::string reason = String(a, "reason"); !reason.empty()) o << reason << "\n";
-  if (const Json* w = Find(a, "witness")) {
+  if (const Json* w = Find(a, "witness"); w != nullptr && internal::IsCoupled(a)) {
+    CoupledWitness(o, *w);
+  } else if (w != nullptr) {
     if (const Json* c = Find(*w, "crossing")) {
       o << "conflicting constraints:\n";
       for (const internal::CrossingBound& b : internal::CrossingBounds(*c))
@@ -69,6 +116,19 @@ std::string Body(const Json& a) {
   return o.str();
 }
 
+// The one-line message of a failure or error: the verdict and the reason; for a coupled witness
+// also the pair, the steps and the conflicting subset (a test-report view often shows only it).
+std::string Message(const Json& a, const std::string& verdict) {
+  std::string m = verdict + ": " + String(a, "reason");
+  const Json* w = Find(a, "witness");
+  if (w == nullptr || !internal::IsCoupled(a)) return m;
+  m += " (witness on pair " + String(*w, "pair", "?") + ": " +
+       std::to_string(internal::CoupledSteps(*w)) + " steps";
+  if (const std::string subset = SubsetText(*w); !subset.empty())
+    m += "; conflicting subset: " + subset;
+  return m + ")";
+}
+
 struct Counts {
   int tests = 0, failures = 0, errors = 0;
 };
@@ -91,7 +151,7 @@ std::string Testcase(const Json& a, const std::string& case_name, Counts* counts
   const std::string element = failure ? "failure" : "error";
   (failure ? counts->failures : counts->errors) += 1;
   return s + ">\n      <" + element + " type=\"" + Xml(verdict) + "\" message=\"" +
-         Xml(verdict + ": " + String(a, "reason")) + "\">" + Xml(Body(a), false) + "</" + element +
+         Xml(Message(a, verdict)) + "\">" + Xml(Body(a), false) + "</" + element +
          ">\n    </testcase>\n";
 }
 

@@ -75,6 +75,7 @@ std::string KeyMetric(const Json& analysis) {
       "min_margin_proved_lower_bound_rad_per_s",
       "min_margin_rad_per_s",
       "min_margin_sampled_rad_per_s",
+      "margin_rad_per_s",  // coupled analyses: the Chebyshev margin at the witness's end
   };
   const Json* metrics = Find(analysis, "metrics");
   if (metrics == nullptr) return "—";
@@ -159,6 +160,79 @@ void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_n
   o << "\n";
 }
 
+// A number of a coupled state with its unit, or "?" when absent.
+std::string Quantity(const Json& state, std::string_view key, std::string_view unit) {
+  const std::optional<double> v = Number(state, key);
+  return (v ? Short(*v) : std::string("?")) + " " + std::string(unit);
+}
+
+// The witness of a coupled analysis: the pair, the steps, the geometry at the final state, the
+// conflicting subset with its Farkas multipliers, and every joint's final state.
+void WriteCoupledWitness(std::ostringstream& o, const Json& w, const std::string& csv_name) {
+  const std::string pair = String(w, "pair");
+  const size_t steps = internal::CoupledSteps(w);
+  o << "**Witness**";
+  if (internal::Bool(w, "replayed").value_or(false)) o << " (replayed)";
+  if (!pair.empty()) o << " on pair " << Code(pair);
+  o << ": " << steps << " admissible steps";
+  const std::string strategy = String(w, "strategy");
+  if (!strategy.empty()) o << " (" << Text(strategy) << ")";
+  o << ".\n\n";
+
+  const Json& states = Array(w, "states");
+  const Json* final_state = states.empty() ? Find(w, "final_state") : &states.back();
+  if (final_state != nullptr) {
+    o << "At the final state (step " << steps << "): distance "
+      << Quantity(*final_state, "distance_m", "m") << " · approach speed "
+      << Quantity(*final_state, "approach_speed_m_per_s", "m/s") << " · allowed approach speed "
+      << Quantity(*final_state, "allowed_approach_speed_m_per_s", "m/s")
+      << " · absorbable in one step " << Quantity(*final_state, "absorbable_speed_m_per_s", "m/s");
+    if (const std::optional<double> margin = Number(*final_state, "margin_rad_per_s"))
+      o << " · margin " << Short(*margin) << " rad/s" << (*margin < 0 ? " (empty)" : "");
+    o << ".\n\n";
+  }
+
+  const std::vector<internal::SubsetMember> subset = internal::ConflictingSubset(w);
+  if (!subset.empty()) {
+    o << "**Conflicting constraints** (these constraints admit no common control at the final "
+         "state of the witness):\n\n";
+    for (const internal::SubsetMember& m : subset) {
+      o << "- " << Code(m.constraint);
+      if (!m.where.empty()) o << " at " << Code(m.where);
+      if (!m.multiplier.empty()) o << ", Farkas multiplier " << Code(m.multiplier);
+      o << "\n";
+    }
+    o << "\n";
+  }
+
+  const std::vector<std::string> joints = internal::CoupledJoints(w);
+  if (final_state != nullptr && !joints.empty()) {
+    o << "| final state (step " << steps << ") | q [rad] | q̇ [rad/s] | q̈ [rad/s²] |\n"
+      << "|---|---|---|---|\n";
+    for (const std::string& j : joints)
+      o << "| " << Code(j) << " | " << StateCell(*final_state, internal::JointPositionKey(j))
+        << " | " << StateCell(*final_state, internal::JointVelocityKey(j)) << " | "
+        << StateCell(*final_state, internal::JointAccelerationKey(j)) << " |\n";
+    o << "\n";
+  }
+
+  if (internal::Bool(w, "initial_state_is_ivs").value_or(false))
+    o << "- The initial state already has an empty admissible set.\n";
+  if (const Json* best = Find(w, "best_effort")) {
+    if (const std::optional<double> d = Number(*best, "min_distance_m")) {
+      o << "- Best effort from the final state";
+      if (const std::string how = String(*best, "description"); !how.empty())
+        o << " (" << Text(how) << ")";
+      o << ": the smallest distance of the pair is " << Short(*d) << " m";
+      if (const std::optional<double> n = Number(*best, "steps"))
+        o << " (" << Short(*n) << " steps)";
+      o << (*d < 0 ? "; below 0 the link and the obstacle overlap" : "") << ".\n";
+    }
+  }
+  if (!csv_name.empty()) o << "- Every step: " << Code(csv_name) << ".\n";
+  o << "\n";
+}
+
 void WriteJoint(std::ostringstream& o, const Json& joint) {
   struct Row {
     const char* symbol;
@@ -223,8 +297,12 @@ void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_
   const std::string reason = String(a, "reason");
   if (!reason.empty()) o << Text(reason) << "\n\n";
   if (const Json* w = Find(a, "witness")) {
-    if (const Json* crossing = Find(*w, "crossing")) WriteConflict(o, *crossing);
-    WriteWitness(o, *w, csv_name);
+    if (internal::IsCoupled(a)) {
+      WriteCoupledWitness(o, *w, csv_name);
+    } else {
+      if (const Json* crossing = Find(*w, "crossing")) WriteConflict(o, *crossing);
+      WriteWitness(o, *w, csv_name);
+    }
   }
   if (const Json* joint = Find(a, "joint")) WriteJoint(o, *joint);
   WriteMetrics(o, a);

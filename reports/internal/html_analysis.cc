@@ -45,6 +45,30 @@ std::optional<WitnessData> ReadSeries(const Json& witness) {
   return w;
 }
 
+CoupledWitnessData ReadCoupled(const Json& witness) {
+  CoupledWitnessData w;
+  w.pair = String(witness, "pair");
+  w.joints = CoupledJoints(witness);
+  const Json& states = Array(witness, "states");
+  const auto column = [&](const std::string& key) {
+    std::vector<double> out;
+    for (const Json& s : states) out.push_back(Number(s, key).value_or(kNaN));
+    return out;
+  };
+  for (const std::string& j : w.joints) {
+    w.q.push_back(column(JointPositionKey(j)));
+    w.qd.push_back(column(JointVelocityKey(j)));
+    w.qdd.push_back(column(JointAccelerationKey(j)));
+    w.u.push_back(NumbersOrNaN(witness, JointControlsKey(j)));
+  }
+  w.distance = column("distance_m");
+  w.approach = column("approach_speed_m_per_s");
+  w.allowed = column("allowed_approach_speed_m_per_s");
+  w.absorbable = column("absorbable_speed_m_per_s");
+  w.margin = column("margin_rad_per_s");
+  return w;
+}
+
 // A curve with at least one point; its two arrays cut to the shorter.
 std::optional<PhaseCurveData> ReadCurve(const Json& plane, std::string_view key) {
   const Json* c = Find(plane, key);
@@ -94,7 +118,11 @@ AnalysisView ReadAnalysis(const Json& a, size_t index) {
   }
   if (const Json* w = FindObject(a, "witness")) {
     out.witness = w;
-    out.series = ReadSeries(*w);
+    if (IsCoupled(a)) {
+      out.coupled = ReadCoupled(*w);
+    } else {
+      out.series = ReadSeries(*w);
+    }
     if (!out.joint_name) out.joint_name = Text(*w, "joint");
   }
   out.phase_plane = ReadPhasePlane(a);

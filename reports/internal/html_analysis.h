@@ -30,6 +30,18 @@ struct WitnessData {
   std::vector<double> u;                         // per control u_0 … u_{N−1}
 };
 
+/// The witness of a coupled analysis (kind "coupled_compatibility"): every joint's trace under
+/// its per-joint keys, and the pair's geometry at every state.
+struct CoupledWitnessData {
+  std::string pair;                 // witness.pair, e.g. "(body3, block)"
+  std::vector<std::string> joints;  // in the order of initial_state
+  /// Per joint (outer, as `joints`): q [rad], q̇ [rad/s], q̈ [rad/s²] per state σ_0 … σ_N, and
+  /// the controls u_0 … u_{N−1} [rad/s]; NaN where absent.
+  std::vector<std::vector<double>> q, qd, qdd, u;
+  /// Per state [m, m/s, m/s, m/s, rad/s]; NaN where absent.
+  std::vector<double> distance, approach, allowed, absorbable, margin;
+};
+
 /// A phase_plane curve: q_rad against qd_rad_per_s, point by point.
 struct PhaseCurveData {
   std::vector<double> q, qd;  // of equal length; NaN where the report has no number
@@ -52,9 +64,10 @@ struct AnalysisView {
   std::string name, verdict, evidence;
   std::optional<std::string> kind, joint_name;
   std::optional<JointLimits> limits;
-  std::optional<double> dt;       // joint.dt_s [s]
-  const Json* witness = nullptr;  // the witness object, when there is one
-  std::optional<WitnessData> series;
+  std::optional<double> dt;                   // joint.dt_s [s]
+  const Json* witness = nullptr;              // the witness object, when there is one
+  std::optional<WitnessData> series;          // a joint witness
+  std::optional<CoupledWitnessData> coupled;  // a coupled witness instead
   std::optional<PhasePlaneData> phase_plane;
 };
 

@@ -124,4 +124,55 @@ const Json& Array(const Json& j, std::string_view key) {
   return v != nullptr && v->is_array() ? *v : kEmpty;
 }
 
+bool IsCoupled(const Json& analysis) { return String(analysis, "kind") == "coupled_compatibility"; }
+
+std::vector<SubsetMember> ConflictingSubset(const Json& witness) {
+  std::vector<SubsetMember> out;
+  for (const Json& m : Array(witness, "conflicting_subset")) {
+    std::string constraint = String(m, "constraint");
+    if (constraint.empty()) continue;
+    out.push_back({std::move(constraint), String(m, "where"), String(m, "farkas_multiplier")});
+  }
+  return out;
+}
+
+std::vector<std::string> CoupledJoints(const Json& witness) {
+  const Json* state = FindObject(witness, "initial_state");
+  if (state == nullptr) {
+    const Json& states = Array(witness, "states");
+    if (!states.empty() && states.front().is_object()) state = &states.front();
+  }
+  std::vector<std::string> out;
+  if (state == nullptr) return out;
+  constexpr std::string_view kPrefix = "q_", kSuffix = "_rad";
+  for (const auto& item : state->items()) {
+    const std::string& key = item.key();
+    if (key.size() > kPrefix.size() + kSuffix.size() && key.rfind(kPrefix, 0) == 0 &&
+        key.compare(key.size() - kSuffix.size(), kSuffix.size(), kSuffix) == 0)
+      out.push_back(key.substr(kPrefix.size(), key.size() - kPrefix.size() - kSuffix.size()));
+  }
+  return out;
+}
+
+std::string JointPositionKey(std::string_view joint) { return "q_" + std::string(joint) + "_rad"; }
+std::string JointVelocityKey(std::string_view joint) {
+  return "qd_" + std::string(joint) + "_rad_per_s";
+}
+std::string JointAccelerationKey(std::string_view joint) {
+  return "qdd_" + std::string(joint) + "_rad_per_s2";
+}
+std::string JointControlsKey(std::string_view joint) {
+  return "controls_" + std::string(joint) + "_rad_per_s";
+}
+
+size_t CoupledSteps(const Json& witness) {
+  const std::vector<std::string> joints = CoupledJoints(witness);
+  if (!joints.empty()) {
+    const Json* controls = Find(witness, JointControlsKey(joints.front()));
+    if (controls != nullptr && controls->is_array()) return controls->size();
+  }
+  const size_t states = Array(witness, "states").size();
+  return states == 0 ? 0 : states - 1;
+}
+
 }  // namespace ccert::reports::internal

@@ -4,6 +4,7 @@
 // (uses nlohmann-json).
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -79,5 +80,32 @@ std::vector<CrossingBound> CrossingBounds(const Json& crossing);
 
 /// The array member `key`, or an empty array.
 const Json& Array(const Json& j, std::string_view key);
+
+/// An analysis of kind "coupled_compatibility" (rows over several joints or the geometry):
+/// its witness names a (link, obstacle) "pair", its states hold every joint's q, q̇, q̈ under
+/// per-joint keys, and its conflict is a subset of rows with Farkas multipliers.
+bool IsCoupled(const Json& analysis);
+
+/// One row of a coupled witness's conflicting_subset.
+struct SubsetMember {
+  std::string constraint;  // its label, e.g. "F_O(body3, block)"
+  std::string where;       // "FILE:LINE" in the case file; empty when not given
+  std::string multiplier;  // the exact Farkas multiplier "p/q"; empty when not given
+};
+/// The members of witness.conflicting_subset; an entry without a constraint label is left out.
+std::vector<SubsetMember> ConflictingSubset(const Json& witness);
+
+/// The joints of a coupled witness, in the order of its initial_state keys "q_<joint>_rad"
+/// (falling back to the first state's).
+std::vector<std::string> CoupledJoints(const Json& witness);
+/// The per-joint keys of a coupled witness: "q_<joint>_rad", "qd_<joint>_rad_per_s",
+/// "qdd_<joint>_rad_per_s2" in a state, "controls_<joint>_rad_per_s" for the controls.
+std::string JointPositionKey(std::string_view joint);
+std::string JointVelocityKey(std::string_view joint);
+std::string JointAccelerationKey(std::string_view joint);
+std::string JointControlsKey(std::string_view joint);
+/// The number of controls of a coupled witness: the length of its first joint's controls
+/// array, or one less than its states when it has none.
+size_t CoupledSteps(const Json& witness);
 
 }  // namespace ccert::reports::internal

@@ -15,6 +15,7 @@
 namespace ccert::reports {
 namespace {
 
+using testing::Coupled;
 using testing::Falsified;
 using testing::Proved;
 using testing::WithJointFields;
@@ -108,6 +109,52 @@ TEST(CsvTraces, TheColumnsAreThoseOfTheTraceWhateverTheyAre) {
                                       "u_j1_rad_per_s", "margin_rad_per_s"}));
   EXPECT_EQ(rows[1], (std::vector<std::string>{"0", "", "0", "1", "0.25", "-0.25", "0.125"}));
   EXPECT_EQ(rows[2], (std::vector<std::string>{"1", "", "0.5", "1.5", "", "", "-0.5"}));
+}
+
+TEST(CsvTraces, ACoupledWitnessHasEveryJointsColumnsAndIsNamedAfterItsPair) {
+  const analyzer::CheckReport report = Coupled();
+  const std::vector<CsvTrace> traces = RenderWitnessCsvs(FormatJsonReport(report));
+  ASSERT_EQ(traces.size(), 1u);  // the proved joint analysis has no witness
+  EXPECT_EQ(traces[0].file_name, "witness_body3_block.csv");
+  const auto rows = Rows(traces[0].text);
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{
+                         "step",
+                         "t_s",
+                         "q_joint1_rad",
+                         "qd_joint1_rad_per_s",
+                         "qdd_joint1_rad_per_s2",
+                         "q_joint2_rad",
+                         "qd_joint2_rad_per_s",
+                         "qdd_joint2_rad_per_s2",
+                         "q_joint3_rad",
+                         "qd_joint3_rad_per_s",
+                         "qdd_joint3_rad_per_s2",
+                         "u_joint1_rad_per_s",
+                         "u_joint2_rad_per_s",
+                         "u_joint3_rad_per_s",
+                         "distance_m",
+                         "approach_speed_m_per_s",
+                         "allowed_approach_speed_m_per_s",
+                         "absorbable_speed_m_per_s",
+                         "margin_rad_per_s",
+                     }));
+  const analyzer::WitnessReport& w = *report.analyses[1].witness;
+  for (size_t k = 0; k < 4; ++k) {
+    const std::vector<std::string>& r = rows[k + 1];
+    ASSERT_EQ(r.size(), 19u) << k;
+    EXPECT_EQ(r[0], std::to_string(k));
+    EXPECT_EQ(r[1], "");  // a coupled analysis has no "joint": {"dt_s"}
+    for (size_t i = 0; i < 9; ++i) EXPECT_EQ(Read(r[2 + i]), w.states[i].values[k]) << k << i;
+    for (size_t i = 0; i < 3; ++i) {
+      if (k < 3)
+        EXPECT_EQ(Read(r[11 + i]), w.controls[i].values[k]) << k << i;
+      else
+        EXPECT_EQ(r[11 + i], "");
+    }
+    for (size_t i = 0; i < 5; ++i) EXPECT_EQ(Read(r[14 + i]), w.annotations[i].values[k]) << k << i;
+  }
+  EXPECT_EQ(rows[4][18], "-0.0121");
 }
 
 TEST(CsvTraces, NonFiniteValuesAreSpelledOut) {

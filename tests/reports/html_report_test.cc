@@ -20,6 +20,8 @@
 #include <nlohmann/json.hpp>
 
 #include "reports/internal/svg_plot.h"
+#include "reports/json_report.h"
+#include "tests/reports/report_samples.h"
 
 namespace ccert::reports {
 namespace {
@@ -391,6 +393,97 @@ TEST(HtmlReport, NotesDistanceDataItDoesNotPlotYet) {
             std::string::npos);
   EXPECT_NE(html.find("The witness carries distances; this page does not plot them yet."),
             std::string::npos);
+}
+
+// ---- A coupled analysis (kind coupled_compatibility): a pair, every joint, no phase plane.
+
+const std::string& CoupledHtml() {
+  static const std::string html = RenderHtmlReport(FormatJsonReport(testing::Coupled()));
+  return html;
+}
+
+// The number of points of SVG path data "M x y L x y …".
+size_t PathPoints(const std::string& d) {
+  return d.empty() ? 0 : 1 + static_cast<size_t>(std::count(d.begin(), d.end(), 'L'));
+}
+
+// The path data of the path with data-item `item` in `svg`, or "".
+std::string PathOf(const std::string& svg, const std::string& item) {
+  return Attribute(TagWith(svg, "data-item=\"" + item + "\" d=\""), "d");
+}
+
+TEST(HtmlReport, NamesTheConflictingSubsetOfACoupledWitnessWithMultipliers) {
+  const std::string& html = CoupledHtml();
+  const std::string section =
+      Element(html, "<section class=\"analysis tone-bad\" id=\"analysis-1\"", "</section>");
+  ASSERT_FALSE(section.empty()) << html;
+  EXPECT_NE(section.find("data-kind=\"coupled_compatibility\""), std::string::npos);
+  for (const char* expected :
+       {"These constraints admit no common control at the final state of the witness:",
+        "<tr><td><code>F_O(body3, block)</code></td><td class=\"where\">cases/coupled.yaml:33"
+        "</td><td>1/3</td></tr>",
+        "<tr><td><code>F_A(joint2, lower)</code></td><td class=\"where\">cases/coupled.yaml:32"
+        "</td><td>2/3</td></tr>",
+        "-0.0121 rad/s: the admissible set is empty",
+        "the smallest distance of the pair is -0.003 m within 240 steps",
+        "<tr><th>witness</th><td>pair (body3, block), 3 joints, 4 states, 3 controls</td></tr>",
+        "joint2: q = 0.285 rad, q\xCC\x87 = -0.75 rad/s"})
+    EXPECT_NE(section.find(expected), std::string::npos) << expected << "\n---\n" << section;
+  // The summary row names the subset; no joint-only table or phase plane.
+  EXPECT_NE(html.find("<code>F_O(body3, block)</code> with <code>F_A(joint2, lower)</code>"),
+            std::string::npos);
+  for (const char* absent :
+       {"lower bound on u", "No plot for analyses of kind", "phase-plane", "(not given)"})
+    EXPECT_EQ(section.find(absent), std::string::npos) << absent;
+}
+
+TEST(HtmlReport, PlotsACoupledWitnessDistanceSpeedsAndEveryJointOverTime) {
+  const std::string& html = CoupledHtml();
+  const std::string distance =
+      Element(html, "<svg class=\"time-series\" id=\"series-1-distance\"", "</svg>");
+  ASSERT_FALSE(distance.empty()) << html;
+  EXPECT_NE(distance.find("data-pair=\"(body3, block)\""), std::string::npos);
+  EXPECT_EQ(PathPoints(PathOf(distance, "distance")), 4u) << distance;
+  EXPECT_NE(distance.find("class=\"limit-line\""), std::string::npos);  // contact, d = 0
+  // δt is inferred from q(k+1) = q(k) + u(k) δt and said so on the axis.
+  EXPECT_NE(distance.find("t = step \xC3\x97 \xCE\xB4t [s], \xCE\xB4t = 0.01 s inferred from q "
+                          "and u"),
+            std::string::npos);
+  // The distance falls: the last point is lower on the plot (larger SVG y) than the first.
+  const auto [x0, y0] = PathStart(PathOf(distance, "distance"));
+  EXPECT_EQ(x0, "79.8");  // t = 0: 70 + 510 × 0.0006 / 0.0312, [0, 0.03 s] padded by 2 %
+  const std::string d = PathOf(distance, "distance");
+  EXPECT_GT(std::stod(d.substr(d.rfind(' ') + 1)), std::stod(y0));
+
+  const std::string speeds =
+      Element(html, "<svg class=\"time-series\" id=\"series-1-speeds\"", "</svg>");
+  for (const char* item : {"approach", "allowed", "absorbable"})
+    EXPECT_EQ(PathPoints(PathOf(speeds, item)), 4u) << item << "\n" << speeds;
+  const std::string q = Element(html, "<svg class=\"time-series\" id=\"series-1-q\"", "</svg>");
+  const std::string u = Element(html, "<svg class=\"time-series\" id=\"series-1-u\"", "</svg>");
+  for (const char* joint : {"joint1", "joint2", "joint3"}) {
+    EXPECT_EQ(PathPoints(PathOf(q, std::string("q-") + joint)), 4u) << joint << "\n" << q;
+    EXPECT_EQ(PathPoints(PathOf(u, std::string("u-") + joint)), 3u) << joint << "\n" << u;
+    EXPECT_NE(q.find(std::string("<text x=\"32\" y=\"11\">q ") + joint + "</text>"),
+              std::string::npos);
+  }
+  EXPECT_NE(html.find("svg .coupled-joint-0 {"), std::string::npos);  // its style rules
+  EXPECT_EQ(html.find("No plot for analyses of kind"), std::string::npos);
+}
+
+TEST(HtmlReport, PlotsACoupledWitnessAgainstTheStepWhenNoPeriodFits) {
+  analyzer::CheckReport r = testing::Coupled();
+  r.analyses[1].witness->controls[0].values[1] = 7.0;  // q no longer follows u
+  const std::string html = RenderHtmlReport(FormatJsonReport(r));
+  const std::string distance =
+      Element(html, "<svg class=\"time-series\" id=\"series-1-distance\"", "</svg>");
+  EXPECT_NE(distance.find(">step</text>"), std::string::npos) << distance;
+  EXPECT_NE(html.find("the time series run against the step"), std::string::npos);
+}
+
+TEST(HtmlReport, AJointOnlyPageCarriesNoCoupledStyle) {
+  EXPECT_EQ(FixtureHtml().find("coupled"), std::string::npos);
+  EXPECT_EQ(RenderHtmlReport(JointReport().dump()).find("coupled"), std::string::npos);
 }
 
 TEST(HtmlReport, DecimatesLongWitnessesForDrawingOnly) {

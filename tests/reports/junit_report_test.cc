@@ -13,6 +13,7 @@
 namespace ccert::reports {
 namespace {
 
+using testing::Coupled;
 using testing::Falsified;
 using testing::FreshDir;
 using testing::Incomplete;
@@ -62,6 +63,34 @@ TEST(JunitReport, FailsFindingsAndPassesProofs) {
   EXPECT_NE(proved.find("<property name=\"certificate\" value=\"certificate.txt\"/>"),
             std::string::npos);
   EXPECT_EQ(falsified.find("certificate"), std::string::npos);
+}
+
+TEST(JunitReport, ACoupledFailureNamesThePairTheStepsAndTheConflictingSubset) {
+  const std::string xml = RenderJunitReport(FormatJsonReport(Coupled()));
+  EXPECT_NE(xml.find("tests=\"2\" failures=\"1\" errors=\"0\""), std::string::npos) << xml;
+  std::string message;
+  ASSERT_EQ(ParseWithPython(xml, "failure", "message", &message), 0) << message << "\n" << xml;
+  EXPECT_EQ(message,
+            "asb_required: after 3 admissible steps F_O(body3, block) and F_A(joint2, lower) "
+            "admit no common control (witness on pair (body3, block): 3 steps; conflicting "
+            "subset: F_O(body3, block) (cases/coupled.yaml:33), F_A(joint2, lower) "
+            "(cases/coupled.yaml:32))");
+  for (const char* body :
+       {"conflicting constraints (no common control at the final state):\n"
+        "  F_O(body3, block) (cases/coupled.yaml:33), Farkas multiplier 1/3\n"
+        "  F_A(joint2, lower) (cases/coupled.yaml:32), Farkas multiplier 2/3\n"
+        "  margin -0.0121 rad/s\n"
+        "witness on pair (body3, block): 3 steps\n"
+        "  final: distance 0.0004 m, approach speed 0.61 m/s, allowed approach speed 0.04 m/s, "
+        "absorbable speed 0.0043 m/s\n"
+        "  joint1: q = 0.03 rad, qd = 1.5 rad/s, qdd = 50 rad/s^2\n"
+        "  joint2: q = 0.285 rad, qd = -0.75 rad/s, qdd = -25 rad/s^2\n"
+        "  joint3: q = -0.197 rad, qd = 0.2 rad/s, qdd = 10 rad/s^2\n"
+        "  braking from the final state, the pair's smallest distance is -0.003 m\n"})
+    EXPECT_NE(xml.find(body), std::string::npos) << body << "\n---\n" << xml;
+  // Nothing of the joint witness's keys: no unknown state, no zero-step count.
+  for (const char* absent : {"q = ?", "0 steps", "bound on u"})
+    EXPECT_EQ(xml.find(absent), std::string::npos) << absent;
 }
 
 TEST(JunitReport, InconclusiveAndUnanalysedRowsAreErrors) {

@@ -13,6 +13,7 @@
 namespace ccert::reports {
 namespace {
 
+using testing::Coupled;
 using testing::Falsified;
 using testing::Incomplete;
 using testing::Proved;
@@ -78,6 +79,40 @@ TEST(MarkdownReport, ShowsTheConflictWitnessAndRecommendationsOfAFinding) {
            "**Warnings**\n\n- the witness saturates F_V\n",
        })
     EXPECT_NE(md.find(expected), std::string::npos) << expected << "\n---\n" << md;
+}
+
+TEST(MarkdownReport, ShowsACoupledWitnessByPairWithItsConflictingSubsetAndEveryJoint) {
+  const std::string md = RenderMarkdownReport(FormatJsonReport(Coupled()));
+  for (const char* expected : {
+           "| `coupled_compatibility` | `F_V(joint1)`, `F_A(joint2, lower)`, `F_O(body3, block)` "
+           "| falsified | ❌ asb_required | `margin_rad_per_s` = -0.0121 |\n",
+           "## Findings\n\n### ❌ `coupled_compatibility`: asb_required (falsified)\n",
+           "**Witness** (replayed) on pair `(body3, block)`: 3 admissible steps (approach "
+           "(body3, block) as fast as the constraints admit).\n\n",
+           "At the final state (step 3): distance 0.0004 m · approach speed 0.61 m/s · allowed "
+           "approach speed 0.04 m/s · absorbable in one step 0.0043 m/s · margin -0.0121 rad/s "
+           "(empty).\n\n",
+           "**Conflicting constraints** (these constraints admit no common control at the final "
+           "state of the witness):\n\n"
+           "- `F_O(body3, block)` at `cases/coupled.yaml:33`, Farkas multiplier `1/3`\n"
+           "- `F_A(joint2, lower)` at `cases/coupled.yaml:32`, Farkas multiplier `2/3`\n\n",
+           "| final state (step 3) | q [rad] | q̇ [rad/s] | q̈ [rad/s²] |\n"
+           "|---|---|---|---|\n"
+           "| `joint1` | 0.03 | 1.5 | 50 |\n"
+           "| `joint2` | 0.285 | -0.75 | -25 |\n"
+           "| `joint3` | -0.197 | 0.2 | 10 |\n\n",
+           "- Best effort from the final state (brake every joint at full rate from the final "
+           "state): the smallest distance of the pair is -0.003 m (240 steps); below 0 the link "
+           "and the obstacle overlap.\n",
+           "- Every step: `witness_body3_block.csv`.\n",
+           "**Recommendations**\n\n1. configure and verify an ASB (ASB1: full joint "
+           "deceleration)\n",
+       })
+    EXPECT_NE(md.find(expected), std::string::npos) << expected << "\n---\n" << md;
+  // No joint-witness table with empty cells, no crossing of two bounds.
+  for (const char* absent :
+       {"admissible u [rad/s]", "| |", "sets the lower bound", "Crossing:", "on joint"})
+    EXPECT_EQ(md.find(absent), std::string::npos) << absent << "\n---\n" << md;
 }
 
 TEST(MarkdownReport, ShowsTheAnnouncedJointLimitsAndLeavesOutNullOnes) {
