@@ -374,7 +374,12 @@ TEST(HtmlReport, NeverThrowsOnMalformedInput) {
         "\"inf\"}]}, \"metrics\": {\"m\": {\"nested\": [1]}}}]}",
         "{\"analyses\": [{\"joint\": {\"limits\": {\"q_min_rad\": 1e300, \"q_max_rad\": -1e300, "
         "\"qdd_min_rad_per_s2\": -1e-300}}, \"witness\": {\"states\": [{\"q_rad\": 1e308, "
-        "\"qd_rad_per_s\": -1e308}]}}]}"}) {
+        "\"qd_rad_per_s\": -1e308}]}}]}",
+        "{\"analyses\": [{\"kind\": \"coupled_compatibility\", \"witness\": {\"initial_state\": "
+        "{\"q_a_rad\": 1, \"q__rad\": 2}, \"states\": [1, {\"q_a_rad\": \"x\"}, []], "
+        "\"controls_a_rad_per_s\": \"no\", \"conflicting_subset\": [3, {\"constraint\": 4}], "
+        "\"crossing\": 2, \"best_effort\": []}}, {\"kind\": \"coupled_compatibility\", "
+        "\"witness\": {\"states\": []}}]}"}) {
     std::string html;
     EXPECT_NO_THROW(html = RenderHtmlReport(text)) << text;
     EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u) << text;
