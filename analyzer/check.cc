@@ -57,7 +57,7 @@ std::string FormatCheckSummary(const CheckReport& report) {
     for (const std::string& w : a.warnings) o << "    warning: " << w << "\n";
     for (const std::string& r : a.recommendations) o << "    recommendation: " << r << "\n";
   }
-  for (const std::string& n : report.not_analysed) o << "  not analysed (coupled): " << n << "\n";
+  for (const std::string& n : report.not_analysed) o << "  not analysed: " << n << "\n";
   return o.str();
 }
 

@@ -110,10 +110,9 @@ void ReportProved(const constraints::Case& loaded, const reachability::ZeroContr
   rep->evidence = Evidence::kProved;
   rep->metrics.push_back({"rows_checked", static_cast<double>(proof.rows.size())});
   rep->metrics.push_back({"proof_leaves", static_cast<double>(proof.leaves)});
-  rep->reason =
-      "proved by the witness control u = 0 (Prop. 2): every one of the " +
-      std::to_string(loaded.constraints.num_rows()) + " control rows admits u = 0 on " +
-      reachability::kZeroControlDomain + ", so the admissible set is never empty there";
+  rep->reason = "proved by the witness control u = 0 (Prop. 2): every one of the " +
+                std::to_string(loaded.constraints.num_rows()) + " control rows admits u = 0 on " +
+                reachability::kZeroControlDomain + ", so the admissible set is never empty there";
   rep->warnings.push_back(kValidityCaveat);
 }
 
@@ -126,9 +125,9 @@ void ReportFalsified(reachability::CoupledEvaluator& e, const reachability::Coup
   rep->evidence = Evidence::kFalsified;
   bool reformulable = false;
   for (const reachability::ConflictMember& m : w.exact.conflict)
-    reformulable = reformulable ||
-                   !ReformulationsOf(loaded.constraints.rows()[static_cast<size_t>(m.index)].builtin)
-                        .empty();
+    reformulable =
+        reformulable ||
+        !ReformulationsOf(loaded.constraints.rows()[static_cast<size_t>(m.index)].builtin).empty();
   rep->verdict = reformulable ? Verdict::kIncompatible : Verdict::kAsbRequired;
   rep->remedy = reformulable ? Remedy::kReformulation : Remedy::kNone;
   rep->metrics = {{"witness_steps", static_cast<double>(w.controls.size())},
@@ -144,7 +143,8 @@ void ReportFalsified(reachability::CoupledEvaluator& e, const reachability::Coup
                 "e-state where " +
                 Members(trace) + " admit no common control (exact, CGAL): " + trace.subject +
                 " is " + FormatNineDigits(last.distance) + " m from the obstacle, approaching at " +
-                FormatNineDigits(last.approach_speed) + " m/s, and one step of full deceleration "
+                FormatNineDigits(last.approach_speed) +
+                " m/s, and one step of full deceleration "
                 "absorbs only " +
                 FormatNineDigits(last.absorbable) + " m/s";
   if (!reformulable) {

@@ -121,8 +121,17 @@ Combined CombineVerdicts(const std::vector<AnalysisReport>& analyses, size_t not
                 (joints ? " coupled constraint rows were not analysed"
                         : " constraint rows were not analysed")};
   }
-  return {Verdict::kCertified, joints ? "every joint's constraint set is proved compatible"
-                                      : "every analysed constraint set is proved compatible"};
+  if (joints) return {Verdict::kCertified, "every joint's constraint set is proved compatible"};
+  // A certified verdict names the analyses it rests on (DESIGN.md §5).
+  std::vector<std::string> kinds;
+  for (const AnalysisReport& a : analyses)
+    if (std::find(kinds.begin(), kinds.end(), AnalysisKindName(a.kind)) == kinds.end())
+      kinds.push_back(AnalysisKindName(a.kind));
+  std::string rests_on;
+  for (size_t i = 0; i < kinds.size(); ++i)
+    rests_on += (i == 0 ? "" : i + 1 == kinds.size() ? " and " : ", ") + kinds[i];
+  return {Verdict::kCertified, "every constraint row is proved compatible, by " + rests_on +
+                                   " (each analysis' warnings say what its proof assumes)"};
 }
 
 }  // namespace ccert::analyzer

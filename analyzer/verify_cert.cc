@@ -46,13 +46,12 @@ int VerifyCertificate(const constraints::Case& c, const std::string& case_path,
         << "not cover the whole case:";
     for (const std::string& m : missing) out << " " << m << ";";
     if (!coverage.not_analysed.empty())
-      out << " " << coverage.not_analysed.size()
-          << " coupled constraint rows are outside joint proofs;";
+      out << " " << coverage.not_analysed.size() << " constraint rows no analysis covers;";
     out << " not certified\n";
     return kExitInconclusive;
   }
   out << "certificate " << certificate_path << ": valid; case " << c.name << " (" << hash
-      << ") is certified: every joint's constraint set is proved compatible\n";
+      << ") is certified: every constraint row is proved compatible by the proofs above\n";
   return kExitCertified;
 }
 

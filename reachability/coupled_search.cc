@@ -101,9 +101,8 @@ bool InstantSafe(const constraints::EStateValues<double>& checks) {
 }
 
 bool ConflictUsesBox(const ExactLpResult& exact) {
-  return std::any_of(exact.conflict.begin(), exact.conflict.end(), [](const ConflictMember& m) {
-    return m.kind != ConflictMember::Kind::kRow;
-  });
+  return std::any_of(exact.conflict.begin(), exact.conflict.end(),
+                     [](const ConflictMember& m) { return m.kind != ConflictMember::Kind::kRow; });
 }
 
 int StepsFromProblem(const constraints::EStateSchema& schema) {
@@ -233,7 +232,8 @@ RunOutcome ApproachRun(CoupledEvaluator* e, const RobotState& start, int pair, d
     if (!u || k == max_steps) return out;
     double change = 0.0;
     for (int j = 0; j < n; ++j)
-      change = std::max(change, std::abs((*u)[static_cast<size_t>(j)] - s.qd[static_cast<size_t>(j)]));
+      change =
+          std::max(change, std::abs((*u)[static_cast<size_t>(j)] - s.qd[static_cast<size_t>(j)]));
     stalled = (change < 1e-12 && w.samples.back().approach_speed <= 1e-12) ? stalled + 1 : 0;
     if (stalled > kStallSteps) return out;
     w.controls.push_back(*u);
@@ -344,8 +344,9 @@ CoupledSearchResult SearchCoupledWitness(CoupledEvaluator* evaluator,
   if (evaluator->Evaluate(start)) {
     std::vector<double> d0(pairs.size());
     for (int p : pairs) d0[static_cast<size_t>(p)] = evaluator->distance(p);
-    std::stable_sort(pairs.begin(), pairs.end(),
-                     [&d0](int a, int b) { return d0[static_cast<size_t>(a)] < d0[static_cast<size_t>(b)]; });
+    std::stable_sort(pairs.begin(), pairs.end(), [&d0](int a, int b) {
+      return d0[static_cast<size_t>(a)] < d0[static_cast<size_t>(b)];
+    });
   }
   const int total = static_cast<int>(pairs.size() * std::size(kLandings));
   for (double landing : kLandings) {
@@ -365,8 +366,8 @@ CoupledSearchResult SearchCoupledWitness(CoupledEvaluator* evaluator,
         const int conflict_pair = ConflictPair(*evaluator, *run.witness, pair);
         if (conflict_pair != pair) {
           AnnotateFor(evaluator, conflict_pair, &*run.witness);
-          run.witness->strategy += "; the conflicting obstacle row is that of " +
-                                   evaluator->PairLabel(conflict_pair);
+          run.witness->strategy +=
+              "; the conflicting obstacle row is that of " + evaluator->PairLabel(conflict_pair);
         }
         out.found = true;
         out.witness = std::move(*run.witness);
@@ -402,7 +403,8 @@ std::string ReplayCoupledWitness(CoupledEvaluator* evaluator, const CoupledWitne
       if (expected.q != s.q || expected.qd != s.qd || expected.qdd != s.qdd)
         return "state " + std::to_string(k) + " does not follow from the previous one";
     }
-    if (!evaluator->Evaluate(s)) return "the rows cannot be evaluated at state " + std::to_string(k);
+    if (!evaluator->Evaluate(s))
+      return "the rows cannot be evaluated at state " + std::to_string(k);
     if (!InstantSafe(evaluator->checks()))
       return "state " + std::to_string(k) + " violates an e-state constraint";
     if (k + 1 < witness.states.size()) {

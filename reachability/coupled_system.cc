@@ -37,8 +37,8 @@ struct CoupledEvaluator::Impl {
   model::KinematicsWorkspace kinematics;
   model::GeometryWorkspace geometry;
   model::DistanceResult distances;
-  Eigen::MatrixXd scene_rows;  // J_AB of every scene pair
-  std::vector<int> scene_pair;  // scene pair of each schema pair
+  Eigen::MatrixXd scene_rows;         // J_AB of every scene pair
+  std::vector<int> scene_pair;        // scene pair of each schema pair
   std::vector<double> distance, jab;  // schema order; jab is pairs × joints
   constraints::ControlRows<double> rows;
   constraints::EStateValues<double> checks;
@@ -68,11 +68,11 @@ model::LoadResult<CoupledEvaluator> CoupledEvaluator::Create(const constraints::
       if (scene_pairs[i].link == link && scene_pairs[i].obstacle == p.obstacle)
         found = static_cast<int>(i);
     if (found < 0) {
-      out.diagnostics.Error(
-          {loaded.file, 0, 0},
-          "internal: the pair (" + schema.link_names[static_cast<size_t>(p.link)] + ", " +
-              schema.obstacle_names[static_cast<size_t>(p.obstacle)] +
-              ") has no collision geometry in the scene");
+      out.diagnostics.Error({loaded.file, 0, 0},
+                            "internal: the pair (" +
+                                schema.link_names[static_cast<size_t>(p.link)] + ", " +
+                                schema.obstacle_names[static_cast<size_t>(p.obstacle)] +
+                                ") has no collision geometry in the scene");
       return out;
     }
     impl->scene_pair.push_back(found);
@@ -92,8 +92,7 @@ bool CoupledEvaluator::Evaluate(const RobotState& state) {
   Impl& m = *impl_;
   const size_t n = static_cast<size_t>(num_joints());
   for (size_t j = 0; j < n; ++j) {
-    if (!std::isfinite(state.q[j]) || !std::isfinite(state.qd[j]) ||
-        !std::isfinite(state.qdd[j]))
+    if (!std::isfinite(state.q[j]) || !std::isfinite(state.qd[j]) || !std::isfinite(state.qdd[j]))
       return false;
     m.q[static_cast<Eigen::Index>(j)] = state.q[j];
   }
@@ -121,9 +120,7 @@ bool CoupledEvaluator::Evaluate(const RobotState& state) {
 }
 
 const constraints::ControlRows<double>& CoupledEvaluator::rows() const { return impl_->rows; }
-const constraints::EStateValues<double>& CoupledEvaluator::checks() const {
-  return impl_->checks;
-}
+const constraints::EStateValues<double>& CoupledEvaluator::checks() const { return impl_->checks; }
 double CoupledEvaluator::distance(int pair) const {
   return impl_->distance[static_cast<size_t>(pair)];
 }

@@ -41,13 +41,15 @@ inline bool SafeForResidual(double result, double x, double y) {
 inline double ProductDown(double x, double y) {
   if (x == 0.0 || y == 0.0) return 0.0;
   const double p = x * y;
-  if (!SafeForResidual(p, x, y)) return std::isinf(p) && (std::isinf(x) || std::isinf(y)) ? p : internal::NextDown(p);
+  if (!SafeForResidual(p, x, y))
+    return std::isinf(p) && (std::isinf(x) || std::isinf(y)) ? p : internal::NextDown(p);
   return std::fma(x, y, -p) < 0.0 ? internal::NextDown(p) : p;  // x·y − p, exact
 }
 inline double ProductUp(double x, double y) {
   if (x == 0.0 || y == 0.0) return 0.0;
   const double p = x * y;
-  if (!SafeForResidual(p, x, y)) return std::isinf(p) && (std::isinf(x) || std::isinf(y)) ? p : internal::NextUp(p);
+  if (!SafeForResidual(p, x, y))
+    return std::isinf(p) && (std::isinf(x) || std::isinf(y)) ? p : internal::NextUp(p);
   return std::fma(x, y, -p) > 0.0 ? internal::NextUp(p) : p;
 }
 // x / y − q has the sign of (x − q·y) / y, and x − q·y is exact by FMA in the normal range.

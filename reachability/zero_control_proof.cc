@@ -176,7 +176,8 @@ std::string Counterexample(const constraints::ConstraintSet& set,
     at += (at.empty() ? "" : ", ") + name + " = " + model::FormatShortest(value);
   }
   return "u = 0 is not admissible where " + set.rows()[static_cast<size_t>(row)].label +
-         " bounds a·u by " + model::FormatShortest(b) + " < 0" + (at.empty() ? "" : " (at " + at + ")");
+         " bounds a·u by " + model::FormatShortest(b) + " < 0" +
+         (at.empty() ? "" : " (at " + at + ")");
 }
 
 void Split(const Box& box, const Var& v, size_t n, Box* left, Box* right) {
@@ -308,8 +309,8 @@ bool CheckTree(const constraints::ConstraintSet& set, const constraints::EStateS
     if (t == "L") {
       const LeafValue value = EvaluateLeaf(set, row, box);
       if (value.leaf != Leaf::kProved) {
-        *error = "a leaf does not prove b >= 0 (lower bound " + model::FormatShortest(value.bound) +
-                 ")";
+        *error =
+            "a leaf does not prove b >= 0 (lower bound " + model::FormatShortest(value.bound) + ")";
         return false;
       }
       ++*leaves;
@@ -317,8 +318,7 @@ bool CheckTree(const constraints::ConstraintSet& set, const constraints::EStateS
       continue;
     }
     size_t v = 0;
-    if (t.size() < 2 || t[0] != 'S' ||
-        t.find_first_not_of("0123456789", 1) != std::string::npos ||
+    if (t.size() < 2 || t[0] != 'S' || t.find_first_not_of("0123456789", 1) != std::string::npos ||
         (v = std::stoul(t.substr(1))) >= vars.size()) {
       *error = "bad tree token '" + t + "'";
       return false;
@@ -351,7 +351,8 @@ model::LoadResult<ZeroControlCheck> CheckZeroControlProof(const std::string& bod
     out.diagnostics.Error({file, std::max(line_no, 1), 1}, message, line);
   };
   std::map<std::string, int> row_of;
-  for (int r = 0; r < set.num_rows(); ++r) row_of.emplace(set.rows()[static_cast<size_t>(r)].label, r);
+  for (int r = 0; r < set.num_rows(); ++r)
+    row_of.emplace(set.rows()[static_cast<size_t>(r)].label, r);
   std::set<int> seen;
   int stated_rows = -1;
   int index = 0;

@@ -26,7 +26,7 @@ inline constexpr const char* kZeroControlDomain =
 struct ZeroControlRowProof {
   int row = -1;
   bool proved = false;
-  std::string tree;     // preorder: "L" a proved leaf, "S<v>" a split of variable v
+  std::string tree;  // preorder: "L" a proved leaf, "S<v>" a split of variable v
   long leaves = 0;
   double min_bound = 0;  // smallest lower bound of b (or +∞: guard false) over the leaves
   std::string failure;   // why not proved: a counterexample point, or the budget

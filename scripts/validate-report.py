@@ -35,8 +35,13 @@ def invariant_errors(report):
         w = a.get("witness")
         if w is not None:
             at = f"/analyses/{i}/witness"
-            if len(w["states"]) != len(w["controls_rad_per_s"]) + 1:
-                errors.append((at, "states must hold one more entry than controls_rad_per_s"))
+            # A joint witness has one control array, a pair witness one per joint.
+            controls = [k for k in w if k.startswith("controls_")]
+            for key in controls:
+                if len(w["states"]) != len(w[key]) + 1:
+                    errors.append((at, f"states must hold one more entry than {key}"))
+            if not controls:
+                errors.append((at, "a witness without controls"))
             for key, index in (("initial_state", 0), ("final_state", -1)):
                 state = {k: w["states"][index][k] for k in w[key]}
                 if state != w[key]:

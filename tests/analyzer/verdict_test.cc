@@ -76,6 +76,18 @@ TEST(CombineVerdicts, SaysWhyInTheWordsOfTheJointAnalysis) {
             "compatibility of some joint could be neither proved nor falsified");
 }
 
+TEST(CombineVerdicts, ACertifiedVerdictNamesTheAnalysesItRestsOn) {
+  AnalysisReport joint, coupled;
+  joint.verdict = coupled.verdict = Verdict::kCertified;
+  joint.evidence = coupled.evidence = Evidence::kProved;
+  coupled.kind = AnalysisKind::kCoupledCompatibility;
+  const Combined c = CombineVerdicts({joint, joint, coupled}, 0);
+  EXPECT_EQ(c.verdict, Verdict::kCertified);
+  EXPECT_EQ(c.reason,
+            "every constraint row is proved compatible, by joint_compatibility and "
+            "coupled_compatibility (each analysis' warnings say what its proof assumes)");
+}
+
 TEST(Verdicts, NamesAndExitCodesAreThoseOfTheContract) {
   const std::vector<std::string> names = {
       "certified", "certified_with_asb", "incompatible", "asb_required", "invalid", "inconclusive"};

@@ -24,17 +24,20 @@ double RandomDouble(std::mt19937_64& rng) {
 }
 
 ::testing::AssertionResult Encloses(const TightInterval& r, const mpq_class& exact) {
-  const bool above = r.lower() == -kInf || (std::isfinite(r.lower()) && mpq_class(r.lower()) <= exact);
-  const bool below = r.upper() == kInf || (std::isfinite(r.upper()) && exact <= mpq_class(r.upper()));
+  const bool above =
+      r.lower() == -kInf || (std::isfinite(r.lower()) && mpq_class(r.lower()) <= exact);
+  const bool below =
+      r.upper() == kInf || (std::isfinite(r.upper()) && exact <= mpq_class(r.upper()));
   if (above && below) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "[" << r.lower() << ", " << r.upper() << "] misses "
-                                       << exact.get_d();
+  return ::testing::AssertionFailure()
+         << "[" << r.lower() << ", " << r.upper() << "] misses " << exact.get_d();
 }
 
 TEST(TightInterval, EnclosesExactRationalResultsAtEveryEndpointCombination) {
   std::mt19937_64 rng(2026);
   for (int trial = 0; trial < 40000; ++trial) {
-    const double v[4] = {RandomDouble(rng), RandomDouble(rng), RandomDouble(rng), RandomDouble(rng)};
+    const double v[4] = {RandomDouble(rng), RandomDouble(rng), RandomDouble(rng),
+                         RandomDouble(rng)};
     const TightInterval a(std::min(v[0], v[1]), std::max(v[0], v[1]));
     const TightInterval b(std::min(v[2], v[3]), std::max(v[2], v[3]));
     for (double x : {a.lower(), a.upper()}) {
@@ -55,7 +58,8 @@ TEST(TightInterval, EnclosesExactRationalResultsAtEveryEndpointCombination) {
 TEST(TightInterval, IsNeverWiderThanInterval) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 20000; ++trial) {
-    const double v[4] = {RandomDouble(rng), RandomDouble(rng), RandomDouble(rng), RandomDouble(rng)};
+    const double v[4] = {RandomDouble(rng), RandomDouble(rng), RandomDouble(rng),
+                         RandomDouble(rng)};
     const Interval a(std::min(v[0], v[1]), std::max(v[0], v[1]));
     const Interval b(std::min(v[2], v[3]), std::max(v[2], v[3]));
     const TightInterval ta(a), tb(b);
