@@ -221,6 +221,15 @@ AnalysisOutcome CoupledCompatibility::Run(const constraints::Case& loaded,
     return outcome;
   }
   // 2. Falsification.
+  if (loaded.schema.num_joints() > reachability::kMaxLpJoints) {
+    rep.reason = "not proved: " + proof.failure +
+                 "; no falsification: the coupled search "
+                 "handles at most " +
+                 std::to_string(reachability::kMaxLpJoints) + " joints, this case has " +
+                 std::to_string(loaded.schema.num_joints());
+    outcome.reports.push_back(std::move(rep));
+    return outcome;
+  }
   model::LoadResult<reachability::CoupledEvaluator> evaluator =
       reachability::CoupledEvaluator::Create(loaded);
   if (!evaluator.ok()) {

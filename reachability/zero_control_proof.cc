@@ -112,6 +112,11 @@ double Width(const Scalar& x) {
   return std::isfinite(x.lower()) && std::isfinite(x.upper()) ? x.upper() - x.lower() : kInf;
 }
 
+// The longest tree a certificate may hold: 2 · leaves − 1 tokens for ProveZeroControl's
+// largest budget (kMaxZeroControlLeaves), so a tampered file cannot make the checker split
+// without end.
+constexpr size_t kMaxTreeTokens = 2 * static_cast<size_t>(kMaxZeroControlLeaves);
+
 enum class Leaf { kProved, kOpen };
 
 struct LeafValue {
@@ -246,6 +251,7 @@ std::string QuoteLabel(const std::string& s) {
 
 ZeroControlResult ProveZeroControl(const constraints::ConstraintSet& set,
                                    const constraints::EStateSchema& schema, long max_leaves) {
+  max_leaves = std::min(max_leaves, kMaxZeroControlLeaves);
   ZeroControlResult out;
   for (int r = 0; r < set.num_rows(); ++r) {
     ZeroControlRowProof p = ProveRow(set, schema, r, max_leaves);
@@ -318,7 +324,8 @@ bool CheckTree(const constraints::ConstraintSet& set, const constraints::EStateS
       continue;
     }
     size_t v = 0;
-    if (t.size() < 2 || t[0] != 'S' || t.find_first_not_of("0123456789", 1) != std::string::npos ||
+    if (t.size() < 2 || t.size() > 7 || t[0] != 'S' ||
+        t.find_first_not_of("0123456789", 1) != std::string::npos ||
         (v = std::stoul(t.substr(1))) >= vars.size()) {
       *error = "bad tree token '" + t + "'";
       return false;
@@ -381,10 +388,13 @@ model::LoadResult<ZeroControlCheck> CheckZeroControlProof(const std::string& bod
         long leaves = 0;
         fields >> leaves_word >> leaves >> tree_word;
         std::vector<std::string> tokens;
-        for (std::string t; fields >> t;) tokens.push_back(t);
+        for (std::string t; fields >> t && tokens.size() <= kMaxTreeTokens;) tokens.push_back(t);
         const auto it = row_of.find(label);
         if (leaves_word != "leaves" || tree_word != "tree" || tokens.empty()) {
           error("expected 'row \"LABEL\" leaves N tree ...'");
+        } else if (tokens.size() > kMaxTreeTokens) {
+          error("a tree of more than " + std::to_string(kMaxTreeTokens) +
+                " tokens: larger than any proof ccert writes");
         } else if (it == row_of.end()) {
           error("the case has no control row " + model::Quoted(label));
         } else if (!seen.insert(it->second).second) {

@@ -40,10 +40,13 @@ struct ZeroControlResult {
   std::string failure;  // the first row's failure, with its label
 };
 
+/// The largest leaf budget per row ProveZeroControl accepts (and a certificate may use).
+inline constexpr long kMaxZeroControlLeaves = 100000;
+
 /// Proves, row by row, that u = 0 satisfies every control row of `set` on the domain of
 /// `schema` (kZeroControlDomain). Stops at the first row that fails; a point of the domain
 /// where b < 0 (guard active) is a counterexample: u = 0 is then not a witness control.
-/// At most `max_leaves` leaves per row.
+/// At most `max_leaves` (≤ kMaxZeroControlLeaves) leaves per row.
 ZeroControlResult ProveZeroControl(const constraints::ConstraintSet& set,
                                    const constraints::EStateSchema& schema, long max_leaves);
 
