@@ -163,17 +163,39 @@ void ReportFalsified(reachability::CoupledEvaluator& e, const reachability::Coup
                             " comes from FCL (not a closed form): not guaranteed to 1e-9 m");
 }
 
-void ReportUnproved(const reachability::ZeroControlResult& proof,
+// "q = [...] rad, qd = [...] rad/s" of a state, for a candidate without a path.
+std::string StateText(const reachability::RobotState& s) {
+  auto list = [](const std::vector<double>& v) {
+    std::string out = "[";
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatNineDigits(v[i]);
+    return out + "]";
+  };
+  return "q = " + list(s.q) + " rad, qd = " + list(s.qd) + " rad/s, qdd = " + list(s.qdd) +
+         " rad/s2";
+}
+
+void ReportUnproved(const constraints::Case& loaded, const reachability::ZeroControlResult& proof,
                     const reachability::CoupledSearchResult& s, AnalysisReport* rep) {
   rep->verdict = Verdict::kInconclusive;
   rep->evidence = Evidence::kSampled;
   rep->metrics = {{"approach_runs", static_cast<double>(s.runs)},
                   {"states_visited", static_cast<double>(s.states_visited)},
                   {"min_margin_seen_rad_per_s", s.min_margin_seen},
+                  {"optimiser_evaluations", static_cast<double>(s.optimiser_evaluations)},
+                  {"optimiser_min_margin_rad_per_s", s.optimiser_min_margin},
                   {"states_sampled", static_cast<double>(s.samples_kept)},
                   {"min_margin_sampled_rad_per_s", s.min_margin_sampled},
                   {"candidates", static_cast<double>(s.candidates)}};
   rep->reason = "not proved: " + proof.failure + "; no witness path in " + s.description;
+  if (s.optimiser_candidate) {
+    std::vector<std::string> names;
+    for (int row : s.optimiser_conflict)
+      names.push_back(loaded.constraints.rows()[static_cast<size_t>(row)].label);
+    rep->reason += "; the NLopt search found an instant-safe state where " +
+                   model::JoinNames(names) +
+                   " admit no common control (exact): " + StateText(*s.optimiser_candidate) +
+                   ", but no path from the initial state to it: a candidate, not a witness";
+  }
   if (s.candidates > 0) {
     rep->reason += "; " + std::to_string(s.candidates) +
                    " sampled states have an empty admissible set (confirmed exactly) but no "
@@ -245,7 +267,7 @@ AnalysisOutcome CoupledCompatibility::Run(const constraints::Case& loaded,
   if (search.found) {
     ReportFalsified(*evaluator.value, search, loaded, &rep);
   } else {
-    ReportUnproved(proof, search, &rep);
+    ReportUnproved(loaded, proof, search, &rep);
   }
   outcome.reports.push_back(std::move(rep));
   return outcome;

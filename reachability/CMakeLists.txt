@@ -11,7 +11,15 @@ find_package(CGAL REQUIRED)
 add_library(ccert_reachability_exact_lp OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/internal/exact_lp.cc)
 target_link_libraries(ccert_reachability_exact_lp PRIVATE ccert::options ccert::constraints
                       CGAL::CGAL gmpxx gmp)
+# NLopt (the coupled margin search, coupled_optimise.cc): Debian ships two configs named
+# NLoptConfig.cmake (nlopt and nlopt_cxx); either provides the C API used here.
+find_package(NLopt CONFIG REQUIRED)
+if(TARGET NLopt::nlopt_cxx)
+  set(ccert_nlopt NLopt::nlopt_cxx)
+else()
+  set(ccert_nlopt NLopt::nlopt)
+endif()
 ccert_add_library(reachability
   SOURCES ${reachability_sources}
   PUBLIC_DEPS ccert::constraints
-  PRIVATE_DEPS ccert_reachability_exact_lp gmpxx gmp)
+  PRIVATE_DEPS ccert_reachability_exact_lp gmpxx gmp ${ccert_nlopt})

@@ -7,6 +7,8 @@
 #include <optional>
 #include <random>
 
+#include "reachability/coupled_optimise.h"
+
 namespace ccert::reachability {
 namespace {
 
@@ -286,7 +288,7 @@ void Sample(CoupledEvaluator* e, const CoupledSearchOptions& options, CoupledSea
       s.qdd[j] = draw(lim.qdd_min, lim.qdd_max);
     }
     ++out->samples_drawn;
-    if (!e->Evaluate(s) || !InstantSafe(e->checks())) continue;
+    if (!e->Evaluate(s) || !InstantSafe(e->checks()) || OutsideJointReach(*e, s)) continue;
     ++out->samples_kept;
     const FastLpResult fast = ChebyshevMargin(ViewOf(e->rows()), bounds, &workspace);
     if (fast.status == FastLpStatus::kNumericalTrouble || fast.status == FastLpStatus::kBadInput)
@@ -294,7 +296,9 @@ void Sample(CoupledEvaluator* e, const CoupledSearchOptions& options, CoupledSea
     out->min_margin_sampled = std::min(out->min_margin_sampled, fast.margin);
     if (fast.empty()) {
       const ExactLpResult exact = ExactEmptiness(ViewOf(e->rows()), bounds);
-      if (exact.empty && !ConflictUsesBox(exact)) ++out->candidates;
+      if (exact.empty && !ConflictUsesBox(exact) &&
+          IsCoupledConflict(e->loaded().constraints, exact.conflicting_rows))
+        ++out->candidates;
     }
   }
 }
@@ -383,12 +387,25 @@ CoupledSearchResult SearchCoupledWitness(CoupledEvaluator* evaluator,
     out.description = runs;
     return out;
   }
+  if (options.progress) options.progress("coupled: NLopt margin search over the joint-limit box");
+  MarginSearchOptions mo;
+  mo.seed = options.seed;
+  mo.deadline = options.deadline;
+  const MarginSearchResult margin = SearchMinimumMargin(evaluator, mo);
+  out.optimiser_evaluations = margin.evaluations;
+  out.optimiser_min_margin = margin.min_margin;
+  if (margin.candidate) {
+    out.optimiser_candidate = margin.best;
+    out.optimiser_conflict = margin.candidate->conflicting_rows;
+  }
   if (options.progress) options.progress("coupled: sampling the joint-limit box");
   Sample(evaluator, options, &out);
-  out.description = runs + ", and " + std::to_string(out.samples_kept) +
-                    " collision-free states sampled in the joint-limit box (" +
-                    std::to_string(out.samples_drawn) + " drawn, seed " +
-                    std::to_string(options.seed) + ")";
+  out.description =
+      runs + ", an NLopt search of the margin (CRS2 then BOBYQA, " +
+      std::to_string(out.optimiser_evaluations) + " evaluations) and " +
+      std::to_string(out.samples_kept) +
+      " instant-safe states sampled in the joint-limit box within the joints' reach (" +
+      std::to_string(out.samples_drawn) + " drawn, seed " + std::to_string(options.seed) + ")";
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,12 @@ struct CoupledSearchResult {
   /// kept, how many of those had an empty set (fast LP, confirmed exactly): candidates.
   int samples_drawn = 0, samples_kept = 0, candidates = 0;
   double min_margin_sampled = 0;
+  /// The NLopt margin search (reachability/coupled_optimise.h) when no path was found: its
+  /// evaluations, smallest margin, and a candidate state with its exact conflict, if any.
+  int optimiser_evaluations = 0;
+  double optimiser_min_margin = 0;
+  std::optional<RobotState> optimiser_candidate;
+  std::vector<int> optimiser_conflict;  // rows of the candidate's minimal conflict
   bool deadline_hit = false;
   std::string description;  // what was searched, in one sentence
 };
