@@ -96,25 +96,8 @@ bool OutsideJointReach(const CoupledEvaluator& evaluator, const RobotState& stat
     if (v < 0.0 && state.q[j] - v * v / (2.0 * lim.qdd_max) < lim.q_min) return true;
   }
   // A joint whose own rows (one coefficient) admit no u.
-  const constraints::ControlRows<double>& rows = evaluator.rows();
-  std::vector<double> lo(n, -kInf), hi(n, kInf);
-  for (int r = 0; r < rows.num_rows(); ++r) {
-    if (rows.active[static_cast<size_t>(r)] == constraints::Truth::kFalse) continue;
-    const double* a = rows.a.data() + static_cast<size_t>(r) * n;
-    int joint = -1, nonzeros = 0;
-    for (size_t j = 0; j < n; ++j)
-      if (a[j] != 0.0) {
-        ++nonzeros;
-        joint = static_cast<int>(j);
-      }
-    if (nonzeros != 1) continue;
-    const double bound = rows.b[static_cast<size_t>(r)] / a[joint];
-    if (a[joint] > 0.0) {
-      hi[static_cast<size_t>(joint)] = std::min(hi[static_cast<size_t>(joint)], bound);
-    } else {
-      lo[static_cast<size_t>(joint)] = std::max(lo[static_cast<size_t>(joint)], bound);
-    }
-  }
+  std::vector<double> lo, hi;
+  OneJointIntervals(evaluator.rows(), kInf, &lo, &hi);
   for (size_t j = 0; j < n; ++j)
     if (lo[j] > hi[j]) return true;
   return false;

@@ -57,31 +57,6 @@ ApproachSample SampleOf(const CoupledEvaluator& e, int pair, const RobotState& s
   return out;
 }
 
-// Per-joint interval of the rows on one joint only (F_P', F_V, F_A), within the LP box.
-void JointIntervals(const constraints::ControlRows<double>& rows, std::vector<double>* lo,
-                    std::vector<double>* hi) {
-  const size_t n = static_cast<size_t>(rows.num_joints);
-  lo->assign(n, -kUBox);
-  hi->assign(n, kUBox);
-  for (int r = 0; r < rows.num_rows(); ++r) {
-    if (rows.active[static_cast<size_t>(r)] == constraints::Truth::kFalse) continue;
-    const double* a = rows.a.data() + static_cast<size_t>(r) * n;
-    int joint = -1, nonzeros = 0;
-    for (size_t j = 0; j < n; ++j)
-      if (a[j] != 0.0) {
-        ++nonzeros;
-        joint = static_cast<int>(j);
-      }
-    if (nonzeros != 1) continue;
-    const double bound = rows.b[static_cast<size_t>(r)] / a[joint];
-    if (a[joint] > 0.0) {
-      (*hi)[static_cast<size_t>(joint)] = std::min((*hi)[static_cast<size_t>(joint)], bound);
-    } else {
-      (*lo)[static_cast<size_t>(joint)] = std::max((*lo)[static_cast<size_t>(joint)], bound);
-    }
-  }
-}
-
 // True when every active row holds at u with the witness margin.
 bool HoldsWithMargin(const constraints::ControlRows<double>& rows, std::span<const double> u) {
   const size_t n = static_cast<size_t>(rows.num_joints);
@@ -133,7 +108,7 @@ std::optional<std::vector<double>> ApproachControl(const CoupledEvaluator& e, in
   const constraints::ControlRows<double>& rows = e.rows();
   const size_t n = static_cast<size_t>(rows.num_joints);
   std::vector<double> lo, hi;
-  JointIntervals(rows, &lo, &hi);
+  OneJointIntervals(rows, kUBox, &lo, &hi);
   const std::span<const double> jab = e.jab(pair);
   std::vector<double> c(fast.u.begin(), fast.u.begin() + static_cast<long>(n));
   std::vector<double> dir(n);

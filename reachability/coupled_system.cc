@@ -1,5 +1,6 @@
 #include "reachability/coupled_system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -18,6 +19,31 @@ RobotState StepRobot(const RobotState& state, std::span<const double> u, double 
     next.qdd[j] = (u[j] - state.qd[j]) / dt;
   }
   return next;
+}
+
+void OneJointIntervals(const constraints::ControlRows<double>& rows, double bound,
+                       std::vector<double>* lo, std::vector<double>* hi) {
+  const size_t n = static_cast<size_t>(rows.num_joints);
+  lo->assign(n, -bound);
+  hi->assign(n, bound);
+  for (int r = 0; r < rows.num_rows(); ++r) {
+    if (rows.active[static_cast<size_t>(r)] == constraints::Truth::kFalse) continue;
+    const double* a = rows.a.data() + static_cast<size_t>(r) * n;
+    int joint = -1, nonzeros = 0;
+    for (size_t j = 0; j < n; ++j)
+      if (a[j] != 0.0) {
+        ++nonzeros;
+        joint = static_cast<int>(j);
+      }
+    if (nonzeros != 1) continue;
+    const size_t k = static_cast<size_t>(joint);
+    const double limit = rows.b[static_cast<size_t>(r)] / a[joint];
+    if (a[joint] > 0.0) {
+      (*hi)[k] = std::min((*hi)[k], limit);
+    } else {
+      (*lo)[k] = std::max((*lo)[k], limit);
+    }
+  }
 }
 
 struct CoupledEvaluator::Impl {

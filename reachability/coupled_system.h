@@ -25,6 +25,11 @@ struct RobotState {
 /// q̈' = (u − q̇)/δt.
 RobotState StepRobot(const RobotState& state, std::span<const double> u, double dt);
 
+/// The interval [lo_j, hi_j] of u_j that the active rows on joint j alone (one non-zero
+/// coefficient: F_P', F_V, F_A, …) admit, within ±`bound`; lo_j > hi_j when they conflict.
+void OneJointIntervals(const constraints::ControlRows<double>& rows, double bound,
+                       std::vector<double>* lo, std::vector<double>* hi);
+
 /// Evaluates the case's rows and e-state checks at point e-states. One per thread (it owns
 /// kinematics and geometry workspaces); Evaluate does not allocate.
 class CoupledEvaluator {

@@ -8,18 +8,15 @@
 #include <string>
 
 #include "constraints/case_file.h"
+#include "tests/reachability/bundled_case.h"
 
 namespace ccert::reachability {
 namespace {
 
-constraints::Case Load(const std::string& file) {
-  auto loaded = constraints::LoadCaseFile(std::string(CCERT_SOURCE_DIR) + "/cases/" + file);
-  EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
-  return std::move(*loaded.value);
-}
+using testing::LoadBundledCase;
 
 TEST(MarginSearch, FindsAnEmptySetNearTheWall) {
-  const constraints::Case c = Load("11_planar_wall_conflict.yaml");
+  const constraints::Case c = LoadBundledCase("11_planar_wall_conflict.yaml");
   auto e = CoupledEvaluator::Create(c);
   ASSERT_TRUE(e.ok());
   const MarginSearchResult r = SearchMinimumMargin(&*e.value, MarginSearchOptions{});
@@ -36,7 +33,7 @@ TEST(MarginSearch, FindsAnEmptySetNearTheWall) {
 }
 
 TEST(MarginSearch, FindsNoEmptySetWhereEveryJointStopsInOneStep) {
-  const constraints::Case c = Load("12_planar_wall_slow.yaml");
+  const constraints::Case c = LoadBundledCase("12_planar_wall_slow.yaml");
   auto e = CoupledEvaluator::Create(c);
   ASSERT_TRUE(e.ok());
   MarginSearchOptions options;

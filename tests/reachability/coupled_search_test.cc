@@ -9,18 +9,15 @@
 #include <string>
 
 #include "constraints/case_file.h"
+#include "tests/reachability/bundled_case.h"
 
 namespace ccert::reachability {
 namespace {
 
-constraints::Case Load(const std::string& file) {
-  auto loaded = constraints::LoadCaseFile(std::string(CCERT_SOURCE_DIR) + "/cases/" + file);
-  EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
-  return std::move(*loaded.value);
-}
+using testing::LoadBundledCase;
 
 TEST(CoupledEvaluator, ObstacleRowIsJabAgainstDistanceOverDt) {
-  const constraints::Case c = Load("11_planar_wall_conflict.yaml");
+  const constraints::Case c = LoadBundledCase("11_planar_wall_conflict.yaml");
   auto e = CoupledEvaluator::Create(c);
   ASSERT_TRUE(e.ok()) << e.diagnostics.Format();
   RobotState s{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
@@ -42,7 +39,7 @@ TEST(CoupledEvaluator, ObstacleRowIsJabAgainstDistanceOverDt) {
 }
 
 TEST(CoupledSearch, FindsAReplayedConflictOfTheObstacleRowAndTheAccelerationLimits) {
-  const constraints::Case c = Load("11_planar_wall_conflict.yaml");
+  const constraints::Case c = LoadBundledCase("11_planar_wall_conflict.yaml");
   auto e = CoupledEvaluator::Create(c);
   ASSERT_TRUE(e.ok());
   const CoupledSearchResult r = SearchCoupledWitness(&*e.value, CoupledSearchOptions{});
@@ -85,7 +82,7 @@ TEST(CoupledSearch, FindsAReplayedConflictOfTheObstacleRowAndTheAccelerationLimi
 TEST(CoupledSearch, FindsNothingWhereEveryJointStopsInOneStep) {
   // Case 12: u = 0 is always admissible (proved elsewhere); the search must not invent a
   // finding: no run and no sample meets an empty set.
-  const constraints::Case c = Load("12_planar_wall_slow.yaml");
+  const constraints::Case c = LoadBundledCase("12_planar_wall_slow.yaml");
   auto e = CoupledEvaluator::Create(c);
   ASSERT_TRUE(e.ok());
   CoupledSearchOptions options;

@@ -9,18 +9,15 @@
 #include <string>
 
 #include "constraints/case_file.h"
+#include "tests/reachability/bundled_case.h"
 
 namespace ccert::reachability {
 namespace {
 
-constraints::Case Load(const std::string& file) {
-  auto loaded = constraints::LoadCaseFile(std::string(CCERT_SOURCE_DIR) + "/cases/" + file);
-  EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
-  return std::move(*loaded.value);
-}
+using testing::LoadBundledCase;
 
 TEST(ZeroControlProof, ProvesCaseStudy1EveryRowInOneBox) {
-  const constraints::Case c = Load("01_case_study_1.yaml");
+  const constraints::Case c = LoadBundledCase("01_case_study_1.yaml");
   const ZeroControlResult r = ProveZeroControl(c.constraints, c.schema, 4096);
   ASSERT_TRUE(r.proved) << r.failure;
   ASSERT_EQ(static_cast<int>(r.rows.size()), c.constraints.num_rows());
@@ -35,7 +32,7 @@ TEST(ZeroControlProof, ProvesCaseStudy1EveryRowInOneBox) {
 TEST(ZeroControlProof, RefutesARowAtARealPointOfTheDomain) {
   // Case study 3: F_P' (the first rows) bounds u below 0 within |q̈| δt²/8 = 1e-6 rad of the
   // limit (eq 30: the range it gives up), so u = 0 is not a witness on the whole domain.
-  const constraints::Case c = Load("05_case_study_3.yaml");
+  const constraints::Case c = LoadBundledCase("05_case_study_3.yaml");
   const ZeroControlResult r = ProveZeroControl(c.constraints, c.schema, 4096);
   EXPECT_FALSE(r.proved);
   EXPECT_NE(r.failure.find("u = 0 is not admissible where F_P'(joint1, upper)"), std::string::npos)
@@ -46,7 +43,7 @@ TEST(ZeroControlProof, RefutesARowAtARealPointOfTheDomain) {
 TEST(ZeroControlProof, RefutesAccelerationLimitsWhenAJointCannotStopInOneStep) {
   // Case study 2 (naive): q̇_M = 1.5 rad/s > |q̈| δt = 0.004 rad/s, so F_A(j, upper)
   // u ≤ q̇ + q̈_M δt excludes u = 0 wherever q̇ < −0.004 rad/s.
-  const constraints::Case c = Load("02_case_study_2_naive.yaml");
+  const constraints::Case c = LoadBundledCase("02_case_study_2_naive.yaml");
   const ZeroControlResult r = ProveZeroControl(c.constraints, c.schema, 4096);
   EXPECT_FALSE(r.proved);
   EXPECT_NE(r.failure.find("u = 0 is not admissible where F_A("), std::string::npos) << r.failure;
@@ -54,13 +51,13 @@ TEST(ZeroControlProof, RefutesAccelerationLimitsWhenAJointCannotStopInOneStep) {
 }
 
 TEST(ZeroControlProof, ProvesTheSlowPlanarArmWhereEveryJointStopsInOneStep) {
-  const constraints::Case c = Load("12_planar_wall_slow.yaml");
+  const constraints::Case c = LoadBundledCase("12_planar_wall_slow.yaml");
   const ZeroControlResult r = ProveZeroControl(c.constraints, c.schema, 4096);
   EXPECT_TRUE(r.proved) << r.failure;
 }
 
 TEST(ZeroControlProof, CertificateRechecksAndRefusesTampering) {
-  const constraints::Case c = Load("01_case_study_1.yaml");
+  const constraints::Case c = LoadBundledCase("01_case_study_1.yaml");
   const ZeroControlResult r = ProveZeroControl(c.constraints, c.schema, 4096);
   ASSERT_TRUE(r.proved);
   const std::string body = FormatZeroControlProof(c.constraints, r);
@@ -91,7 +88,7 @@ TEST(ZeroControlProof, CertificateRechecksAndRefusesTampering) {
       << bad.diagnostics.Format();
 
   // The proof of case 1 does not prove case 3's rows (F_A, F_P').
-  const constraints::Case other = Load("05_case_study_3.yaml");
+  const constraints::Case other = LoadBundledCase("05_case_study_3.yaml");
   const auto o = CheckZeroControlProof(body, "cert.txt", 5, other.constraints, other.schema);
   EXPECT_FALSE(o.ok() && o.value->ok);
 }
