@@ -194,8 +194,9 @@ RunOutcome ApproachRun(CoupledEvaluator* e, const RobotState& start, int pair, d
     w.samples.push_back(SampleOf(*e, pair, s, fast.margin));
     out.min_margin = std::min(out.min_margin, fast.margin);
     if (fast.empty()) {
+      if (!(fast.margin < -kWitnessMinCrossing)) return out;  // rounding-level: no claim
       w.exact = ExactEmptiness(ViewOf(rows), bounds);
-      if (!w.exact.empty || ConflictUsesBox(w.exact)) return out;  // rounding-level: no claim
+      if (!w.exact.empty || ConflictUsesBox(w.exact)) return out;
       w.strategy = "approach " + e->PairLabel(pair) +
                    " at the largest approach speed J_AB·u the rows admit, landing at d ≈ " +
                    std::to_string(landing).substr(0, 4) +
@@ -405,6 +406,10 @@ std::string ReplayCoupledWitness(CoupledEvaluator* evaluator, const CoupledWitne
       continue;
     }
     const LpBounds bounds = CoupledLpBounds(evaluator->num_joints());
+    LpWorkspace workspace(evaluator->num_joints(), loaded.constraints.num_rows());
+    const FastLpResult fast = ChebyshevMargin(ViewOf(evaluator->rows()), bounds, &workspace);
+    if (!(fast.empty() && fast.margin < -kWitnessMinCrossing))
+      return "the final admissible set is not empty by more than rounding in double precision";
     const ExactLpResult exact = ExactEmptiness(ViewOf(evaluator->rows()), bounds);
     if (!exact.empty) return "the final admissible set is not empty in exact arithmetic";
     if (ConflictUsesBox(exact)) return "the final conflict needs the LP's bounding box";

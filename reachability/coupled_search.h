@@ -22,6 +22,9 @@ namespace ccert::reachability {
 /// a·u ≤ b − kWitnessRowMargin·(1 + |b|) [unit of the row]; it exceeds the rounding of the
 /// rows' evaluation (analytic distances, kinematics: ~1e-15 relative).
 inline constexpr double kWitnessRowMargin = 1e-9;
+/// The final state of a witness must be empty by more than rounding: its Chebyshev margin
+/// below −kWitnessMinCrossing [rad/s] in double precision, as well as empty exactly.
+inline constexpr double kWitnessMinCrossing = 1e-9;
 
 /// One state's numbers along a witness, for the approached pair.
 struct ApproachSample {
@@ -84,7 +87,8 @@ CoupledSearchResult SearchCoupledWitness(CoupledEvaluator* evaluator,
 
 /// Replays `witness` from its σ_0: every control keeps kWitnessRowMargin inside every active
 /// row, every state satisfies the e-state checks, the states follow the exact-execution
-/// step, and the final admissible set is empty exactly with no box face in its conflict.
+/// step, and the final admissible set is empty by more than kWitnessMinCrossing in double
+/// precision and empty exactly, with no box face in its conflict.
 /// Empty string when it replays; otherwise what failed.
 std::string ReplayCoupledWitness(CoupledEvaluator* evaluator, const CoupledWitness& witness);
 
