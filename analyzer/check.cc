@@ -4,8 +4,30 @@
 #include <chrono>
 #include <mutex>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace ccert::analyzer {
+
+namespace {
+
+// The analyses of DESIGN.md §3 that do not exist yet, as they apply to `loaded`: the report's
+// not_checked. `asb_verified`: some analysis verified the configured ASB (none does yet).
+std::vector<std::string> NotCheckedOf(const constraints::Case& loaded, bool asb_verified) {
+  std::vector<std::string> not_checked = {
+      std::string("validity between samples (Def. 2, DESIGN.md §3.4): not analysed — no "
+                  "analysis yet bounds f inside a control period under the case's execution "
+                  "model (") +
+      constraints::ExecutionModelName(loaded.control.execution) +
+      "), nor the first-order error of F_O/F_C, nor sizes the envelopes e_j, e_c"};
+  if (loaded.asb.kind != constraints::AsbKind::kNone && !asb_verified)
+    not_checked.push_back(std::string("the configured ASB (") +
+                          constraints::AsbKindName(loaded.asb.kind) +
+                          "): not verified (DESIGN.md §3.5): no verdict rests on it");
+  return not_checked;
+}
+
+}  // namespace
 
 bool CheckResult::has_certificate() const {
   return std::any_of(certificate.sections.begin(), certificate.sections.end(),
@@ -44,6 +66,11 @@ CheckResult AnalyzeCase(const constraints::Case& loaded, const AnalysisOptions& 
   const Combined combined = CombineVerdicts(report.analyses, report.not_analysed.size());
   report.verdict = combined.verdict;
   report.reason = combined.reason;
+  // Coverage, not a downgrade: the verdict above does not read it.
+  report.not_checked = NotCheckedOf(
+      loaded,
+      std::any_of(report.analyses.begin(), report.analyses.end(),
+                  [](const AnalysisReport& a) { return a.verdict == Verdict::kCertifiedWithAsb; }));
   return result;
 }
 
@@ -58,6 +85,7 @@ std::string FormatCheckSummary(const CheckReport& report) {
     for (const std::string& r : a.recommendations) o << "    recommendation: " << r << "\n";
   }
   for (const std::string& n : report.not_analysed) o << "  not analysed: " << n << "\n";
+  for (const std::string& n : report.not_checked) o << "  not checked: " << n << "\n";
   return o.str();
 }
 

@@ -1,6 +1,7 @@
 // The analysis half of `ccert check` (DESIGN.md §3, §6): runs every analysis of the list
 // (analyzer/analysis.h) on a loaded case, combines their verdicts, lists the rows no analysis
-// covers, and gathers the certificate sections; and the human summary the command prints.
+// covers and the analyses of §3 that do not exist yet (not_checked), and gathers the
+// certificate sections; and the human summary the command prints.
 // The command itself (options, report directory, exit code) is cli/check.cc.
 #pragma once
 
@@ -28,7 +29,8 @@ CheckResult AnalyzeCase(const constraints::Case& loaded, const AnalysisOptions& 
                         const ProgressSink& progress = {});
 
 /// The human summary `ccert check` prints: one line per analysis, the verdict, witnesses and
-/// recommendations. Deterministic.
+/// recommendations, then a line per row not analysed ("  not analysed: …") and per analysis
+/// not checked ("  not checked: …"). Deterministic.
 std::string FormatCheckSummary(const CheckReport& report);
 
 }  // namespace ccert::analyzer

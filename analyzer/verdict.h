@@ -164,6 +164,10 @@ struct CheckReport {
   std::string reason;
   std::vector<AnalysisReport> analyses;
   std::vector<std::string> not_analysed;  // "F_O(link6, wheel): reads geometry …"
+  /// Analyses of DESIGN.md §3 that did not run for this case, one sentence each ("validity
+  /// between samples (Def. 2, DESIGN.md §3.4): not analysed — …"). A statement of coverage:
+  /// it does not change the verdict, and a certified verdict does not cover these.
+  std::vector<std::string> not_checked;
   /// The certificate file written beside the report (relative to it), or empty.
   std::string certificate_file;
 };

@@ -38,9 +38,12 @@ using internal::Tone;
 
 // What each overall verdict means for the reader (DESIGN.md §6).
 constexpr std::pair<std::string_view, const char*> kVerdictMeanings[] = {
-    {"certified", "Every analysis proved the constraint set safe by construction (exit code 0)."},
+    {"certified",
+     "Every analysis that ran proved the constraint set compatible (exit code 0). The verdict "
+     "covers those analyses only."},
     {"certified_with_asb",
-     "Safe with the configured Alternative Safe Behaviour, which was verified (exit code 0)."},
+     "Compatible given the configured Alternative Safe Behaviour, which an analysis verified "
+     "(exit code 0). The verdict covers the analyses that ran only."},
     {"incompatible",
      "A conflict was falsified with a replayed witness, and a known reformulation removes "
      "it (exit code 1)."},
@@ -157,6 +160,15 @@ std::string Banner(const Json& report, const std::vector<AnalysisView>& analyses
            Html(findings[i]->verdict) + ")";
     s += "</p>" + WhatToChange(findings);
   }
+  // The analyses of DESIGN.md §3 that did not run, in the banner: the verdict does not cover
+  // them (for a certified one, right below its reason).
+  if (const std::vector<std::string> not_checked = Texts(report, "not_checked");
+      !not_checked.empty())
+    s += "<div id=\"not-checked\" class=\"not-checked\"><h2>Not checked yet</h2><p>" +
+         std::string(internal::GroupOf(v) == internal::VerdictGroup::kCertified
+                         ? "A certified verdict does not cover these:"
+                         : "No verdict of this report covers these:") +
+         "</p>" + HtmlList("ul", "not-checked-list", not_checked) + "</div>";
   return s + "</header>";
 }
 
@@ -430,6 +442,9 @@ h2 { margin: 1.2em 0 0.4em; } h3 { margin: 1em 0 0.3em; font-size: 1.05em; }
 .what-to-change { background: #fff; color: var(--ink); border-radius: 6px; padding: 8px 16px;
   margin-top: 10px; }
 .what-to-change h2 { margin: 0.3em 0; font-size: 1.2em; }
+.not-checked { background: #fff7e0; color: var(--ink); border-left: 4px solid var(--warn);
+  border-radius: 6px; padding: 8px 16px; margin-top: 10px; }
+.not-checked h2 { margin: 0.3em 0; font-size: 1.2em; }
 .recommendations li { font-weight: 600; margin: 4px 0; }
 .recommendations .applies { font-weight: 400; color: #555; }
 table { border-collapse: collapse; }

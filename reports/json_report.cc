@@ -163,6 +163,7 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
   }
   j["analyses"] = analyses;
   j["not_analysed"] = report.not_analysed;
+  j["not_checked"] = report.not_checked;
   if (!report.certificate_file.empty()) j["certificate"] = report.certificate_file;
   return j.dump(2) + "\n";
 }

@@ -130,7 +130,7 @@ std::string Message(const Json& a, const std::string& verdict) {
 }
 
 struct Counts {
-  int tests = 0, failures = 0, errors = 0;
+  int tests = 0, failures = 0, errors = 0, skipped = 0;
 };
 
 // The <testcase> of analysis `a`, the `Counts::tests`-th (from 1) of the suite.
@@ -169,6 +169,19 @@ std::string NotAnalysedTestcase(const std::vector<std::string>& not_analysed,
          "\">" + Xml(body, false) + "</error>\n    </testcase>\n";
 }
 
+// A skipped testcase for an analysis of DESIGN.md §3 that did not run (one entry of
+// not_checked): visible in a test-report view as skipped, never a failure, so a certified case
+// still passes. Named "not_checked: " and the entry up to its first ": ".
+std::string NotCheckedTestcase(const std::string& entry, const std::string& case_name,
+                               Counts* counts) {
+  ++counts->tests;
+  ++counts->skipped;
+  const std::string subject = entry.substr(0, entry.find(": "));
+  return "    <testcase classname=\"" + Xml(case_name) + "\" name=\"" +
+         Xml("not_checked: " + subject) + "\" time=\"0\">\n      <skipped message=\"" +
+         Xml("not checked: " + entry) + "\"/>\n    </testcase>\n";
+}
+
 }  // namespace
 
 std::string RenderJunitReport(std::string_view report_json) {
@@ -180,11 +193,14 @@ std::string RenderJunitReport(std::string_view report_json) {
   if (const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
       !not_analysed.empty())
     cases += NotAnalysedTestcase(not_analysed, case_name, &counts);
+  for (const std::string& n : Strings(report, "not_checked"))
+    cases += NotCheckedTestcase(n, case_name, &counts);
 
   std::ostringstream o;
   const std::string totals = " tests=\"" + std::to_string(counts.tests) + "\" failures=\"" +
                              std::to_string(counts.failures) + "\" errors=\"" +
-                             std::to_string(counts.errors) + "\" skipped=\"0\"";
+                             std::to_string(counts.errors) + "\" skipped=\"" +
+                             std::to_string(counts.skipped) + "\"";
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<testsuites name=\"ccert\"" << totals << ">\n"
     << "  <testsuite name=\"" << Xml(case_name) << "\"" << totals << " time=\"0\">\n"

@@ -14,7 +14,9 @@ namespace ccert::reports {
 ///   inconclusive (or any other verdict) <error type=VERDICT message=REASON>: not proved is not
 ///                                        a pass, and must not look like a skipped test;
 /// plus a testcase "not_analysed" with an <error> when constraint rows were not analysed
-/// (they make the overall verdict inconclusive). Bodies hold the reason, conflicting
+/// (they make the overall verdict inconclusive), and one <skipped message="not checked: …">
+/// testcase "not_checked: SUBJECT" per entry of not_checked (an analysis of DESIGN.md §3 that
+/// did not run: shown, never failing a certified case). Bodies hold the reason, conflicting
 /// constraints, witness summary, recommendations and warnings. Text is XML-escaped; characters
 /// XML 1.0 forbids (control characters) become U+FFFD. Deterministic. Throws
 /// std::invalid_argument when `report_json` is not a ccert report.

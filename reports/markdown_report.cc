@@ -40,12 +40,13 @@ const char* Mark(const std::string& verdict) {
   return "⚠️";
 }
 
-// The answer to "can I deploy?" for each overall verdict.
+// The answer to "can I deploy?" for each overall verdict. A certified verdict covers only the
+// analyses that ran: WriteNotChecked says, right below, what it does not cover.
 constexpr std::pair<std::string_view, const char*> kHeadlines[] = {
-    {"certified", "✅ Can deploy: the constraint set is certified compatible."},
+    {"certified", "✅ Certified compatible."},
     {"certified_with_asb",
-     "✅ Can deploy with the configured ASB: certified with a verified alternative safe "
-     "behaviour."},
+     "✅ Certified compatible with the configured ASB: the analyses verified the alternative "
+     "safe behaviour."},
     {"incompatible",
      "❌ Do not deploy: incompatible. The controller can reach a state with no admissible "
      "control; a known reformulation removes the conflict."},
@@ -310,11 +311,26 @@ void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_
   WriteList(o, "Warnings", Strings(a, "warnings"), false);
 }
 
-// The verdict, the reason, and what was checked (case, file, hash, certificate).
+// The analyses of DESIGN.md §3 that did not run (report.json's not_checked), for every
+// verdict: a certified one does not cover them.
+void WriteNotChecked(std::ostringstream& o, const Json& report) {
+  const std::vector<std::string> not_checked = Strings(report, "not_checked");
+  if (not_checked.empty()) return;
+  o << "**Not checked yet** ("
+    << (IsCertifiedVerdict(String(report, "verdict")) ? "a certified verdict does not cover these"
+                                                      : "no verdict of this report covers these")
+    << "):\n\n";
+  for (const std::string& n : not_checked) o << "- " << Text(n) << "\n";
+  o << "\n";
+}
+
+// The verdict, the reason, what was not checked, and what was checked (case, file, hash,
+// certificate).
 void WriteHeadline(std::ostringstream& o, const Json& report) {
   o << "## " << Headline(String(report, "verdict", "unknown")) << "\n\n";
   const std::string reason = String(report, "reason");
   if (!reason.empty()) o << Text(reason) << "\n\n";
+  WriteNotChecked(o, report);
   o << "Case " << Code(String(report, "case", "unnamed"));
   if (const std::string file = String(report, "case_file"); !file.empty())
     o << " from " << Code(file);

@@ -61,7 +61,7 @@ std::vector<double> NumbersOrNaN(const Json& j, std::string_view key);
 
 /// The verdicts of DESIGN.md §6 by what they tell a reader; kUnknown for any other text.
 enum class VerdictGroup {
-  kCertified,     // certified, certified_with_asb: may deploy
+  kCertified,     // certified, certified_with_asb: exit 0 (within what was checked)
   kFinding,       // incompatible, asb_required, invalid: a finding, exit 1
   kInconclusive,  // inconclusive: not proved, exit 3
   kUnknown,       // not a verdict of this format version

@@ -1,13 +1,15 @@
 // `ccert check` on one-joint cases of the paper's case study 2 (±1 rad, ±1.5 rad/s,
 // ±2 rad/s², 500 Hz): F_P is incompatible with a replayed witness from rest and the F_P'
 // recommendation; F_P' is certified with evidence "proved"; F_P* is inconclusive (tight),
-// never incompatible.
+// never incompatible; every report lists the analyses not checked (validity, a configured ASB).
 #include "analyzer/check.h"
 
 #include <gtest/gtest.h>
 
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "constraints/case_file.h"
 #include "tests/analyzer/one_joint_case.h"
@@ -138,6 +140,61 @@ TEST(Check, BrakingAwarePositionLimitIsCertifiedByProof) {
   const Metric* range = Find(r.analyses[0], "range_lost_rad");
   ASSERT_NE(range, nullptr);
   EXPECT_NEAR(range->value, 1e-6, 1e-15);
+}
+
+constexpr const char* kValidityNotChecked =
+    "validity between samples (Def. 2, DESIGN.md §3.4): not analysed — no analysis yet bounds f "
+    "inside a control period under the case's execution model (exact), nor the first-order "
+    "error of F_O/F_C, nor sizes the envelopes e_j, e_c";
+
+TEST(Check, ACertifiedReportSaysValidityBetweenSamplesWasNotChecked) {
+  const CheckReport r = Analyze(OneJointCase("F_P'", "  q: [0]\n"));
+  EXPECT_EQ(r.verdict, Verdict::kCertified);
+  EXPECT_EQ(r.not_checked, std::vector<std::string>{kValidityNotChecked});
+  // The summary's last line, and its only "not checked" line.
+  const std::string summary = FormatCheckSummary(r);
+  const std::string last = std::string("\n  not checked: ") + kValidityNotChecked + "\n";
+  ASSERT_GT(summary.size(), last.size());
+  EXPECT_EQ(summary.substr(summary.size() - last.size()), last) << summary;
+  EXPECT_EQ(summary.find("not checked"), summary.size() - last.size() + 3) << summary;
+}
+
+TEST(Check, AConfiguredAsbIsListedAsNotVerifiedAndTheVerdictStaysCertified) {
+  // The ASB changes nothing the joint analysis proves: the verdict is not downgraded, and
+  // the execution model named is the case's.
+  std::string text = OneJointCase("F_P'", "  q: [0]\n");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"asb: none\n", "asb: max_deceleration\n"},
+        {"execution: exact", "execution: linear_ramp"}}) {
+    ASSERT_NE(text.find(from), std::string::npos) << text;
+    text.replace(text.find(from), from.size(), to);
+  }
+  const CheckReport r = Analyze(text);
+  EXPECT_EQ(r.verdict, Verdict::kCertified) << r.reason;
+  std::string validity = kValidityNotChecked;
+  validity.replace(validity.find("(exact)"), 7, "(linear_ramp)");
+  EXPECT_EQ(r.not_checked,
+            (std::vector<std::string>{validity,
+                                      "the configured ASB (max_deceleration): not verified "
+                                      "(DESIGN.md §3.5): no verdict rests on it"}));
+  const std::string summary = FormatCheckSummary(r);
+  EXPECT_NE(summary.find("  not checked: " + validity +
+                         "\n  not checked: the configured ASB "
+                         "(max_deceleration): not verified"),
+            std::string::npos)
+      << summary;
+}
+
+TEST(Check, TheNotCheckedLinesFollowTheNotAnalysedOnes) {
+  CheckReport r;
+  r.case_name = "c";
+  r.case_hash = "0123456789abcdef";
+  r.reason = "why";
+  r.not_analysed = {"F_O(l, o): reads geometry"};
+  r.not_checked = {"validity: not analysed"};
+  EXPECT_EQ(FormatCheckSummary(r),
+            "case c (0123456789abcdef): inconclusive\n  why\n  not analysed: F_O(l, o): reads "
+            "geometry\n  not checked: validity: not analysed\n");
 }
 
 TEST(Check, ExactBrakingBoundIsInconclusiveAsTightNeverIncompatible) {

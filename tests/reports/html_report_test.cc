@@ -197,6 +197,38 @@ TEST(HtmlReport, OpensWithTheVerdictBannerThenTheSummaryThenEachAnalysis) {
     EXPECT_NE(html.find("id=\"analysis-" + std::to_string(i) + "\""), std::string::npos);
 }
 
+TEST(HtmlReport, ACertifiedBannerSaysWhatTheVerdictDoesNotCover) {
+  analyzer::CheckReport r = testing::Proved();
+  r.not_checked.push_back(testing::kAsbNotChecked);
+  const std::string html = RenderHtmlReport(FormatJsonReport(r));
+  const std::string b = Element(html, "<header id=\"verdict-banner\"", "</header>");
+  EXPECT_NE(b.find("<p class=\"verdict-meaning\">Every analysis that ran proved the constraint "
+                   "set compatible (exit code 0). The verdict covers those analyses only.</p>"),
+            std::string::npos)
+      << b;
+  EXPECT_NE(b.find("<div id=\"not-checked\" class=\"not-checked\"><h2>Not checked yet</h2><p>A "
+                   "certified verdict does not cover these:</p><ul class=\"not-checked-list\">"
+                   "<li>validity between samples (Def. 2, DESIGN.md §3.4): not analysed — no "
+                   "analysis yet bounds f inside a control period under the case&#39;s execution "
+                   "model (exact), nor the first-order error of F_O/F_C, nor sizes the envelopes "
+                   "e_j, e_c</li><li>the configured ASB (max_deceleration): not verified "
+                   "(DESIGN.md §3.5): no verdict rests on it</li></ul></div>"),
+            std::string::npos)
+      << b;
+  EXPECT_EQ(html.find("safe by construction"), std::string::npos);
+}
+
+TEST(HtmlReport, EveryVerdictShowsWhatWasNotCheckedInTheBanner) {
+  const std::string html = RenderHtmlReport(FormatJsonReport(testing::Falsified()));
+  const std::string b = Element(html, "<header id=\"verdict-banner\"", "</header>");
+  EXPECT_NE(b.find("<h2>Not checked yet</h2><p>No verdict of this report covers these:</p><ul "
+                   "class=\"not-checked-list\"><li>validity between samples"),
+            std::string::npos)
+      << b;
+  // A report without the list (an older one) shows no empty box.
+  EXPECT_EQ(RenderHtmlReport(JointReport().dump()).find("not-checked\""), std::string::npos);
+}
+
 TEST(HtmlReport, NamesTheConflictingConstraintsWithTheirConfigLines) {
   const std::string section = Element(
       FixtureHtml(), "<section class=\"analysis tone-bad\" id=\"analysis-0\"", "</section>");

@@ -60,8 +60,31 @@ TEST(JsonReport, HoldsTheContractFieldsInOrder) {
   EXPECT_EQ(a["recommendations"][0], "replace F_P by F_P'");
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"ccert_report", "case", "case_file", "case_hash",
-                                            "verdict", "reason", "analyses", "not_analysed"}));
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"ccert_report", "case", "case_file", "case_hash", "verdict",
+                                      "reason", "analyses", "not_analysed", "not_checked"}));
+  EXPECT_EQ(j["not_checked"], nlohmann::ordered_json::array());
+}
+
+TEST(JsonReport, ListsWhatWasNotCheckedAfterWhatWasNotAnalysed) {
+  analyzer::CheckReport r = Sample();
+  r.verdict = analyzer::Verdict::kCertified;
+  r.not_analysed = {"F_O(body1, block): reads geometry (distance or J_AB)"};
+  r.not_checked = {"validity between samples (Def. 2, DESIGN.md §3.4): not analysed — …",
+                   "the configured ASB (mixable): not verified (DESIGN.md §3.5): no verdict "
+                   "rests on it"};
+  const std::string text = FormatJsonReport(r);
+  EXPECT_NE(
+      text.find("  \"not_analysed\": [\n"
+                "    \"F_O(body1, block): reads geometry (distance or J_AB)\"\n"
+                "  ],\n"
+                "  \"not_checked\": [\n"
+                "    \"validity between samples (Def. 2, DESIGN.md §3.4): not analysed — …\",\n"
+                "    \"the configured ASB (mixable): not verified (DESIGN.md §3.5): no verdict "
+                "rests on it\"\n"
+                "  ]\n"),
+      std::string::npos)
+      << text;
 }
 
 TEST(JsonReport, WitnessStatesAndControlsReadBackBitForBit) {

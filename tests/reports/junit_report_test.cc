@@ -1,5 +1,6 @@
 // junit.xml: one testcase per analysis, failures for findings, errors for what is not proved,
-// and well-formed XML whatever the report's strings hold (checked by Python's XML parsers).
+// a skipped testcase per analysis not checked, and well-formed XML whatever the report's strings
+// hold (checked by Python's XML parsers).
 #include "reports/junit_report.h"
 
 #include <gtest/gtest.h>
@@ -40,8 +41,8 @@ int ParseWithPython(const std::string& xml, const std::string& element,
 
 TEST(JunitReport, FailsFindingsAndPassesProofs) {
   const std::string falsified = RenderJunitReport(FormatJsonReport(Falsified()));
-  EXPECT_NE(falsified.find("<testsuite name=\"one_joint\" tests=\"1\" failures=\"1\" "
-                           "errors=\"0\" skipped=\"0\""),
+  EXPECT_NE(falsified.find("<testsuite name=\"one_joint\" tests=\"2\" failures=\"1\" "
+                           "errors=\"0\" skipped=\"1\""),
             std::string::npos)
       << falsified;
   EXPECT_NE(falsified.find("<testcase classname=\"one_joint\" name=\"joint_compatibility(j0)\" "
@@ -67,7 +68,7 @@ TEST(JunitReport, FailsFindingsAndPassesProofs) {
 
 TEST(JunitReport, ACoupledFailureNamesThePairTheStepsAndTheConflictingSubset) {
   const std::string xml = RenderJunitReport(FormatJsonReport(Coupled()));
-  EXPECT_NE(xml.find("tests=\"2\" failures=\"1\" errors=\"0\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("tests=\"3\" failures=\"1\" errors=\"0\""), std::string::npos) << xml;
   std::string message;
   ASSERT_EQ(ParseWithPython(xml, "failure", "message", &message), 0) << message << "\n" << xml;
   EXPECT_EQ(message,
@@ -95,7 +96,7 @@ TEST(JunitReport, ACoupledFailureNamesThePairTheStepsAndTheConflictingSubset) {
 
 TEST(JunitReport, InconclusiveAndUnanalysedRowsAreErrors) {
   const std::string xml = RenderJunitReport(FormatJsonReport(Incomplete()));
-  EXPECT_NE(xml.find("tests=\"3\" failures=\"0\" errors=\"2\" skipped=\"0\""), std::string::npos)
+  EXPECT_NE(xml.find("tests=\"4\" failures=\"0\" errors=\"2\" skipped=\"1\""), std::string::npos)
       << xml;
   EXPECT_NE(xml.find("name=\"joint_compatibility(j1)\" time=\"0\">\n      <error "
                      "type=\"inconclusive\""),
@@ -103,7 +104,41 @@ TEST(JunitReport, InconclusiveAndUnanalysedRowsAreErrors) {
   EXPECT_NE(xml.find("name=\"not_analysed\" time=\"0\">\n      <error type=\"not_analysed\" "
                      "message=\"1 constraint rows were not analysed"),
             std::string::npos);
-  EXPECT_EQ(xml.find("<skipped"), std::string::npos);
+  // Not proved is an error, never skipped: the one skipped testcase is the not_checked entry.
+  const size_t skipped = xml.find("<skipped");
+  ASSERT_NE(skipped, std::string::npos);
+  EXPECT_EQ(xml.find("<skipped", skipped + 1), std::string::npos);
+  EXPECT_LT(xml.rfind("name=\"not_checked: ", skipped), skipped);
+  EXPECT_GT(skipped, xml.find("name=\"not_analysed\""));
+}
+
+TEST(JunitReport, ListsWhatWasNotCheckedAsSkippedWithoutFailingACertifiedCase) {
+  analyzer::CheckReport r = Proved();
+  r.not_checked.push_back(testing::kAsbNotChecked);
+  const std::string xml = RenderJunitReport(FormatJsonReport(r));
+  EXPECT_NE(xml.find("<testsuite name=\"one_joint_ok\" tests=\"3\" failures=\"0\" errors=\"0\" "
+                     "skipped=\"2\""),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("    <testcase classname=\"one_joint_ok\" name=\"not_checked: validity "
+                     "between samples (Def. 2, DESIGN.md §3.4)\" time=\"0\">\n      <skipped "
+                     "message=\"not checked: validity between samples (Def. 2, DESIGN.md §3.4): "
+                     "not analysed — no analysis yet bounds f inside a control period under the "
+                     "case&apos;s execution model (exact), nor the first-order error of F_O/F_C, "
+                     "nor sizes the envelopes e_j, e_c\"/>\n    </testcase>\n"),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("name=\"not_checked: the configured ASB (max_deceleration)\" "
+                     "time=\"0\">\n      <skipped message=\"not checked: the configured ASB "
+                     "(max_deceleration): not verified (DESIGN.md §3.5): no verdict rests on "
+                     "it\"/>"),
+            std::string::npos)
+      << xml;
+  EXPECT_EQ(xml.find("<failure"), std::string::npos);
+  EXPECT_EQ(xml.find("<error"), std::string::npos);
+  std::string message;
+  ASSERT_EQ(ParseWithPython(xml, "skipped", "message", &message), 0) << message << "\n" << xml;
+  EXPECT_EQ(message, std::string("not checked: ") + testing::kValidityNotChecked);
 }
 
 TEST(JunitReport, ParsesAsXmlWithTheHostileStringIntact) {

@@ -26,11 +26,41 @@ TEST(MarkdownReport, OpensWithTheDeployAnswer) {
             "## ❌ Do not deploy: incompatible. The controller can reach a state with no "
             "admissible control; a known reformulation removes the conflict.");
   EXPECT_EQ(FirstLine(RenderMarkdownReport(FormatJsonReport(Proved()))),
-            "## ✅ Can deploy: the constraint set is certified compatible.");
+            "## ✅ Certified compatible.");
   EXPECT_EQ(
       FirstLine(RenderMarkdownReport(FormatJsonReport(Incomplete()))),
       "## ⚠️ Do not deploy yet: inconclusive. Nothing was found, but compatibility is not "
       "proved.");
+}
+
+TEST(MarkdownReport, ACertifiedVerdictSaysRightBelowItWhatItDoesNotCover) {
+  analyzer::CheckReport r = Proved();
+  r.not_checked.push_back(testing::kAsbNotChecked);
+  const std::string md = RenderMarkdownReport(FormatJsonReport(r));
+  EXPECT_EQ(md.rfind(std::string("## ✅ Certified compatible.\n\n"
+                                 "every joint's constraint set is proved compatible\n\n"
+                                 "**Not checked yet** (a certified verdict does not cover "
+                                 "these):\n\n- ") +
+                         testing::kValidityNotChecked + "\n- " + testing::kAsbNotChecked +
+                         "\n\nCase `one_joint_ok`",
+                     0),
+            0u)
+      << md;
+  EXPECT_EQ(md.find("Can deploy"), std::string::npos);
+}
+
+TEST(MarkdownReport, EveryVerdictListsWhatWasNotCheckedNearTheTop) {
+  for (const analyzer::CheckReport& r : {Falsified(), Incomplete(), Coupled()}) {
+    const std::string md = RenderMarkdownReport(FormatJsonReport(r));
+    const size_t at =
+        md.find(std::string("**Not checked yet** (no verdict of this report covers these):\n\n- ") +
+                testing::kValidityNotChecked + "\n\n");
+    EXPECT_NE(at, std::string::npos) << md;
+    EXPECT_LT(at, md.find("### Analyses")) << md;
+  }
+  analyzer::CheckReport none = Proved();
+  none.not_checked.clear();  // a report that lists nothing: no empty heading
+  EXPECT_EQ(RenderMarkdownReport(FormatJsonReport(none)).find("Not checked"), std::string::npos);
 }
 
 TEST(MarkdownReport, NamesTheCertificateWhenThereIsOne) {

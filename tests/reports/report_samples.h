@@ -1,7 +1,8 @@
 // What the reports/ tests render: constructed CheckReports (falsified with a witness, proved,
-// inconclusive with unanalysed rows, a coupled finding on three joints), the optional per-joint
-// fields ("joint", "phase_plane"), two small case files that check in well under a second, and a
-// helper that runs a command (python3) and captures its output.
+// inconclusive with unanalysed rows, a coupled finding on three joints; each with the
+// not_checked entry of validity between samples), the optional per-joint fields ("joint",
+// "phase_plane"), two small case files that check in well under a second, and a helper that
+// runs a command (python3) and captures its output.
 #pragma once
 
 #include <sys/wait.h>
@@ -19,6 +20,16 @@
 #include "analyzer/verdict.h"
 
 namespace ccert::reports::testing {
+
+// The not_checked entry `ccert check` writes for every case with `execution: exact`
+// (analyzer/check.cc), and the one it adds for `asb: max_deceleration`.
+inline constexpr const char* kValidityNotChecked =
+    "validity between samples (Def. 2, DESIGN.md §3.4): not analysed — no analysis yet bounds f "
+    "inside a control period under the case's execution model (exact), nor the first-order "
+    "error of F_O/F_C, nor sizes the envelopes e_j, e_c";
+inline constexpr const char* kAsbNotChecked =
+    "the configured ASB (max_deceleration): not verified (DESIGN.md §3.5): no verdict rests on "
+    "it";
 
 inline analyzer::CheckReport Falsified() {
   analyzer::CheckReport r;
@@ -53,6 +64,7 @@ inline analyzer::CheckReport Falsified() {
   a.recommendations = {"replace F_P by F_P' (eq 26-29)"};
   a.warnings = {"the witness saturates F_V"};
   r.analyses.push_back(a);
+  r.not_checked = {kValidityNotChecked};
   return r;
 }
 
@@ -74,6 +86,7 @@ inline analyzer::CheckReport Proved() {
   a.metrics = {{"k", 1}, {"min_margin_proved_lower_bound_rad_per_s", 1.07e-5}};
   a.warnings = {"F_P* is tight: a double-precision controller can find the set empty"};
   r.analyses.push_back(a);
+  r.not_checked = {kValidityNotChecked};
   return r;
 }
 
