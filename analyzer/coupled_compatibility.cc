@@ -153,10 +153,6 @@ void ReportFalsified(reachability::CoupledEvaluator& e, const reachability::Coup
         " (Prop. 5): the controller needs an Alternative Safe Behaviour that brakes before the "
         "obstacle row and the acceleration limits conflict (asb: max_deceleration or mixable)");
   }
-  if (loaded.asb.kind != constraints::AsbKind::kNone)
-    rep->warnings.push_back(
-        "the case configures an ASB, but its verification (DESIGN.md §3.5) is not implemented "
-        "yet: the verdict cannot rest on it");
   e.Evaluate(w.states.back());  // the geometry of the final state, for its distance method
   if (!e.DistanceIsAnalytic(w.pair))
     rep->warnings.push_back("the distance of " + trace.subject +
