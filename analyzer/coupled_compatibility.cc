@@ -143,15 +143,29 @@ void ReportFalsified(reachability::CoupledEvaluator& e, const reachability::Coup
                 "e-state where " +
                 Members(trace) + " admit no common control (exact, CGAL): " + trace.subject +
                 " is " + FormatNineDigits(last.distance) + " m from the obstacle, approaching at " +
-                FormatNineDigits(last.approach_speed) +
-                " m/s, and one step of full deceleration "
-                "absorbs only " +
+                FormatNineDigits(last.approach_speed) + " m/s where its obstacle row admits " +
+                FormatNineDigits(last.allowed_speed) +
+                " m/s, and one step of full deceleration absorbs only " +
                 FormatNineDigits(last.absorbable) + " m/s";
-  if (!reformulable) {
+  if (reformulable) {
+    for (const reachability::ConflictMember& m : w.exact.conflict) {
+      const std::string& builtin = loaded.constraints.rows()[static_cast<size_t>(m.index)].builtin;
+      const std::vector<std::string>& to = ReformulationsOf(builtin);
+      if (!to.empty())
+        rep->recommendations.push_back("replace " + builtin + " by " + model::JoinNames(to) +
+                                       " (a known reformulation) and check again");
+    }
+  } else if (loaded.asb.kind == constraints::AsbKind::kNone) {
     rep->recommendations.push_back(
         "no reformulation is known for " + Members(trace) +
         " (Prop. 5): the controller needs an Alternative Safe Behaviour that brakes before the "
         "obstacle row and the acceleration limits conflict (asb: max_deceleration or mixable)");
+  } else {
+    rep->recommendations.push_back(
+        "no reformulation is known for " + Members(trace) + " (Prop. 5): the configured ASB (" +
+        constraints::AsbKindName(loaded.asb.kind) +
+        ") must take over before this state; ccert cannot verify it yet (see not checked), so "
+        "the verdict stays asb_required");
   }
   e.Evaluate(w.states.back());  // the geometry of the final state, for its distance method
   if (!e.DistanceIsAnalytic(w.pair))

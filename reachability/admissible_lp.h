@@ -137,6 +137,12 @@ struct ExactLpResult {
   /// The input rows of `conflict`, ascending (indices into the input).
   std::vector<int> conflicting_rows;
   int exact_solves = 0;  // CGAL LP solves spent (feasibility, margin sign, reduction)
+  /// True when a face of the LpBounds box is in `conflict`: the emptiness needs the box.
+  bool ConflictUsesBox() const {
+    for (const ConflictMember& m : conflict)
+      if (m.kind != ConflictMember::Kind::kRow) return true;
+    return false;
+  }
 };
 
 /// Exact emptiness of C_A ∩ box with the rows converted exactly from the doubles (every

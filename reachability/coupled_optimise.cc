@@ -40,9 +40,7 @@ struct Problem {
     ++result->evaluations;
     StateOf(x);
     if (!evaluator->Evaluate(state)) return kRejected;
-    for (constraints::Truth t : evaluator->checks().satisfied)
-      if (t == constraints::Truth::kFalse) return kRejected;
-    if (OutsideJointReach(*evaluator, state)) return kRejected;
+    if (!InstantSafe(evaluator->checks()) || OutsideJointReach(*evaluator, state)) return kRejected;
     const FastLpResult fast = ChebyshevMargin(ViewOf(evaluator->rows()), bounds, &workspace);
     if (fast.status == FastLpStatus::kNumericalTrouble || fast.status == FastLpStatus::kBadInput)
       return kRejected;
@@ -152,12 +150,9 @@ MarginSearchResult SearchMinimumMargin(CoupledEvaluator* evaluator,
   }
   if (result.min_margin < 0.0 && evaluator->Evaluate(result.best)) {
     ExactLpResult exact = ExactEmptiness(ViewOf(evaluator->rows()), p.bounds);
-    const bool uses_box =
-        std::any_of(exact.conflict.begin(), exact.conflict.end(),
-                    [](const ConflictMember& m) { return m.kind != ConflictMember::Kind::kRow; });
     // A conflict of joint rows alone is the joint analysis' to decide.
     const bool coupled = IsCoupledConflict(evaluator->loaded().constraints, exact.conflicting_rows);
-    if (exact.empty && !uses_box && coupled) result.candidate = std::move(exact);
+    if (exact.empty && !exact.ConflictUsesBox() && coupled) result.candidate = std::move(exact);
   }
   return result;
 }

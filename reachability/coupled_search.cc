@@ -72,16 +72,6 @@ bool HoldsWithMargin(const constraints::ControlRows<double>& rows, std::span<con
   return true;
 }
 
-bool InstantSafe(const constraints::EStateValues<double>& checks) {
-  return std::none_of(checks.satisfied.begin(), checks.satisfied.end(),
-                      [](constraints::Truth t) { return t == constraints::Truth::kFalse; });
-}
-
-bool ConflictUsesBox(const ExactLpResult& exact) {
-  return std::any_of(exact.conflict.begin(), exact.conflict.end(),
-                     [](const ConflictMember& m) { return m.kind != ConflictMember::Kind::kRow; });
-}
-
 int StepsFromProblem(const constraints::EStateSchema& schema) {
   double steps = 1.0;
   for (const constraints::JointParameters& lim : schema.joint_limits) {
@@ -196,7 +186,7 @@ RunOutcome ApproachRun(CoupledEvaluator* e, const RobotState& start, int pair, d
     if (fast.empty()) {
       if (!(fast.margin < -kWitnessMinCrossing)) return out;  // rounding-level: no claim
       w.exact = ExactEmptiness(ViewOf(rows), bounds);
-      if (!w.exact.empty || ConflictUsesBox(w.exact)) return out;
+      if (!w.exact.empty || w.exact.ConflictUsesBox()) return out;
       w.strategy = "approach " + e->PairLabel(pair) +
                    " at the largest approach speed J_AB·u the rows admit, landing at d ≈ " +
                    std::to_string(landing).substr(0, 4) +
@@ -272,7 +262,7 @@ void Sample(CoupledEvaluator* e, const CoupledSearchOptions& options, CoupledSea
     out->min_margin_sampled = std::min(out->min_margin_sampled, fast.margin);
     if (fast.empty()) {
       const ExactLpResult exact = ExactEmptiness(ViewOf(e->rows()), bounds);
-      if (exact.empty && !ConflictUsesBox(exact) &&
+      if (exact.empty && !exact.ConflictUsesBox() &&
           IsCoupledConflict(e->loaded().constraints, exact.conflicting_rows))
         ++out->candidates;
     }
@@ -412,7 +402,7 @@ std::string ReplayCoupledWitness(CoupledEvaluator* evaluator, const CoupledWitne
       return "the final admissible set is not empty by more than rounding in double precision";
     const ExactLpResult exact = ExactEmptiness(ViewOf(evaluator->rows()), bounds);
     if (!exact.empty) return "the final admissible set is not empty in exact arithmetic";
-    if (ConflictUsesBox(exact)) return "the final conflict needs the LP's bounding box";
+    if (exact.ConflictUsesBox()) return "the final conflict needs the LP's bounding box";
   }
   return "";
 }

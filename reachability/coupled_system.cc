@@ -46,6 +46,11 @@ void OneJointIntervals(const constraints::ControlRows<double>& rows, double boun
   }
 }
 
+bool InstantSafe(const constraints::EStateValues<double>& checks) {
+  return std::none_of(checks.satisfied.begin(), checks.satisfied.end(),
+                      [](constraints::Truth t) { return t == constraints::Truth::kFalse; });
+}
+
 struct CoupledEvaluator::Impl {
   Impl(const constraints::Case& c, model::CollisionScene s)
       : loaded(c),

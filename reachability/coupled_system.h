@@ -30,6 +30,9 @@ RobotState StepRobot(const RobotState& state, std::span<const double> u, double 
 void OneJointIntervals(const constraints::ControlRows<double>& rows, double bound,
                        std::vector<double>* lo, std::vector<double>* hi);
 
+/// True when no e-state check is violated (kFalse) in `checks`.
+bool InstantSafe(const constraints::EStateValues<double>& checks);
+
 /// Evaluates the case's rows and e-state checks at point e-states. One per thread (it owns
 /// kinematics and geometry workspaces); Evaluate does not allocate.
 class CoupledEvaluator {
