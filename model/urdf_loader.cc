@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -26,6 +27,69 @@
 
 namespace ccert::model {
 namespace {
+
+// Deepest element nesting a URDF may have: TinyXML and urdfdom recurse once per level, and a
+// file of tens of thousands of nested elements overflowed the stack. A URDF needs ~5.
+constexpr int kMaxXmlDepth = 100;
+
+// Line and column (1-based) of the first start tag nested deeper than kMaxXmlDepth, by a
+// scan of the text that skips comments, CDATA, declarations and quoted attribute values;
+// {0, 0} when there is none. Malformed XML is left to the parser.
+std::pair<int, int> TooDeepElement(const std::string& xml) {
+  int depth = 0, line = 1;
+  size_t line_start = 0;
+  auto skip_to = [&](size_t from, const char* end) {
+    const size_t at = xml.find(end, from);
+    const size_t stop = at == std::string::npos ? xml.size() : at + std::strlen(end);
+    for (size_t k = from; k < stop; ++k)
+      if (xml[k] == '\n') {
+        ++line;
+        line_start = k + 1;
+      }
+    return stop;
+  };
+  for (size_t i = 0; i < xml.size();) {
+    if (xml[i] == '\n') {
+      ++line;
+      line_start = ++i;
+      continue;
+    }
+    if (xml[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skip_to(i, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_to(i, "]]>");
+    } else if (i + 1 < xml.size() && (xml[i + 1] == '?' || xml[i + 1] == '!')) {
+      i = skip_to(i, ">");
+    } else if (i + 1 < xml.size() && xml[i + 1] == '/') {
+      --depth;
+      i = skip_to(i, ">");
+    } else {
+      const int tag_line = line;
+      const int tag_column = static_cast<int>(i - line_start) + 1;
+      size_t k = i + 1;
+      char quote = 0;
+      for (; k < xml.size() && (quote != 0 || xml[k] != '>'); ++k) {
+        if (quote == 0 && (xml[k] == '"' || xml[k] == '\'')) {
+          quote = xml[k];
+        } else if (xml[k] == quote) {
+          quote = 0;
+        }
+        if (xml[k] == '\n') {
+          ++line;
+          line_start = k + 1;
+        }
+      }
+      if (k >= xml.size()) break;
+      if (xml[k - 1] != '/' && ++depth > kMaxXmlDepth) return {tag_line, tag_column};
+      i = k + 1;
+    }
+  }
+  return {0, 0};
+}
 
 // Collects urdfdom's console_bridge messages while it parses.
 class CapturingOutputHandler : public console_bridge::OutputHandler {
@@ -330,6 +394,13 @@ LoadResult<RobotModel> UrdfReader::Read() {
 }
 
 const TiXmlElement* UrdfReader::ParseDocument(TiXmlDocument* document) {
+  if (const auto [line, column] = TooDeepElement(xml_); line > 0) {
+    builder_.Error({file_name_, line, column},
+                   "elements nested deeper than " + std::to_string(kMaxXmlDepth) +
+                       " levels; a URDF needs a handful",
+                   &result_.diagnostics);
+    return nullptr;
+  }
   document->SetTabSize(1);
   document->Parse(xml_.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (document->Error()) {

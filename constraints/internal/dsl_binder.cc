@@ -96,12 +96,15 @@ class Binder {
   void Error(int offset, std::string message) { errors_->push_back({offset, std::move(message)}); }
 
   static bool TooLarge(const IrPtr& n) {
-    return n->depth > kMaxTreeDepth || n->size > kMaxTreeSize;
+    return n->depth > kMaxTreeDepth || n->size > kMaxTreeSize || !(n->cost <= kMaxEvaluationCost);
   }
   void ReportTooLarge(int offset) {
     Error(offset, "expression too large once `let`s are expanded; expected at most " +
-                      std::to_string(kMaxTreeSize) + " operations and " +
-                      std::to_string(kMaxTreeDepth) + " levels");
+                      std::to_string(kMaxTreeSize) + " operations, " +
+                      std::to_string(kMaxTreeDepth) + " levels and " +
+                      std::to_string(static_cast<long>(kMaxEvaluationCost)) +
+                      " operations per evaluation (a min_over body counts once per value of "
+                      "its variable)");
   }
 
   const double* FindParam(const std::string& name) const {

@@ -104,7 +104,10 @@ IrPtr MakeNode(OpCode op, std::vector<IrPtr> kids, int begin, int end, int a, in
   for (const IrPtr& k : kids) {
     n->depth = std::max(n->depth, k->depth + 1);
     n->size = std::min(n->size + k->size, 1L << 40);
+    n->cost += k->cost;
   }
+  if (op == OpCode::kMinOver && kids.size() == 3)  // {lo, hi, body}
+    n->cost = 1.0 + kids[0]->cost + kids[1]->cost + (static_cast<double>(b) + 1.0) * kids[2]->cost;
   n->op = op;
   n->kids = std::move(kids);
   n->begin = begin;

@@ -29,11 +29,17 @@ struct IrNode {
   std::string text;
   int depth = 1;  // longest path to a leaf
   long size = 1;  // nodes of the tree with shared sub-trees counted each time
+  /// Operations one evaluation runs: a min_over body counts once per value of its variable
+  /// (span + 1 times), so nested min_overs multiply.
+  double cost = 1.0;
 };
 
 /// Bounds that keep every recursive pass (fold, derivative, emit) cheap and shallow.
 inline constexpr int kMaxTreeDepth = 200;
 inline constexpr long kMaxTreeSize = 20000;
+/// Largest evaluation cost (IrNode::cost) of one constraint: the analyses evaluate each row
+/// millions of times, and the time budget cannot interrupt one evaluation.
+inline constexpr double kMaxEvaluationCost = 100000.0;
 
 IrPtr MakeConst(double value, int begin = -1, int end = -1, std::string text = {});
 IrPtr MakeLeaf(OpCode op, int a, int b, int begin, int end);

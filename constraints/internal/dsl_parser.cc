@@ -192,7 +192,19 @@ class Parser {
     bool too_deep = false;
   };
 
-  static std::unique_ptr<Ast> Binary(char op, std::unique_ptr<Ast> l, std::unique_ptr<Ast> r) {
+  // Sets node's depth from its arguments; null (and an error) beyond kMaxAstDepth.
+  std::unique_ptr<Ast> Deepen(std::unique_ptr<Ast> node) {
+    for (const auto& arg : node->args) node->depth = std::max(node->depth, arg->depth + 1);
+    if (node->depth <= kMaxAstDepth) return node;
+    errors_->push_back({node->begin, "expression too deep: more than " +
+                                         std::to_string(kMaxAstDepth) +
+                                         " nested operations (a sum or product of N terms is N "
+                                         "levels); simplify it"});
+    failed_ = true;
+    return nullptr;
+  }
+
+  std::unique_ptr<Ast> Binary(char op, std::unique_ptr<Ast> l, std::unique_ptr<Ast> r) {
     if (!r) return nullptr;
     auto node = std::make_unique<Ast>();
     node->kind = Ast::Kind::kBinary;
@@ -201,7 +213,7 @@ class Parser {
     node->end = r->end;
     node->args.push_back(std::move(l));
     node->args.push_back(std::move(r));
-    return node;
+    return Deepen(std::move(node));
   }
 
   // level 0: + -, level 1: * /
@@ -237,7 +249,7 @@ class Parser {
       if (!operand) return nullptr;
       node->end = operand->end;
       node->args.push_back(std::move(operand));
-      return node;
+      return Deepen(std::move(node));
     }
     auto base = ParsePrimary();
     if (!base) return nullptr;
@@ -264,7 +276,7 @@ class Parser {
         Fail(Peek(), "expected an operator other than a second `^` (write parentheses)");
         return nullptr;
       }
-      return node;
+      return Deepen(std::move(node));
     }
     return base;
   }
@@ -326,7 +338,7 @@ class Parser {
       node->end = Peek().end;
       Next();
       node->args.push_back(std::move(arg));
-      return node;
+      return Deepen(std::move(node));
     }
     if (IsPunct("(")) {
       node->kind = Ast::Kind::kCall;
@@ -349,7 +361,7 @@ class Parser {
       }
       node->end = Peek().end;
       Next();
-      return node;
+      return Deepen(std::move(node));
     }
     node->kind = Ast::Kind::kName;
     return node;

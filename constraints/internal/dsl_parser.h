@@ -34,7 +34,13 @@ struct Ast {
   char op = 0;
   int exponent = 0;
   std::vector<std::unique_ptr<Ast>> args;
+  int depth = 1;  // longest path to a leaf (bounded by kMaxAstDepth while parsing)
 };
+
+/// The deepest syntax tree the parser builds (a sum or product of N terms is N levels deep):
+/// every later pass recurses over the tree, so the bound is checked here, before any of them.
+/// Equal to the binder's bound on the expanded tree (dsl_ir.h kMaxTreeDepth).
+inline constexpr int kMaxAstDepth = 200;
 
 struct Let {
   std::string name;

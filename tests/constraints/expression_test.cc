@@ -296,7 +296,32 @@ TEST(ExpressionDiagnostics, LetsThatDoubleTheTreeAreBoundedNotExponential) {
   EXPECT_EQ(message.find("error:"), message.rfind("error:"));
   EXPECT_EQ(message.substr(0, message.find('\n')),
             "case.yaml:12:264: error: expression too large once `let`s are expanded; expected at "
-            "most 20000 operations and 200 levels");
+            "most 20000 operations, 200 levels and 100000 operations per evaluation (a min_over "
+            "body counts once per value of its variable)");
+}
+
+// A sum of 20,000 terms is 20,000 levels deep: refused while parsing, before any recursive
+// pass can overflow the stack (it crashed the binder).
+TEST(ExpressionDiagnostics, ALongSumIsRefusedWhileParsingNotACrash) {
+  std::string text = "u[0] <= q[0]";
+  for (int i = 0; i < 20000; ++i) text += " + q[0]";
+  const std::string message = ControlDiagnostics(text);
+  EXPECT_EQ(message.substr(0, message.find('\n')),
+            "case.yaml:12:20: error: expression too deep: more than 200 nested operations (a sum "
+            "or product of N terms is N levels); simplify it");
+  std::string fine = "u[0] <= q[0]";
+  for (int i = 0; i < 150; ++i) fine += " + q[0]";
+  EXPECT_TRUE(CompileConstraints(Schema(), {UserSpec(fine)}, {}).ok());
+}
+
+// Nested min_overs multiply their spans: 1001³ evaluations of the body per row evaluation
+// would stall every analysis (and the time budget cannot interrupt one evaluation).
+TEST(ExpressionDiagnostics, MinOverNestingBeyondTheEvaluationCostIsAnError) {
+  const std::string nested =
+      "u[0] <= min_over(a, 0, 1000, min_over(b, 0, 1000, min_over(c, 0, 1000, a + b + c)))";
+  EXPECT_NE(ControlDiagnostics(nested).find("100000 operations per evaluation"), std::string::npos);
+  EXPECT_TRUE(
+      CompileConstraints(Schema(), {UserSpec("u[0] <= min_over(a, 0, 1000, q[0] + a)")}, {}).ok());
 }
 
 // A built-in as its case-file entry at line 20, column 7.

@@ -203,6 +203,23 @@ TEST(UrdfLoader, ReportsMalformedXmlAtTinyXmlsPosition) {
             "    ^\n");
 }
 
+// TinyXML recurses per nesting level: 40,000 nested elements overflowed the stack. The depth
+// is checked on the text first; comments, quoted '>' and self-closing tags do not count.
+TEST(UrdfLoader, RefusesDeeplyNestedElementsBeforeParsing) {
+  std::string deep = "<robot name=\"r\">\n";
+  for (int i = 0; i < 40000; ++i) deep += "<a>";
+  for (int i = 0; i < 40000; ++i) deep += "</a>";
+  deep += "</robot>\n";
+  const std::string message = Errors(deep);
+  EXPECT_EQ(message.substr(0, message.find('\n')),
+            "robot.urdf:2:298: error: elements nested deeper than 100 levels; a URDF needs a "
+            "handful");
+  std::string shallow = "<robot name=\"r\">\n<!-- <a><a> -->";
+  for (int i = 0; i < 200; ++i) shallow += "<link name=\"l" + std::to_string(i) + "\" x='>'/>";
+  shallow += "\n</robot>\n";
+  EXPECT_EQ(Errors(shallow).find("nested deeper"), std::string::npos) << Errors(shallow);
+}
+
 TEST(UrdfLoader, ReportsAnUnknownTipLinkAndListsTheLinks) {
   EXPECT_EQ(Errors(TwoLinks(), Tip("c")),
             "robot.urdf: error: unknown tip link 'c'; the links are: a, b\n");
