@@ -89,11 +89,34 @@ class Binder {
       ReportTooLarge(in.lhs->begin);
       *lhs = nullptr;
     }
+    if (*lhs && *rhs && !FiniteConstants(Fold(MakeNode(OpCode::kSub, {*lhs, *rhs}, -1, -1))))
+      *lhs = nullptr;
     return errors_->size() == before && *lhs && *rhs;
   }
 
  private:
   void Error(int offset, std::string message) { errors_->push_back({offset, std::move(message)}); }
+
+  // Constant folding computes in doubles: a constant sub-expression that overflows (1e308 * 10)
+  // or has no value (1e308 * 10 − 1e308 * 10) is an error at its location, not an infinite
+  // or NaN bound for the analyses. Reports the first such constant; false if there is one.
+  bool FiniteConstants(const IrPtr& folded) {
+    int at = -2;
+    double value = 0.0;
+    Visit(folded, [&](const IrNode& node) {
+      if (at == -2 && node.op == OpCode::kConst && !std::isfinite(node.value)) {
+        at = node.begin;
+        value = node.value;
+      }
+    });
+    if (at == -2) return true;
+    Error(std::max(at, 0), std::string("a constant sub-expression evaluates to ") +
+                               (std::isnan(value) ? "NaN"
+                                : value > 0       ? "+infinity"
+                                                  : "-infinity") +
+                               " in double precision; expected finite constants");
+    return false;
+  }
 
   static bool TooLarge(const IrPtr& n) {
     return n->depth > kMaxTreeDepth || n->size > kMaxTreeSize || !(n->cost <= kMaxEvaluationCost);
@@ -344,6 +367,10 @@ class Binder {
         IrPtr x = BindExpr(*a.args[0]);
         if (!x) return nullptr;
         if (a.exponent == 0) return MakeConst(1.0, a.begin, a.end);
+        if (a.exponent < 0 && !TooLarge(x) && IsConst(Fold(x), 0.0)) {
+          Error(a.args[0]->begin, "zero to a negative power; expected a non-zero base");
+          return nullptr;
+        }
         return MakeNode(OpCode::kPow, {x}, a.begin, a.end, a.exponent);
       }
       case Ast::Kind::kBinary: {

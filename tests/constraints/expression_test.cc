@@ -314,6 +314,23 @@ TEST(ExpressionDiagnostics, ALongSumIsRefusedWhileParsingNotACrash) {
   EXPECT_TRUE(CompileConstraints(Schema(), {UserSpec(fine)}, {}).ok());
 }
 
+// Constant folding in doubles must not hand an infinite or NaN bound to the analyses (check
+// exited 4 on "Interval: invalid bounds [nan, nan]"): a located error, as 1/0 is.
+TEST(ExpressionDiagnostics, NonFiniteConstantsAndZeroToANegativePowerAreErrors) {
+  const std::string nan = ControlDiagnostics("u[0] <= 1e308*10 - 1e308*10");
+  EXPECT_EQ(nan.substr(0, nan.find('\n')),
+            "case.yaml:12:20: error: a constant sub-expression evaluates to NaN in double "
+            "precision; expected finite constants");
+  const std::string inf = ControlDiagnostics("1e300*1e300*u[0] <= 1");
+  EXPECT_EQ(inf.substr(0, inf.find('\n')),
+            "case.yaml:12:12: error: a constant sub-expression evaluates to +infinity in double "
+            "precision; expected finite constants");
+  const std::string pow = ControlDiagnostics("u[0] <= 0^-1");
+  EXPECT_EQ(pow.substr(0, pow.find('\n')),
+            "case.yaml:12:20: error: zero to a negative power; expected a non-zero base");
+  EXPECT_TRUE(CompileConstraints(Schema(), {UserSpec("u[0] <= 2^-1 + 1e308 * 1.5")}, {}).ok());
+}
+
 // Nested min_overs multiply their spans: 1001³ evaluations of the body per row evaluation
 // would stall every analysis (and the time budget cannot interrupt one evaluation).
 TEST(ExpressionDiagnostics, MinOverNestingBeyondTheEvaluationCostIsAnError) {
