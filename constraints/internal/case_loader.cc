@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "constraints/internal/dsl_binder.h"
 #include "model/diagnostics.h"
 
 namespace ccert::constraints::internal {
@@ -158,6 +159,14 @@ bool CaseLoader::ReadParams(const Value& value, Case* out) {
   for (const auto& [name, entry] : internal::ReadNamedEntries(source_, value)) {
     auto number = ReadNumber(source_, entry);
     if (!number) {
+      ok = false;
+      continue;
+    }
+    if (internal::IsReservedName(name)) {
+      Error(entry, "params." + name +
+                       " has the name of a built-in of the expression language "
+                       "(dt, j, q, qd, qdd, u, the limits, the functions), which it would never "
+                       "replace; expected a new name");
       ok = false;
       continue;
     }

@@ -555,4 +555,10 @@ std::string ExpandedText(const Inequality& inequality, const BindContext& contex
   return s;
 }
 
+bool IsReservedName(const std::string& name) {
+  OpCode op;
+  return name == "dt" || name == "j" || name == "let" || IsStateVariable(name, &op) ||
+         FindLimit(name) != nullptr || IsFunction(name);
+}
+
 }  // namespace ccert::constraints::internal

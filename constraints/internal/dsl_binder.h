@@ -34,4 +34,9 @@ bool BindInequality(const Inequality& inequality, const BindContext& context, Ir
 /// "let d = q_max[2] - q[2]; u[2] <= d / dt".
 std::string ExpandedText(const Inequality& inequality, const BindContext& context);
 
+/// True for a name the expression language defines itself (dt, j, let, q, qd, qdd, u, the
+/// limits such as q_max, and the functions): a user parameter of that name would never be
+/// read.
+bool IsReservedName(const std::string& name);
+
 }  // namespace ccert::constraints::internal

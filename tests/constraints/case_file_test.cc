@@ -716,6 +716,16 @@ TEST(CaseFileDiagnostics, ReportsAnUnknownBuiltinParameter) {
 )diag");
 }
 
+// A param named like a built-in of the language would never be read: an error, not ignored.
+TEST(CaseFileDiagnostics, ReportsAParamThatShadowsABuiltinName) {
+  const std::string errors = ErrorsOf(
+      Mutate({{"estate_constraints:\n", "params: {dt: 0.5, gain: 2}\nestate_constraints:\n"}}));
+  EXPECT_NE(errors.find("error: params.dt has the name of a built-in of the expression language"),
+            std::string::npos)
+      << errors;
+  EXPECT_EQ(errors.find("params.gain"), std::string::npos) << errors;
+}
+
 TEST(CaseFileDiagnostics, ReportsFjWithoutJerkLimits) {
   EXPECT_EQ(
       ErrorsOf(Mutate({{"  - builtin: F_O\n", "  - builtin: F_O\n  - builtin: F_J\n"}})),
