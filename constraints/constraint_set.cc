@@ -364,7 +364,10 @@ class Compiler {
     if (unit.kind == ConstraintKind::kControl) {
       if (!LowerControl(g, t, &info, &program, &ok)) return;
     } else {
-      if (ReportControlUse(g, t->origin, "e-state constraint", &t->reported)) return;
+      // Checked before folding: `0 * u[j]` folds away but still says the constraint reads u.
+      if (ReportControlUse(internal::MakeNode(OpCode::kSub, {lhs, rhs}, -1, -1), t->origin,
+                           "e-state constraint", &t->reported))
+        return;
       program.b = internal::Emit(g, &store);
     }
     ok = ok && CheckDepth(program.b, t->origin);
@@ -391,7 +394,8 @@ class Compiler {
         Report(diagnostics_, unit.guard_origin, e.offset, e.message);
     if (!bound) return false;
     *h = LessEqualZero(unit.guard, glhs, grhs);
-    const bool reads_u = ReportControlUse(*h, unit.guard_origin, "`when` guard", nullptr);
+    const bool reads_u = ReportControlUse(internal::MakeNode(OpCode::kSub, {glhs, grhs}, -1, -1),
+                                          unit.guard_origin, "`when` guard", nullptr);
     *expanded = internal::ExpandedText(unit.guard, context);
     return !reads_u;
   }

@@ -96,6 +96,14 @@ TEST(ExpressionDiagnostics, EStateConstraintMustNotReadTheControl) {
             "               ^\n");
 }
 
+// Written, not folded: `0 * u[0]` folds to 0 but an e-state constraint must not mention u.
+TEST(ExpressionDiagnostics, EStateConstraintMustNotMentionTheControlEvenTimesZero) {
+  EXPECT_EQ(EStateDiagnostics("q[0] + 0 * u[0] <= 1"),
+            "case.yaml:12:23: error: e-state constraint must not depend on the control: `u[0]`\n"
+            "        expr: \"q[0] + 0 * u[0] <= 1\"\n"
+            "                          ^\n");
+}
+
 TEST(ExpressionDiagnostics, UnknownNameIsReported) {
   EXPECT_EQ(ControlDiagnostics("foo + u[0] <= 1"),
             "case.yaml:12:12: error: unknown name `foo`; expected a parameter, a `let` name, dt, "
