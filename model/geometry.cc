@@ -103,7 +103,7 @@ bool CheckSceneShape(const std::string& owner, Shape* shape, const CollisionElem
         error("a half_space cannot be robot geometry (only obstacles may be unbounded)");
         break;
       }
-      const double norm = shape->normal.norm();
+      const double norm = shape->normal.stableNorm();  // no overflow for huge entries
       if (!(shape->normal.allFinite() && norm > 0.0 && std::isfinite(norm))) {
         error("half_space normal must be finite and non-zero, got " + Vec(shape->normal));
       } else if (!std::isfinite(shape->offset)) {

@@ -182,14 +182,20 @@ bool CaseLoader::ReadHalfSpace(const MapReader& map, model::Shape* shape) {
   std::optional<Eigen::Vector3d> n = normal ? ReadVector3(*normal) : std::nullopt;
   double offset_number = 0.0;
   const bool d = ReadNumberTo(source_, offset, &offset_number);
-  if (n && n->norm() == 0.0) {
+  // stableNorm: |[1e308, 1e308, 1e308]| overflows the plain norm (the normal became 0).
+  const double norm = n ? n->stableNorm() : 0.0;
+  if (n && norm == 0.0) {
     Error(*normal, normal->path + " must not be zero");
     n.reset();
   }
   if (!n || !d) return false;
   // {x : n·x <= d} is the same set as {x : (n/|n|)·x <= d/|n|}.
-  shape->normal = *n / n->norm();
-  shape->offset = offset_number / n->norm();
+  shape->normal = *n / norm;
+  shape->offset = offset_number / norm;
+  if (!shape->normal.allFinite() || !std::isfinite(shape->offset)) {
+    Error(*offset, offset->path + " divided by the length of the normal is not a finite number");
+    return false;
+  }
   return true;
 }
 

@@ -242,6 +242,20 @@ TEST(CaseFile, NormalisesAHalfSpaceWithoutChangingTheSet) {
   EXPECT_EQ(shape.offset, -0.5);
 }
 
+// A huge normal overflowed the plain norm and was normalised to 0 (an empty obstacle).
+TEST(CaseFile, NormalisesAHugeHalfSpaceNormalWithoutOverflow) {
+  model::LoadResult<Case> result =
+      LoadCaseString(Mutate({{"      shape: sphere\n      radius: 0.1\n",
+                              "      shape: half_space\n      normal: [1e308, 1e308, 1e308]\n      "
+                              "offset: 1e308\n"}}),
+                     "case.yaml");
+  ASSERT_TRUE(result.ok()) << result.diagnostics.Format();
+  const model::Shape& shape = result.value->obstacles[0].shape;
+  EXPECT_NEAR(shape.normal.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(shape.normal.x(), 1.0 / std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(shape.offset, 1.0 / std::sqrt(3.0), 1e-15);
+}
+
 // SourceText.where is the first character of the expression itself, so that the DSL's
 // column arithmetic lands on the right character whatever the YAML quoting.
 TEST(CaseFile, PointsUserExpressionsAtTheirFirstCharacter) {
