@@ -69,6 +69,11 @@ namespace fs = std::filesystem;
 
 model::LoadResult<Case> LoadCaseString(const std::string& text, const std::string& file_name) {
   model::LoadResult<Case> result;
+  if (const auto [line, column] = model::FirstInvalidUtf8(text); line > 0) {
+    result.diagnostics.Error({file_name, line, column},
+                             "the case file is not valid UTF-8 here; expected UTF-8 text");
+    return result;
+  }
   const YamlSource source(text, file_name, &result.diagnostics);
   std::optional<YAML::Node> root = source.Parse();
   if (root) {

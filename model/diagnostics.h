@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -88,6 +89,11 @@ struct LoadResult {
 
   bool ok() const { return value.has_value() && !diagnostics.has_errors(); }
 };
+
+/// Where `text` first stops being valid UTF-8 (an invalid, overlong, surrogate or truncated
+/// sequence), as a 1-based line and byte column; {0, 0} when all of it is valid. Reports and
+/// JSON need valid UTF-8, so loaders refuse text that is not.
+std::pair<int, int> FirstInvalidUtf8(std::string_view text);
 
 /// Returns line `line` (1-based) of `text` without its newline, or "" when out of range.
 std::string LineOfText(const std::string& text, int line);

@@ -394,6 +394,11 @@ LoadResult<RobotModel> UrdfReader::Read() {
 }
 
 const TiXmlElement* UrdfReader::ParseDocument(TiXmlDocument* document) {
+  if (const auto [line, column] = FirstInvalidUtf8(xml_); line > 0) {
+    builder_.Error({file_name_, line, column}, "the URDF is not valid UTF-8 here",
+                   &result_.diagnostics);
+    return nullptr;
+  }
   if (const auto [line, column] = TooDeepElement(xml_); line > 0) {
     builder_.Error({file_name_, line, column},
                    "elements nested deeper than " + std::to_string(kMaxXmlDepth) +

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -240,6 +241,16 @@ TEST(CaseFile, NormalisesAHalfSpaceWithoutChangingTheSet) {
   EXPECT_EQ(shape.kind, model::ShapeKind::kHalfSpace);
   EXPECT_EQ(shape.normal, Eigen::Vector3d(0, 0, 1));
   EXPECT_EQ(shape.offset, -0.5);
+}
+
+// The JSON writer threw on a name that was not UTF-8, after the certificate was written.
+TEST(CaseFileDiagnostics, RefusesTextThatIsNotUtf8) {
+  const std::string text = "ccert: 1\nname: \"bad\xFF\"\n";
+  const model::LoadResult<Case> result = LoadCaseString(text, "case.yaml");
+  EXPECT_FALSE(result.ok());
+  const std::string message = result.diagnostics.Format();
+  EXPECT_EQ(message.substr(0, message.find('\n')),
+            "case.yaml:2:11: error: the case file is not valid UTF-8 here; expected UTF-8 text");
 }
 
 // A huge normal overflowed the plain norm and was normalised to 0 (an empty obstacle).

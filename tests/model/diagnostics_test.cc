@@ -59,5 +59,17 @@ TEST(Diagnostics, FormatShowsTheFirstFiftyThenHowManyMore) {
       << text.substr(text.size() - 200);
 }
 
+// Reports and report.json need valid UTF-8: the first bad byte is located by line and byte
+// column; valid multi-byte text (names in any script) passes.
+TEST(FirstInvalidUtf8, LocatesTheFirstInvalidByteAndAcceptsValidText) {
+  EXPECT_EQ(FirstInvalidUtf8("name: joint \xC3\xA9l\xC3\xA9ment \xE2\x9C\x93 \xF0\x9F\xA4\x96\n"),
+            std::make_pair(0, 0));
+  EXPECT_EQ(FirstInvalidUtf8("a\nname: \"bad\xFF\"\n"), std::make_pair(2, 11));
+  EXPECT_EQ(FirstInvalidUtf8("\xC0\x80"), std::make_pair(1, 1));          // overlong NUL
+  EXPECT_EQ(FirstInvalidUtf8("x\xED\xA0\x80"), std::make_pair(1, 2));     // a surrogate
+  EXPECT_EQ(FirstInvalidUtf8("\xF4\x90\x80\x80"), std::make_pair(1, 1));  // above U+10FFFF
+  EXPECT_EQ(FirstInvalidUtf8("ok \xE2\x9C"), std::make_pair(1, 4));       // truncated
+}
+
 }  // namespace
 }  // namespace ccert::model
