@@ -6,6 +6,7 @@
 #include "analyzer/analysis.h"
 #include "analyzer/coupled_compatibility.h"
 #include "analyzer/joint_compatibility.h"
+#include "analyzer/validity.h"
 
 namespace ccert::analyzer {
 
@@ -14,6 +15,7 @@ const std::vector<std::unique_ptr<Analysis>>& AllAnalyses() {
     auto* list = new std::vector<std::unique_ptr<Analysis>>;
     list->push_back(MakeJointCompatibilityAnalysis());
     list->push_back(MakeCoupledCompatibilityAnalysis());
+    list->push_back(MakeValidityAnalysis());
     return list;
   }();
   return *all;

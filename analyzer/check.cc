@@ -14,12 +14,29 @@ namespace {
 // The analyses of DESIGN.md §3 that do not exist yet, as they apply to `loaded`: the report's
 // not_checked. `asb_verified`: some analysis verified the configured ASB (none does yet).
 std::vector<std::string> NotCheckedOf(const constraints::Case& loaded, bool asb_verified) {
-  std::vector<std::string> not_checked = {
-      std::string("validity between samples (Def. 2, DESIGN.md §3.4): not analysed — no "
-                  "analysis yet bounds f inside a control period under the case's execution "
-                  "model (") +
-      constraints::ExecutionModelName(loaded.control.execution) +
-      "), nor the first-order error of F_O/F_C, nor sizes the envelopes e_j, e_c"};
+  std::vector<std::string> not_checked;
+  // The validity analysis covers the built-in joint limits; say what else the case has.
+  std::vector<std::string> user, geometric;
+  for (const constraints::RowInfo& c : loaded.constraints.checks()) {
+    if (c.builtin == "f_P" || c.builtin == "f_V" || c.builtin == "f_A" || c.builtin == "f_J")
+      continue;
+    (c.reads_geometry ? geometric : user).push_back(c.label);
+  }
+  const auto join = [](const std::vector<std::string>& labels) {
+    std::string out;
+    for (size_t i = 0; i < labels.size() && i < 6; ++i) out += (i ? ", " : "") + labels[i];
+    if (labels.size() > 6) out += ", … (" + std::to_string(labels.size()) + " in all)";
+    return out;
+  };
+  if (!geometric.empty())
+    not_checked.push_back(
+        "validity between samples (Def. 2, DESIGN.md §3.4) of the obstacle constraints (" +
+        join(geometric) +
+        "): not analysed — no analysis yet bounds the first-order error of the distance "
+        "between samples or sizes the envelope e_c");
+  if (!user.empty())
+    not_checked.push_back("validity between samples (Def. 2) of the user e-state constraints (" +
+                          join(user) + "): not analysed — only the built-in joint limits are");
   if (loaded.asb.kind != constraints::AsbKind::kNone && !asb_verified)
     not_checked.push_back(std::string("the configured ASB (") +
                           constraints::AsbKindName(loaded.asb.kind) +

@@ -32,9 +32,16 @@ bool Any(const std::vector<AnalysisReport>& analyses, Verdict verdict) {
 
 // What the analyses of a report are about, for the overall reason: "joint" when every
 // analysis is a joint analysis, otherwise the general word.
+// Validity analyses do not count: they are about every kind of row.
 bool AllJoints(const std::vector<AnalysisReport>& analyses) {
   return std::all_of(analyses.begin(), analyses.end(), [](const AnalysisReport& a) {
-    return a.kind == AnalysisKind::kJointCompatibility;
+    return a.kind == AnalysisKind::kJointCompatibility || a.kind == AnalysisKind::kValidity;
+  });
+}
+
+bool AnyOfKind(const std::vector<AnalysisReport>& analyses, Verdict verdict, bool validity) {
+  return std::any_of(analyses.begin(), analyses.end(), [&](const AnalysisReport& a) {
+    return a.verdict == verdict && (a.kind == AnalysisKind::kValidity) == validity;
   });
 }
 
@@ -71,6 +78,8 @@ const char* AnalysisKindName(AnalysisKind kind) {
       return "joint_compatibility";
     case AnalysisKind::kCoupledCompatibility:
       return "coupled_compatibility";
+    case AnalysisKind::kValidity:
+      return "validity";
   }
   return "joint_compatibility";
 }
@@ -106,32 +115,45 @@ Combined CombineVerdicts(const std::vector<AnalysisReport>& analyses, size_t not
         });
     return {reformulable ? Verdict::kIncompatible : Verdict::kAsbRequired, conflict};
   }
-  if (Any(analyses, Verdict::kInconclusive) || not_analysed > 0) {
-    if (asb_verified)
+  const bool compat_inconclusive = AnyOfKind(analyses, Verdict::kInconclusive, false);
+  const bool validity_inconclusive = AnyOfKind(analyses, Verdict::kInconclusive, true);
+  if (compat_inconclusive || validity_inconclusive || not_analysed > 0) {
+    if (asb_verified && !validity_inconclusive)
       return {Verdict::kCertifiedWithAsb,
               "compatibility is not proved everywhere, but the configured ASB is verified"};
-    if (Any(analyses, Verdict::kInconclusive))
+    if (compat_inconclusive)
       return {Verdict::kInconclusive, joints ? "compatibility of some joint could be neither "
                                                "proved nor falsified"
                                              : "some analysis could neither prove nor falsify "
                                                "its constraints"};
+    if (not_analysed > 0)
+      return {Verdict::kInconclusive,
+              std::string(joints ? "every joint is proved" : "every analysis is proved") +
+                  ", but " + std::to_string(not_analysed) +
+                  (joints ? " coupled constraint rows were not analysed"
+                          : " constraint rows were not analysed")};
     return {Verdict::kInconclusive,
-            std::string(joints ? "every joint is proved" : "every analysis is proved") + ", but " +
-                std::to_string(not_analysed) +
-                (joints ? " coupled constraint rows were not analysed"
-                        : " constraint rows were not analysed")};
+            "compatibility is proved, but validity between samples (Def. 2) could be neither "
+            "proved nor falsified for some e-state constraint"};
   }
-  if (joints) return {Verdict::kCertified, "every joint's constraint set is proved compatible"};
+  const bool validity = std::any_of(analyses.begin(), analyses.end(), [](const AnalysisReport& a) {
+    return a.kind == AnalysisKind::kValidity;
+  });
+  const std::string kept =
+      validity ? ", and every analysed e-state constraint is kept between samples (validity)" : "";
+  if (joints)
+    return {Verdict::kCertified, "every joint's constraint set is proved compatible" + kept};
   // A certified verdict names the analyses it rests on (DESIGN.md §5).
   std::vector<std::string> kinds;
   for (const AnalysisReport& a : analyses)
-    if (std::find(kinds.begin(), kinds.end(), AnalysisKindName(a.kind)) == kinds.end())
+    if (a.kind != AnalysisKind::kValidity &&
+        std::find(kinds.begin(), kinds.end(), AnalysisKindName(a.kind)) == kinds.end())
       kinds.push_back(AnalysisKindName(a.kind));
   std::string rests_on;
   for (size_t i = 0; i < kinds.size(); ++i)
     rests_on += (i == 0 ? "" : i + 1 == kinds.size() ? " and " : ", ") + kinds[i];
   return {Verdict::kCertified, "every constraint row is proved compatible, by " + rests_on +
-                                   " (each analysis' warnings say what its proof assumes)"};
+                                   " (each analysis' warnings say what its proof assumes)" + kept};
 }
 
 }  // namespace ccert::analyzer

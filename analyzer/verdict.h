@@ -36,8 +36,9 @@ const char* EvidenceName(Evidence evidence);
 enum class AnalysisKind {
   kJointCompatibility,    // decoupled joint constraints, DESIGN.md §3.2
   kCoupledCompatibility,  // rows over several joints or the geometry (F_O, F_C), §3.3
+  kValidity,              // validity between samples (Def. 2), §3.4
 };
-/// "joint_compatibility", "coupled_compatibility".
+/// "joint_compatibility", "coupled_compatibility", "validity".
 const char* AnalysisKindName(AnalysisKind kind);
 
 /// What is known to fix a finding: it decides `incompatible` (a reformulation exists) against
@@ -138,6 +139,37 @@ struct PhasePlane {
   std::optional<size_t> witness_ivs_entry;
 };
 
+/// What the validity analysis (DESIGN.md §3.4) found for one side of one e-state constraint:
+/// how far the motion can pass the limit inside a period while every control row holds.
+struct ValidityEntry {
+  std::string estate_constraint;  // the e-state check's label, e.g. "f_P(j1, upper)"
+  std::string quantity;           // "position", "velocity", "acceleration", "jerk"
+  std::string unit;               // "rad", "rad_per_s", "rad_per_s2", "rad_per_s3"
+  std::string execution;          // the execution model: "exact", "zoh_velocity", "linear_ramp"
+  /// "valid" (proved), "invalid" (falsified: a concrete period passes the allowed violation)
+  /// or "inconclusive".
+  std::string status;
+  Evidence evidence = Evidence::kSampled;
+  double limit = 0.0;       // the limit [unit]
+  double allowed = 0.0;     // the violation the case allows: e_j for positions, else 0 [unit]
+  double resolution = 0.0;  // what the analysis cannot tell from 0 [unit]
+  /// Sound upper bound of the violation over every reachable period (closed loop) [unit].
+  double bound = 0.0;
+  /// The same over one period from an instant-safe state (Def. 2 as stated) [unit].
+  double one_period_bound = 0.0;
+  /// The largest violation of a concrete period from an instant-safe state, re-checked in
+  /// interval arithmetic (a lower bound of the worst) [unit]; −∞ when none was found.
+  double attained = 0.0;
+  /// The attaining period: σ = (q, q̇, q̈), the control and the instant of the violation.
+  std::vector<double> state;
+  double control = 0.0;
+  double time_s = 0.0;
+  std::vector<std::string> protected_by;  // the row bounding the control there
+  /// The quantity over the attaining period, for plots: instants [s] and values [unit].
+  std::vector<double> motion_time_s, motion_value;
+  std::string note;  // what the number means under this model, when it needs saying
+};
+
 /// One analysis (e.g. the decoupled compatibility of one joint).
 struct AnalysisReport {
   AnalysisKind kind = AnalysisKind::kJointCompatibility;
@@ -153,6 +185,7 @@ struct AnalysisReport {
   std::string reason;  // why, in one sentence (for inconclusive: what is missing)
   std::optional<JointInfo> joint;
   std::optional<PhasePlane> phase_plane;
+  std::vector<ValidityEntry> validity;  // the validity analysis' entries
 };
 
 /// Everything `ccert check` found.

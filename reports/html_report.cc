@@ -11,6 +11,7 @@
 #include "reports/internal/html_analysis.h"
 #include "reports/internal/html_coupled.h"
 #include "reports/internal/html_phase_plane.h"
+#include "reports/internal/html_validity.h"
 #include "reports/internal/html_witness.h"
 #include "reports/internal/report_view.h"
 
@@ -395,6 +396,8 @@ std::string Plots(const AnalysisView& a, std::vector<std::string>* notes) {
     } else {
       notes->push_back("No witness: nothing of this coupled analysis to plot.");
     }
+  } else if (a.kind && *a.kind == "validity") {
+    plots += internal::ValidityDetails(a, notes);
   } else if (a.kind) {
     notes->push_back("No plot for analyses of kind \"" + *a.kind + "\" yet.");
   } else {
@@ -533,7 +536,12 @@ std::string RenderHtmlReport(std::string_view report_json) {
                             Html(Text(report, "verdict"), "no verdict");
   const bool any_coupled = std::any_of(analyses.begin(), analyses.end(),
                                        [](const AnalysisView& a) { return a.coupled.has_value(); });
-  return Page(title, body, any_coupled ? internal::kCoupledStyle : "");
+  const bool any_validity = std::any_of(
+      analyses.begin(), analyses.end(),
+      [](const AnalysisView& a) { return !internal::Array(*a.node, "validity").empty(); });
+  return Page(title, body,
+              std::string(any_coupled ? internal::kCoupledStyle : "") +
+                  (any_validity ? internal::kValidityStyle : ""));
 }
 
 }  // namespace ccert::reports

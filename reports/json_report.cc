@@ -132,6 +132,48 @@ ordered_json Plane(const analyzer::PhasePlane& plane) {
   return j;
 }
 
+// The validity analysis' entries: numbers keyed with their unit.
+ordered_json Validity(const std::vector<analyzer::ValidityEntry>& entries) {
+  ordered_json out = ordered_json::array();
+  for (const analyzer::ValidityEntry& e : entries) {
+    ordered_json j = ordered_json::object();
+    const std::string u = "_" + e.unit;
+    j["estate_constraint"] = e.estate_constraint;
+    j["quantity"] = e.quantity;
+    j["execution"] = e.execution;
+    j["status"] = e.status;
+    j["evidence"] = analyzer::EvidenceName(e.evidence);
+    j["limit" + u] = Number(e.limit);
+    j["allowed_violation" + u] = Number(e.allowed);
+    j["resolution" + u] = Number(e.resolution);
+    j["violation_bound" + u] = Number(e.bound);
+    j["one_period_violation_bound" + u] = Number(e.one_period_bound);
+    j["attained_violation" + u] = Number(e.attained);
+    if (!e.state.empty()) {
+      ordered_json at = ordered_json::object();
+      at["q_rad"] = ExactNumber(e.state[0]);
+      at["qd_rad_per_s"] = ExactNumber(e.state[1]);
+      at["qdd_rad_per_s2"] = ExactNumber(e.state[2]);
+      at["u_rad_per_s"] = ExactNumber(e.control);
+      at["time_s"] = Number(e.time_s);
+      j["attained_at"] = at;
+    }
+    j["protected_by"] = e.protected_by;
+    if (!e.motion_time_s.empty()) {
+      ordered_json motion = ordered_json::object(), t = ordered_json::array(),
+                   v = ordered_json::array();
+      for (double x : e.motion_time_s) t.push_back(Number(x));
+      for (double x : e.motion_value) v.push_back(Number(x));
+      motion["time_s"] = t;
+      motion["value" + u] = v;
+      j["in_period_motion"] = motion;
+    }
+    if (!e.note.empty()) j["note"] = e.note;
+    out.push_back(j);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string FormatJsonReport(const analyzer::CheckReport& report) {
@@ -159,6 +201,7 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
     x["recommendations"] = a.recommendations;
     if (a.joint) x["joint"] = Joint(*a.joint);
     if (a.phase_plane) x["phase_plane"] = Plane(*a.phase_plane);
+    if (!a.validity.empty()) x["validity"] = Validity(a.validity);
     analyses.push_back(x);
   }
   j["analyses"] = analyses;

@@ -76,7 +76,8 @@ std::string KeyMetric(const Json& analysis) {
       "min_margin_proved_lower_bound_rad_per_s",
       "min_margin_rad_per_s",
       "min_margin_sampled_rad_per_s",
-      "margin_rad_per_s",  // coupled analyses: the Chebyshev margin at the witness's end
+      "margin_rad_per_s",             // coupled analyses: the Chebyshev margin at the witness's end
+      "required_joint_envelope_rad",  // validity: the e_j proved sufficient
   };
   const Json* metrics = Find(analysis, "metrics");
   if (metrics == nullptr) return "—";
@@ -290,6 +291,38 @@ void WriteMetrics(std::ostringstream& o, const Json& analysis) {
   o << "\n\n";
 }
 
+std::string UnitText(const std::string& quantity) {
+  if (quantity == "velocity") return "rad/s";
+  if (quantity == "acceleration") return "rad/s²";
+  if (quantity == "jerk") return "rad/s³";
+  return "rad";
+}
+
+// The validity analysis' entries: per e-state limit side, how far a period can pass it.
+void WriteValidity(std::ostringstream& o, const Json& a) {
+  const Json& entries = Array(a, "validity");
+  if (entries.empty()) return;
+  o << "| e-state constraint | execution | status | bound (closed loop) | bound (one period) | "
+       "attained | allowed |\n|---|---|---|---|---|---|---|\n";
+  for (const Json& e : entries) {
+    const std::string quantity = String(e, "quantity");
+    const std::string unit = UnitText(quantity);
+    std::string key = unit == "rad"      ? "_rad"
+                      : unit == "rad/s"  ? "_rad_per_s"
+                      : unit == "rad/s²" ? "_rad_per_s2"
+                                         : "_rad_per_s3";
+    const auto cell = [&](const char* name) {
+      const std::optional<double> v = Number(e, std::string(name) + key);
+      return v ? Short(*v) : std::string("—");
+    };
+    o << "| " << Code(String(e, "estate_constraint")) << " | " << Text(String(e, "execution"))
+      << " | " << Text(String(e, "status")) << " (" << Text(String(e, "evidence")) << ") | "
+      << cell("violation_bound") << " " << unit << " | " << cell("one_period_violation_bound")
+      << " | " << cell("attained_violation") << " | " << cell("allowed_violation") << " |\n";
+  }
+  o << "\n";
+}
+
 // `csv_name`: the file RenderWitnessCsvs names for this analysis's witness.
 void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_name) {
   const std::string verdict = String(a, "verdict", "unknown");
@@ -306,6 +339,7 @@ void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_
     }
   }
   if (const Json* joint = Find(a, "joint")) WriteJoint(o, *joint);
+  WriteValidity(o, a);
   WriteMetrics(o, a);
   WriteList(o, "Recommendations", Strings(a, "recommendations"), true);
   WriteList(o, "Warnings", Strings(a, "warnings"), false);

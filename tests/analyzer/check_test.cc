@@ -59,7 +59,7 @@ TEST(Check, ThePhasePlaneCarriesTheBrakingRegionAndWhereTheWitnessEntersIt) {
   // ±1 rad, ±1.5 rad/s, ±2 rad/s²: at q̇ = 1.5 rad/s the joint needs 0.5625 rad to stop
   // (DESIGN.md §2), so the boundary towards q_M ends at q = 0.4375, and its mirror at −0.4375.
   const CheckReport r = Analyze(OneJointCase("F_P", "  q: [0]\n"));
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   const AnalysisReport& a = r.analyses[0];
   ASSERT_TRUE(a.phase_plane.has_value());
   ASSERT_TRUE(a.phase_plane->ivs_towards_max.has_value());
@@ -95,7 +95,7 @@ TEST(Check, ABoundOnTheOtherSideStopsTheBrakingRegion) {
   ASSERT_NE(text.find(range), std::string::npos) << text;
   text.replace(text.find(range), range.size(), "position: {min: 0.9, max: 1}");
   const CheckReport r = Analyze(text);
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   ASSERT_TRUE(r.analyses[0].phase_plane.has_value());
   for (double q : r.analyses[0].phase_plane->ivs_towards_max->q) EXPECT_GE(q, 0.9);
 }
@@ -104,7 +104,7 @@ TEST(Check, NaivePositionLimitIsIncompatibleWithAWitnessFromRest) {
   const CheckReport r = Analyze(OneJointCase("F_P", "  q: [0]\n"));
   EXPECT_EQ(r.verdict, Verdict::kIncompatible);
   EXPECT_EQ(ExitCodeOf(r.verdict), kExitFinding);
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.evidence, Evidence::kFalsified);
   ASSERT_TRUE(a.witness.has_value());
@@ -129,7 +129,7 @@ TEST(Check, NaivePositionLimitIsIncompatibleWithAWitnessFromRest) {
 TEST(Check, BrakingAwarePositionLimitIsCertifiedByProof) {
   const CheckReport r = Analyze(OneJointCase("F_P'", "  q: [0]\n"));
   EXPECT_EQ(r.verdict, Verdict::kCertified) << r.reason << " / " << r.analyses[0].reason;
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   EXPECT_EQ(r.analyses[0].evidence, Evidence::kProved);
   const Metric* k = Find(r.analyses[0], "k");
   ASSERT_NE(k, nullptr);
@@ -142,26 +142,23 @@ TEST(Check, BrakingAwarePositionLimitIsCertifiedByProof) {
   EXPECT_NEAR(range->value, 1e-6, 1e-15);
 }
 
-constexpr const char* kValidityNotChecked =
-    "validity between samples (Def. 2, DESIGN.md §3.4): not analysed — no analysis yet bounds f "
-    "inside a control period under the case's execution model (exact), nor the first-order "
-    "error of F_O/F_C, nor sizes the envelopes e_j, e_c";
-
-TEST(Check, ACertifiedReportSaysValidityBetweenSamplesWasNotChecked) {
+TEST(Check, ACertifiedReportRestsOnTheValidityOfItsJointLimits) {
   const CheckReport r = Analyze(OneJointCase("F_P'", "  q: [0]\n"));
   EXPECT_EQ(r.verdict, Verdict::kCertified);
-  EXPECT_EQ(r.not_checked, std::vector<std::string>{kValidityNotChecked});
-  // The summary's last line, and its only "not checked" line.
-  const std::string summary = FormatCheckSummary(r);
-  const std::string last = std::string("\n  not checked: ") + kValidityNotChecked + "\n";
-  ASSERT_GT(summary.size(), last.size());
-  EXPECT_EQ(summary.substr(summary.size() - last.size()), last) << summary;
-  EXPECT_EQ(summary.find("not checked"), summary.size() - last.size() + 3) << summary;
+  ASSERT_EQ(r.analyses.size(), 2u);
+  EXPECT_EQ(r.analyses[1].kind, AnalysisKind::kValidity);
+  EXPECT_EQ(r.analyses[1].verdict, Verdict::kCertified);
+  EXPECT_NE(r.reason.find("kept between samples (validity)"), std::string::npos) << r.reason;
+  // Every e-state constraint of the case is a built-in joint limit: nothing is left unchecked.
+  EXPECT_TRUE(r.not_checked.empty());
+  EXPECT_EQ(FormatCheckSummary(r).find("not checked"), std::string::npos);
 }
 
-TEST(Check, AConfiguredAsbIsListedAsNotVerifiedAndTheVerdictStaysCertified) {
-  // The ASB changes nothing the joint analysis proves: the verdict is not downgraded, and
-  // the execution model named is the case's.
+// Under linear_ramp the braking bound lets the position pass its limit inside a period (the
+// ramp from q̇ to u overshoots q + u δt): with no envelope the case is invalid (exit 1) with the
+// envelope that suffices; with e_j = 0.01 rad it is certified. A configured ASB stays listed
+// as not verified either way.
+TEST(Check, ARampWithoutEnvelopeIsInvalidAndTheEnvelopeThatSufficesIsRecommended) {
   std::string text = OneJointCase("F_P'", "  q: [0]\n");
   for (const auto& [from, to] :
        {std::pair<std::string, std::string>{"asb: none\n", "asb: max_deceleration\n"},
@@ -170,19 +167,25 @@ TEST(Check, AConfiguredAsbIsListedAsNotVerifiedAndTheVerdictStaysCertified) {
     text.replace(text.find(from), from.size(), to);
   }
   const CheckReport r = Analyze(text);
-  EXPECT_EQ(r.verdict, Verdict::kCertified) << r.reason;
-  std::string validity = kValidityNotChecked;
-  validity.replace(validity.find("(exact)"), 7, "(linear_ramp)");
-  EXPECT_EQ(r.not_checked,
-            (std::vector<std::string>{validity,
-                                      "the configured ASB (max_deceleration): not verified "
-                                      "(DESIGN.md §3.5): no verdict rests on it"}));
-  const std::string summary = FormatCheckSummary(r);
-  EXPECT_NE(summary.find("  not checked: " + validity +
-                         "\n  not checked: the configured ASB "
-                         "(max_deceleration): not verified"),
+  EXPECT_EQ(r.verdict, Verdict::kInvalid) << r.reason;
+  EXPECT_EQ(ExitCodeOf(r.verdict), kExitFinding);
+  ASSERT_EQ(r.analyses.size(), 2u);
+  const AnalysisReport& v = r.analyses[1];
+  EXPECT_EQ(v.verdict, Verdict::kInvalid);
+  EXPECT_EQ(v.evidence, Evidence::kFalsified);
+  ASSERT_FALSE(v.validity.empty());
+  EXPECT_EQ(v.validity[0].status, "invalid");
+  // One period from q = q_M braking from q̇ = |q̈| δt to 0: δt · |q̈| δt / 2 = 4e-6 rad.
+  EXPECT_NEAR(v.validity[0].attained, 2.0 * 0.002 * 0.002 / 2.0, 1e-9);
+  ASSERT_FALSE(v.recommendations.empty());
+  EXPECT_NE(v.recommendations[0].find("set environment.envelopes.joint to at least"),
             std::string::npos)
-      << summary;
+      << v.recommendations[0];
+  EXPECT_EQ(r.not_checked, (std::vector<std::string>{"the configured ASB (max_deceleration): "
+                                                     "not verified (DESIGN.md §3.5): no verdict "
+                                                     "rests on it"}));
+  const CheckReport enveloped = Analyze(text + "environment:\n  envelopes: {joint: 0.01}\n");
+  EXPECT_EQ(enveloped.verdict, Verdict::kCertified) << enveloped.reason;
 }
 
 TEST(Check, TheNotCheckedLinesFollowTheNotAnalysedOnes) {
@@ -200,7 +203,7 @@ TEST(Check, TheNotCheckedLinesFollowTheNotAnalysedOnes) {
 TEST(Check, ExactBrakingBoundIsInconclusiveAsTightNeverIncompatible) {
   const CheckReport r = Analyze(OneJointCase("F_P*", "  q: [0]\n"));
   EXPECT_EQ(r.verdict, Verdict::kInconclusive);
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   EXPECT_NE(r.analyses[0].reason.find("tight: margin 0 within rounding"), std::string::npos)
       << r.analyses[0].reason;
   ASSERT_FALSE(r.analyses[0].warnings.empty());
@@ -224,7 +227,7 @@ TEST(Check, AViolationInsideTheInitialSetIsAReplayedWitnessFromTheProofsBaseCase
   // misses it, the base case of the induction covers every initial state and finds it.
   const CheckReport r = Analyze(
       NotchCase("  q: {min: [0.2], max: [0.8]}\n", "u[j] <= 10 * abs(q[j] - 0.35) - 0.1"), 1);
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.evidence, Evidence::kFalsified) << a.reason;
   ASSERT_TRUE(a.witness.has_value());
@@ -245,7 +248,7 @@ TEST(Check, AViolationThreeStepsAwayIsFoundByTheCompleteBoundedCheck) {
   // counterexamples to induction; the bounded check from the initial state finds it.
   const CheckReport r =
       Analyze(NotchCase("  q: [0]\n", "u[j] <= 100 * abs(qd[j] - 0.01) - 0.1"), 1);
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.evidence, Evidence::kFalsified) << a.reason;
   ASSERT_TRUE(a.witness.has_value());
@@ -258,7 +261,7 @@ TEST(Check, AViolationThreeStepsAwayIsFoundByTheCompleteBoundedCheck) {
 TEST(Check, AnUnprovedSetReportsHowFarTheBoundedCheckProvedIt) {
   // F_P* is tight (inconclusive); the bounded check still proves the first steps.
   const CheckReport r = Analyze(OneJointCase("F_P*", "  q: [0]\n"));
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   const AnalysisReport& a = r.analyses[0];
   EXPECT_EQ(a.verdict, Verdict::kInconclusive);
   const Metric* steps = Find(a, "bounded_check_steps");

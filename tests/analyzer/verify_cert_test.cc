@@ -136,7 +136,7 @@ TEST(VerifyCert, JointsWithTheSameProblemShareAProofThatIsValidForEach) {
   const CheckReport report =
       CheckAndWriteCertificate(case_path, dir / "report" / "certificate.txt");
   ASSERT_EQ(report.verdict, Verdict::kCertified);
-  ASSERT_EQ(report.analyses.size(), 2u);
+  ASSERT_EQ(report.analyses.size(), 4u);  // two compatibility analyses, then two validity ones
   ASSERT_EQ(report.analyses[0].metrics.size(), report.analyses[1].metrics.size());
   for (size_t i = 0; i < report.analyses[0].metrics.size(); ++i) {
     EXPECT_EQ(report.analyses[0].metrics[i].key, report.analyses[1].metrics[i].key);

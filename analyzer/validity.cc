@@ -1,0 +1,413 @@
+#include "analyzer/validity.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "model/diagnostics.h"
+#include "reachability/joint_system.h"
+#include "reachability/joint_validity.h"
+
+namespace ccert::analyzer {
+namespace {
+
+using reachability::ValidityQuantity;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The validity analysis' boxes per obligation; like max_boxes of the compatibility analyses
+// it gives the same answer on every machine.
+constexpr long kMaxBoxes = 200'000;
+
+std::string Num(double x) { return model::FormatShortest(x); }
+
+// %.17g: what the certificate records, read back exactly.
+std::string Exact(double x) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+// One e-state limit side of a joint the analysis is asked about.
+struct Asked {
+  reachability::ValidityAsk ask;
+  int check = -1;  // index into ConstraintSet::checks()
+};
+
+std::vector<Asked> AskedOf(const constraints::Case& loaded, int joint) {
+  std::vector<Asked> out;
+  const constraints::JointParameters& lim = loaded.schema.joint_limits[static_cast<size_t>(joint)];
+  const auto& checks = loaded.constraints.checks();
+  for (size_t c = 0; c < checks.size(); ++c) {
+    const constraints::RowInfo& info = checks[c];
+    if (info.joint != joint || info.side == constraints::RowSide::kSingle) continue;
+    const int side = info.side == constraints::RowSide::kUpper ? +1 : -1;
+    reachability::ValidityAsk a;
+    a.side = side;
+    if (info.builtin == "f_P") {
+      a.quantity = ValidityQuantity::kPosition;
+      a.limit = side > 0 ? lim.q_max : lim.q_min;
+    } else if (info.builtin == "f_V") {
+      a.quantity = ValidityQuantity::kVelocity;
+      a.limit = side > 0 ? lim.qd_max : lim.qd_min;
+    } else if (info.builtin == "f_A") {
+      a.quantity = ValidityQuantity::kAcceleration;
+      a.limit = side > 0 ? lim.qdd_max : lim.qdd_min;
+    } else if (info.builtin == "f_J") {
+      a.quantity = ValidityQuantity::kJerk;
+      a.limit = side > 0 ? lim.qddd_max : lim.qddd_min;
+    } else {
+      continue;
+    }
+    if (!std::isfinite(a.limit)) continue;
+    out.push_back({a, static_cast<int>(c)});
+  }
+  return out;
+}
+
+// What a bound cannot tell from zero, per quantity (the jerk has no state box: its own range).
+double ResolutionOf(const reachability::JointSystem& system, const constraints::Case& loaded,
+                    ValidityQuantity q) {
+  if (q != ValidityQuantity::kJerk)
+    return reachability::ValidityResolution(system, static_cast<int>(q));
+  const constraints::JointParameters& lim =
+      loaded.schema.joint_limits[static_cast<size_t>(system.joint)];
+  return 2.0 * reachability::kDomainSlack * (lim.qddd_max - lim.qddd_min);
+}
+
+std::string ModelNote(ValidityQuantity q, constraints::ExecutionModel execution) {
+  using constraints::ExecutionModel;
+  if (q == ValidityQuantity::kJerk)
+    return "the acceleration steps at every sample under every supported execution model, so "
+           "the jerk between samples is an impulse: this is the finite difference across the "
+           "sample";
+  if (q == ValidityQuantity::kAcceleration && execution == ExecutionModel::kExact)
+    return "exact execution assumes the actuator realises the step within its limits: the "
+           "acceleration is the finite difference (u - qd) / dt";
+  if (q == ValidityQuantity::kAcceleration && execution == ExecutionModel::kZohVelocity)
+    return "under zoh_velocity the velocity steps to u at the sample: the acceleration is an "
+           "impulse wherever u differs from qd";
+  return "";
+}
+
+// The report entry of one bound, and whether it is valid / falsified.
+ValidityEntry EntryOf(const constraints::Case& loaded, const reachability::JointSystem& system,
+                      const Asked& asked, const reachability::ValidityBound& b,
+                      bool invariant_proved) {
+  const constraints::ConstraintSet& set = loaded.constraints;
+  ValidityEntry e;
+  e.estate_constraint = set.checks()[static_cast<size_t>(asked.check)].label;
+  e.quantity = reachability::ValidityQuantityName(b.quantity);
+  e.unit = reachability::ValidityUnitKey(b.quantity);
+  e.execution = constraints::ExecutionModelName(loaded.control.execution);
+  e.limit = b.limit;
+  e.allowed = b.quantity == ValidityQuantity::kPosition ? loaded.envelopes.joint : 0.0;
+  e.resolution = ResolutionOf(system, loaded, b.quantity);
+  e.bound = b.bound;
+  e.one_period_bound = b.one_period_bound;
+  e.attained = b.attained;
+  e.note = ModelNote(b.quantity, loaded.control.execution);
+  if (b.attained > -kInf) {
+    e.state = {b.state[0], b.state[1], b.state[2]};
+    e.control = b.control;
+    e.time_s = b.time_fraction * system.dt;
+    if (b.binding_row >= 0)
+      e.protected_by.push_back(set.rows()[static_cast<size_t>(b.binding_row)].label);
+    if (!b.impulsive) {
+      constexpr int kSamples = 41;
+      e.motion_value = reachability::InPeriodMotion(b.quantity, loaded.control.execution, b.state,
+                                                    b.control, system.dt, kSamples);
+      for (int i = 0; i < kSamples; ++i) e.motion_time_s.push_back(system.dt * i / (kSamples - 1));
+    }
+  }
+  const double allowed = e.allowed + e.resolution;
+  if (b.attained > allowed) {
+    e.status = "invalid";
+    e.evidence = Evidence::kFalsified;
+  } else if (invariant_proved && b.complete && b.bound <= allowed) {
+    e.status = "valid";
+    e.evidence = Evidence::kProved;
+  } else {
+    e.status = "inconclusive";
+    e.evidence = Evidence::kSampled;
+  }
+  return e;
+}
+
+std::string DisplayUnit(const std::string& key) {
+  if (key == "rad_per_s") return "rad/s";
+  if (key == "rad_per_s2") return "rad/s²";
+  if (key == "rad_per_s3") return "rad/s³";
+  return key;
+}
+
+std::string Describe(const ValidityEntry& e) {
+  const std::string unit = DisplayUnit(e.unit);
+  if (e.attained == kInf) return "unbounded (an impulse)";
+  if (e.bound <= e.resolution) return "not passed (to " + Num(e.resolution) + " " + unit + ")";
+  return "passed by at most " + Num(e.bound) + " " + unit;
+}
+
+class Validity : public Analysis {
+ public:
+  AnalysisKind kind() const override { return AnalysisKind::kValidity; }
+  RowClaims Claim(const constraints::Case&) const override { return {}; }
+  AnalysisOutcome Run(const constraints::Case& loaded,
+                      const AnalysisContext& context) const override;
+  VerifyOutcome Verify(const constraints::Case& loaded, const CertificateSection& section,
+                       const std::string& file) const override;
+};
+
+reachability::JointValidityOptions OptionsOf(const constraints::Case& loaded,
+                                             std::chrono::steady_clock::time_point deadline) {
+  reachability::JointValidityOptions o;
+  o.execution = loaded.control.execution;
+  o.max_boxes = kMaxBoxes;
+  o.deadline = deadline;
+  return o;
+}
+
+std::vector<reachability::ValidityAsk> AsksOf(const std::vector<Asked>& asked) {
+  std::vector<reachability::ValidityAsk> out;
+  for (const Asked& a : asked) out.push_back(a.ask);
+  return out;
+}
+
+AnalysisOutcome Validity::Run(const constraints::Case& loaded,
+                              const AnalysisContext& context) const {
+  AnalysisOutcome outcome;
+  outcome.certificate.kind = kind();
+  const reachability::JointExtraction extraction =
+      reachability::ExtractJointSystems(loaded.constraints, loaded.schema);
+  std::ostringstream certificate;
+  const std::string model = constraints::ExecutionModelName(loaded.control.execution);
+  for (const reachability::JointSystem& system : extraction.joints) {
+    const std::vector<Asked> asked = AskedOf(loaded, system.joint);
+    if (asked.empty()) continue;
+    if (context.progress) context.progress("validity: joint " + system.joint_name);
+    const reachability::JointValidityResult result = reachability::AnalyseJointValidity(
+        loaded.constraints, system, AsksOf(asked), OptionsOf(loaded, context.deadline));
+    AnalysisReport rep;
+    rep.kind = kind();
+    rep.name = "validity(" + system.joint_name + ")";
+    const constraints::JointParameters& lim =
+        loaded.schema.joint_limits[static_cast<size_t>(system.joint)];
+    JointInfo info;
+    info.name = system.joint_name;
+    info.dt = system.dt;
+    info.lower = {lim.q_min, lim.qd_min, lim.qdd_min, lim.qddd_min};
+    info.upper = {lim.q_max, lim.qd_max, lim.qdd_max, lim.qddd_max};
+    rep.joint = info;
+    if (result.bounds.empty()) {
+      rep.reason = "not analysed: " + result.reason;
+      outcome.reports.push_back(std::move(rep));
+      continue;
+    }
+    bool any_invalid = false, any_inconclusive = false;
+    double required = 0.0, one_period = 0.0;
+    const ValidityEntry* worst_invalid = nullptr;
+    for (size_t i = 0; i < asked.size(); ++i) {
+      rep.validity.push_back(
+          EntryOf(loaded, system, asked[i], result.bounds[i], result.invariant_proved));
+    }
+    for (const ValidityEntry& e : rep.validity) {
+      rep.constraints.push_back(e.estate_constraint);
+      for (const std::string& row : e.protected_by)
+        if (std::find(rep.constraints.begin(), rep.constraints.end(), row) == rep.constraints.end())
+          rep.constraints.push_back(row);
+      if (e.status == "invalid") {
+        any_invalid = true;
+        if (!worst_invalid) worst_invalid = &e;
+      }
+      if (e.status == "inconclusive") any_inconclusive = true;
+      if (e.quantity == "position") {
+        required = std::max(required, result.invariant_proved ? std::max(0.0, e.bound) : kInf);
+        one_period = std::max(one_period, std::max(0.0, e.one_period_bound));
+      }
+    }
+    const bool has_position =
+        std::any_of(rep.validity.begin(), rep.validity.end(),
+                    [](const ValidityEntry& e) { return e.quantity == "position"; });
+    if (has_position) {
+      rep.metrics.push_back({"required_joint_envelope_rad", required});
+      rep.metrics.push_back({"one_period_position_overshoot_rad", one_period});
+      rep.metrics.push_back({"configured_joint_envelope_rad", loaded.envelopes.joint});
+    }
+    if (result.invariant_proved)
+      rep.metrics.push_back({"invariant_position_widening_rad", result.invariant_widening[0]});
+    // "position: not passed (to 4e-07 rad); velocity: …", one clause per quantity when both
+    // sides read the same.
+    std::string kept;
+    for (size_t i = 0; i < rep.validity.size(); ++i) {
+      const ValidityEntry& e = rep.validity[i];
+      const bool pair = i + 1 < rep.validity.size() && rep.validity[i + 1].quantity == e.quantity &&
+                        Describe(rep.validity[i + 1]) == Describe(e);
+      kept += (kept.empty() ? "" : "; ") + (pair ? e.quantity : e.estate_constraint) + " " +
+              Describe(e);
+      if (pair) ++i;
+    }
+    if (any_invalid) {
+      rep.verdict = Verdict::kInvalid;
+      rep.evidence = Evidence::kFalsified;
+      const ValidityEntry& e = *worst_invalid;
+      rep.reason =
+          e.attained == kInf
+              ? e.estate_constraint + " cannot hold between samples under " + model + ": " + e.note
+              : e.estate_constraint + " is passed by " + Num(e.attained) + " " + e.unit +
+                    " within one period from an instant-safe state under " + model +
+                    " execution (allowed: " + Num(e.allowed) + ")";
+      if (e.quantity == "position" && std::isfinite(required))
+        rep.recommendations.push_back(
+            "set environment.envelopes.joint to at least " + Num(required) +
+            " rad (proved sufficient under " + model + " execution" +
+            (loaded.envelopes.where.file.empty()
+                 ? ")"
+                 : "; configured at " + loaded.envelopes.where.file + ":" +
+                       std::to_string(loaded.envelopes.where.line) + ")"));
+      if (e.attained == kInf)
+        rep.recommendations.push_back(
+            "if the drive ramps its velocity over the period, declare `control.execution: "
+            "linear_ramp`; under a velocity step no acceleration limit holds between samples");
+    } else if (any_inconclusive) {
+      rep.verdict = Verdict::kInconclusive;
+      rep.evidence = Evidence::kSampled;
+      rep.reason = "validity could be neither proved nor falsified under " + model +
+                   " execution: " + kept +
+                   (result.invariant_proved ? "" : " (" + result.reason + ")");
+    } else {
+      rep.verdict = Verdict::kCertified;
+      rep.evidence = Evidence::kProved;
+      rep.reason = "every e-state limit of the joint is kept between samples under " + model +
+                   " execution: " + kept;
+      const double resolution = reachability::ValidityResolution(system, 0);
+      if (has_position && loaded.envelopes.joint > 0.0 && required <= resolution)
+        rep.recommendations.push_back(
+            "the configured e_j = " + Num(loaded.envelopes.joint) + " rad is not needed under " +
+            model + " execution: no period passes the position limits (to " + Num(resolution) +
+            " rad)" +
+            (loaded.control.execution == constraints::ExecutionModel::kExact
+                 ? "; if the drive does not reach the commanded velocity at once, declare "
+                   "`control.execution: linear_ramp` to size e_j for the ramp"
+                 : ""));
+      else if (has_position && loaded.envelopes.joint > 4.0 * required)
+        rep.recommendations.push_back(
+            "the configured e_j = " + Num(loaded.envelopes.joint) + " rad is " +
+            Num(std::floor(loaded.envelopes.joint / required)) + "x what the motion needs (" +
+            Num(required) + " rad): the joint envelope can shrink to that");
+      certificate << "joint " << system.joint << " execution " << model << " widening "
+                  << Exact(result.invariant_widening[0]) << " "
+                  << Exact(result.invariant_widening[1]) << " "
+                  << Exact(result.invariant_widening[2]) << "\n";
+      for (size_t i = 0; i < asked.size(); ++i)
+        certificate << "bound " << system.joint << " " << static_cast<int>(asked[i].ask.quantity)
+                    << " " << asked[i].ask.side << " " << Exact(result.bounds[i].bound) << "\n";
+    }
+    if (loaded.control.execution != constraints::ExecutionModel::kExact)
+      rep.warnings.push_back(
+          "the compatibility analyses use the exact-execution model; under " + model +
+          " the samples can differ from it (by the bounds above), which they do not cover");
+    outcome.reports.push_back(std::move(rep));
+  }
+  outcome.certificate.body = certificate.str();
+  return outcome;
+}
+
+VerifyOutcome Validity::Verify(const constraints::Case& loaded, const CertificateSection& section,
+                               const std::string& file) const {
+  VerifyOutcome out;
+  const reachability::JointExtraction extraction =
+      reachability::ExtractJointSystems(loaded.constraints, loaded.schema);
+  std::istringstream in(section.body);
+  std::string line;
+  int line_no = section.first_line;
+  struct Claimed {
+    std::array<double, reachability::kNumStateDims> widening{};
+    std::vector<std::pair<std::pair<int, int>, double>> bounds;  // (quantity, side) → bound
+    bool seen = false;
+  };
+  std::vector<Claimed> claimed(extraction.joints.size());
+  const auto fail = [&](const std::string& what) {
+    out.ok = false;
+    out.error = file + ":" + std::to_string(line_no) + ":1: error: " + what;
+    return out;
+  };
+  const std::string model = constraints::ExecutionModelName(loaded.control.execution);
+  for (; std::getline(in, line); ++line_no) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string head;
+    if (!(words >> head)) continue;
+    int joint = -1;
+    if (!(words >> joint) || joint < 0 || joint >= static_cast<int>(claimed.size()))
+      return fail("expected a joint index below " + std::to_string(claimed.size()));
+    if (head == "joint") {
+      std::string key, execution, wkey;
+      Claimed& c = claimed[static_cast<size_t>(joint)];
+      if (!(words >> key >> execution >> wkey >> c.widening[0] >> c.widening[1] >> c.widening[2]) ||
+          key != "execution" || wkey != "widening")
+        return fail("expected `joint N execution MODEL widening E_Q E_QD E_QDD`");
+      if (execution != model)
+        return fail("the certificate is for execution `" + execution + "`, the case says `" +
+                    model + "`");
+      c.seen = true;
+    } else if (head == "bound") {
+      int quantity = -1, side = 0;
+      double value = 0.0;
+      if (!(words >> quantity >> side >> value) || quantity < 0 || quantity > 3 ||
+          (side != 1 && side != -1))
+        return fail("expected `bound N QUANTITY SIDE VALUE`");
+      claimed[static_cast<size_t>(joint)].bounds.push_back({{quantity, side}, value});
+    } else {
+      return fail("expected `joint` or `bound`, got `" + head + "`");
+    }
+  }
+  for (const reachability::JointSystem& system : extraction.joints) {
+    const std::vector<Asked> asked = AskedOf(loaded, system.joint);
+    if (asked.empty()) continue;
+    const Claimed& c = claimed[static_cast<size_t>(system.joint)];
+    if (!c.seen) {
+      out.missing.push_back("joint " + system.joint_name + " has no validity proof");
+      continue;
+    }
+    // Re-derives the invariant and the bounds; each must be at most what the file claims.
+    const reachability::JointValidityResult result = reachability::AnalyseJointValidity(
+        loaded.constraints, system, AsksOf(asked),
+        OptionsOf(loaded, std::chrono::steady_clock::time_point::max()));
+    std::string problem;
+    if (!result.invariant_proved) problem = "the invariant box is not proved: " + result.reason;
+    for (int d = 0; d < reachability::kNumStateDims && problem.empty(); ++d)
+      if (result.invariant_widening[d] > c.widening[d])
+        problem = "the invariant needs a wider box than the certificate's";
+    for (size_t i = 0; i < asked.size() && problem.empty(); ++i) {
+      const auto key = std::pair{static_cast<int>(asked[i].ask.quantity), asked[i].ask.side};
+      const auto it = std::find_if(c.bounds.begin(), c.bounds.end(),
+                                   [&](const auto& b) { return b.first == key; });
+      if (it == c.bounds.end())
+        problem = "no bound for " +
+                  loaded.constraints.checks()[static_cast<size_t>(asked[i].check)].label;
+      else if (!(result.bounds[i].bound <= it->second) || !result.bounds[i].complete)
+        problem = loaded.constraints.checks()[static_cast<size_t>(asked[i].check)].label +
+                  ": re-derived bound " + Num(result.bounds[i].bound) +
+                  " exceeds the certificate's " + Num(it->second);
+    }
+    const std::string name = "  validity(" + system.joint_name + "): ";
+    if (problem.empty()) {
+      out.lines.push_back(name + "bounds re-derived (" + std::to_string(asked.size()) +
+                          " e-state limits, " + model + " execution)");
+    } else {
+      out.lines.push_back(name + "NOT re-proved: " + problem);
+      out.ok = false;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<Analysis> MakeValidityAnalysis() { return std::make_unique<Validity>(); }
+
+}  // namespace ccert::analyzer
