@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "analyzer/verdict.h"
+#include "reports/report_writer.h"
 
 namespace ccert::reports::testing {
 
@@ -246,11 +247,12 @@ inline std::string FreshDir(const std::string& name) {
   return dir.string();
 }
 
-// The names of the files in `dir`.
+// The names of the files in `dir`, without the report store (kReportStoreName, where the
+// report names link to; report_writer_test.cc looks into it).
 inline std::set<std::string> Files(const std::string& dir) {
   std::set<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    names.insert(e.path().filename().string());
+    if (e.path().filename() != kReportStoreName) names.insert(e.path().filename().string());
   return names;
 }
 
