@@ -91,6 +91,12 @@ void ExpectConsistent(const std::map<std::string, std::string>& files, const std
   ASSERT_EQ(files.count("report.json"), 1u);
   const std::string& json = files.at("report.json");
   ASSERT_NE(json.find("\"verdict\": \""), std::string::npos);
+  // Each names the run's case by its content hash, as report.json does.
+  const size_t hash_at = json.find("\"case_hash\": \"");
+  ASSERT_NE(hash_at, std::string::npos);
+  const std::string hash = json.substr(hash_at + 14, 16);
+  for (const char* name : {"report.md", "report.html", "junit.xml"})
+    EXPECT_NE(files.at(name).find(hash), std::string::npos) << name << " lacks " << hash;
   std::set<std::string> expected = {"report.json", "report.md", "report.html", "junit.xml"};
   EXPECT_EQ(files.at("report.md"), RenderMarkdownReport(json));
   EXPECT_EQ(files.at("report.html"), RenderHtmlReport(json));
