@@ -1,5 +1,9 @@
 // `ccert check` as a command: --format and --fail-on parsing and defaults, exit codes on two fast
 // cases, option validation, bad input and write failures, the chosen formats.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -113,6 +117,28 @@ TEST_F(Check, BadInputAndWriteFailuresIgnoreTheList) {
   EXPECT_NE(err_.str().find("ccert: error: cannot write the report: " + dir + "/file/sub: "),
             std::string::npos)
       << err_.str();
+}
+
+TEST_F(Check, ALosingConcurrentRunExitsFourAndLeavesTheWinnersSet) {
+  const std::string dir = FreshDir("check_command_locked");
+  ASSERT_EQ(Run(testing::kIncompatibleCase, {}, {ReportFormat::kJson}, dir),
+            analyzer::kExitCertified)
+      << err_.str();
+  const std::string first = ReadText(dir + "/report.json");
+  // Another run holds the directory while it writes.
+  const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  err_.str("");
+  EXPECT_EQ(Run(testing::kCompatibleCase, {}, AllReportFormats(), dir),
+            analyzer::kExitInternalError);
+  close(fd);
+  EXPECT_NE(err_.str().find("ccert: error: cannot write the report: " + dir +
+                            ": another ccert check is writing this report directory ("),
+            std::string::npos)
+      << err_.str();
+  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.json", "witness_j0.csv"}));
+  EXPECT_EQ(ReadText(dir + "/report.json"), first);
 }
 
 TEST_F(Check, WritesTheChosenFormatsAndTheWitnessTrace) {
