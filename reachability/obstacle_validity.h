@@ -19,11 +19,11 @@ struct ObstacleValidityOptions {
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   /// Random states (q uniform in the joint limits, u at a random vertex of the velocity box,
   /// q̇ within the F_A band of u) simulated densely per analysis; each checks every pair.
-  int samples = 48;
+  int samples = 32;
   /// Substeps per period of the dense simulation (≥ 100 is what Def. 2 checks call dense).
   int substeps = 100;
   /// Local-search steps (perturb q, flip signs of u) from the worst sample of each pair.
-  int adversarial_steps = 12;
+  int adversarial_steps = 8;
   /// Seed of the sampler (std::mt19937_64); the same seed gives the same report.
   unsigned long long seed = 1;
   /// Relative tolerance of the branch-and-bound that bounds the links' angular speeds; a

@@ -320,5 +320,28 @@ TEST(ObstacleValidity, Experiment2RandomAdmissibleMotionsNeverExceedTheEnvelope)
   }
 }
 
+// Experiment 3 (joints 2, 3, 5 above the plane z = 0.25 m): a flat obstacle lets a capsule
+// lie parallel to it and tip, the motion the bound is built on, so the default sampling and
+// adversarial search come within 10 % of the recommended envelope (measured: 95.6 %, body3)
+// and never exceed any pair's bound; F_C (a δt = 2e-4 m ≤ d_i − d_s = 0.08 m) needs no more
+// than F_O.
+TEST(ObstacleValidity, Experiment3AboveAPlaneComesWithinTenPercentOfTheEnvelope) {
+  const constraints::Case c = testing::LoadBundledCase("08_experiment_3.yaml");
+  const ObstacleValidity v = AnalyseObstacleValidity(c);
+  EXPECT_TRUE(v.complete) << v.reason_if_not;
+  double observed = 0.0;
+  for (const PairValidity& p : v.pairs) {
+    EXPECT_LE(p.observed_worst_m, p.error_bound_m) << p.row_label;
+    observed = std::max(observed, p.observed_worst_m);
+  }
+  EXPECT_GE(observed, 0.9 * v.required_envelope_m);
+  EXPECT_LE(observed, v.required_envelope_m);
+  EXPECT_DOUBLE_EQ(Find(v, "F_C(body3, table)").required_envelope_m,
+                   Find(v, "F_O(body3, table)").required_envelope_m);
+  const DenseResult r = DenseSimulation(c, v, 60, 5);
+  EXPECT_LE(r.worst_error_ratio, 1.0);
+  EXPECT_LE(r.worst_intrusion_ratio, 1.0);
+}
+
 }  // namespace
 }  // namespace ccert::reachability
