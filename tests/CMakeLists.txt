@@ -24,7 +24,7 @@ ccert_add_folder_tests(model fcl)  # geometry_test cross-checks closed forms aga
 ccert_add_folder_tests(constraints)
 # Interval tests check against exact rationals (GMP); scalar tests evaluate with ceres::Jet.
 find_package(Ceres REQUIRED)
-ccert_add_folder_tests(reachability gmpxx gmp Ceres::ceres)
+ccert_add_folder_tests(reachability gmpxx gmp Ceres::ceres fcl)  # fcl: CCD cross-check of obstacle_validity_test
 ccert_add_folder_tests(analyzer)
 find_package(nlohmann_json REQUIRED)
 ccert_add_folder_tests(reports nlohmann_json::nlohmann_json)  # the test parses report.json

@@ -2,10 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <fcl/geometry/shape/box.h>
+#include <fcl/narrowphase/continuous_collision.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -341,6 +346,92 @@ TEST(ObstacleValidity, Experiment3AboveAPlaneComesWithinTenPercentOfTheEnvelope)
   const DenseResult r = DenseSimulation(c, v, 60, 5);
   EXPECT_LE(r.worst_error_ratio, 1.0);
   EXPECT_LE(r.worst_intrusion_ratio, 1.0);
+}
+
+// A box link on one prismatic joint along x, in front of a wall whose face is at x = 1 m
+// (δt = 0.01 s, ±1.5 m/s). Pure translation: Ω = 0 and every second derivative of the
+// centre vanishes, so the bound is 0 (the distance between convex bodies is convex along a
+// translation, so the linearisation never overestimates it). Confirmed with FCL continuous
+// collision, CCDM_TRANS with conservative advancement (exact for translation, DESIGN.md §7),
+// between q(k) and q(k+1): at the largest control F_O admits (u = d/δt) scaled by 0.999 the
+// sweep is free, while 1.02 d/δt collides (the check can fail).
+TEST(ObstacleValidity, ATranslatingLinkHasNoLinearisationErrorAsFclContinuousCollisionConfirms) {
+  const constraints::Case c = Load(R"yaml(ccert: 1
+name: slider
+robot:
+  chain:
+    name: slider
+    joints:
+      - name: x
+        link: cart
+        type: prismatic
+        axis: [1, 0, 0]
+        collisions:
+          - shape: box
+            size: [0.2, 0.2, 0.2]
+control:
+  level: velocity
+  dt: 0.01
+  execution: zoh_velocity
+limits:
+  position: {min: -1, max: 1}
+  velocity: 1.5
+  acceleration: 2
+environment:
+  obstacles:
+    - name: wall
+      shape: box
+      size: [0.2, 1.0, 1.0]
+      pose: {xyz: [1.1, 0, 0]}
+estate_constraints:
+  - builtin: f_O
+control_constraints:
+  - builtin: F_V
+  - builtin: F_O
+initial:
+  q: [0]
+asb: none
+)yaml");
+  const ObstacleValidity v = AnalyseObstacleValidity(c, FewSamples());
+  ASSERT_EQ(v.pairs.size(), 1u);
+  EXPECT_EQ(v.pairs[0].error_bound_m, 0.0);
+  EXPECT_EQ(v.pairs[0].required_envelope_m, 0.0);
+  EXPECT_EQ(v.pairs[0].largest_dt_s, std::numeric_limits<double>::infinity());
+
+  auto evaluator = CoupledEvaluator::Create(c);
+  ASSERT_TRUE(evaluator.ok());
+  const auto link = std::make_shared<fcl::Boxd>(0.2, 0.2, 0.2);
+  const auto wall = std::make_shared<fcl::Boxd>(0.2, 1.0, 1.0);
+  fcl::Transform3d wall_pose = fcl::Transform3d::Identity();
+  wall_pose.translation() << 1.1, 0, 0;
+  const fcl::ContinuousCollisionRequestd request(100, 1e-6, fcl::CCDM_TRANS, fcl::GST_LIBCCD,
+                                                 fcl::CCDC_CONSERVATIVE_ADVANCEMENT);
+  auto sweep_collides = [&](double q0, double u) {
+    fcl::Transform3d begin = fcl::Transform3d::Identity(), end = begin;
+    begin.translation() << q0, 0, 0;
+    end.translation() << q0 + u * 0.01, 0, 0;
+    fcl::ContinuousCollisionResultd result;
+    fcl::continuousCollide(link.get(), begin, end, wall.get(), wall_pose, wall_pose, request,
+                           result);
+    return result.is_collide;
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int binding = 0;
+  for (int s = 0; s < 50; ++s) {
+    const double q0 = 0.8 + 0.099 * unit(rng);  // d in (0.001, 0.1) m
+    RobotState st{{q0}, {0.0}, {0.0}};
+    ASSERT_TRUE(evaluator.value->Evaluate(st));
+    const double d = evaluator.value->distance(0), jab = evaluator.value->jab(0)[0];
+    EXPECT_NEAR(d, 0.9 - q0, 1e-9);
+    EXPECT_NEAR(jab, 1.0, 1e-9);
+    const double u_max = d / 0.01 / jab;  // F_O: J_AB u <= d / δt
+    if (u_max > 1.5) continue;
+    ++binding;
+    EXPECT_FALSE(sweep_collides(q0, 0.999 * u_max)) << q0;
+    EXPECT_TRUE(sweep_collides(q0, 1.02 * u_max)) << q0;
+  }
+  EXPECT_GT(binding, 3);
 }
 
 }  // namespace
