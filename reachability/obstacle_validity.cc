@@ -189,6 +189,8 @@ class AngularSpeedBound {
     if (m == 0) return 0.0;
     double s = 0.0;
     for (const ChainJoint& c : revolute_) s += box_.v[static_cast<size_t>(c.dof)];
+    // 2^(m−1) sign vertices per box: beyond 12 joints keep the triangle bound Σ V_i.
+    if (m > 12) return s;
     const double c1 = has_axis_ ? 2.0 : 1.0, c2 = has_axis_ ? 6.0 : 2.0;
     curvature_ = 2.0 * s * s * (c1 * c1 + c2);
     q_ = Eigen::VectorXd::Zero(robot_.num_dofs());

@@ -73,7 +73,8 @@ struct ObstacleValidity {
 /// (u − q̇) t²/(2δt)). Soundness: `error_bound_m`, `required_envelope_m` and `largest_dt_s`
 /// are sound for convex link elements and convex obstacles given exact geometry (the
 /// derivation is in the .cc); `observed_worst_m` is sampled. Throws std::invalid_argument when
-/// the case's scene cannot be built (not for a case that loaded).
+/// the case's scene cannot be built or a joint has no velocity limit (neither happens for a
+/// case that loaded: case files require velocity limits).
 ObstacleValidity AnalyseObstacleValidity(const constraints::Case& loaded,
                                          const ObstacleValidityOptions& options = {});
 
