@@ -325,6 +325,23 @@ TEST(ObstacleValidity, Experiment2RandomAdmissibleMotionsNeverExceedTheEnvelope)
   }
 }
 
+// The same arm under linear_ramp: q̇ ramps from q̇(k) to u, |u − q̇| ≤ 1 rad/s² · δt (F_A). The
+// envelope grows by V_Δ δt / 2 only (a few µm at 500 Hz), and the dense simulation of ramped
+// motions stays within it.
+TEST(ObstacleValidity, Experiment2UnderALinearRampStaysWithinItsEnvelope) {
+  constraints::Case exact = Experiment2(0.002);
+  constraints::Case c = Experiment2(0.002);
+  c.control.execution = constraints::ExecutionModel::kLinearRamp;
+  const ObstacleValidity v = AnalyseObstacleValidity(c, ArmOptions());
+  const ObstacleValidity w = AnalyseObstacleValidity(exact, ArmOptions());
+  EXPECT_GT(v.required_envelope_m, w.required_envelope_m);
+  EXPECT_LT(v.required_envelope_m, w.required_envelope_m + 2e-5);
+  const DenseResult r = DenseSimulation(c, v, 40, 13);
+  EXPECT_GT(r.checked, 20);
+  EXPECT_LE(r.worst_error_ratio, 1.0);
+  EXPECT_LE(r.worst_intrusion_ratio, 1.0);
+}
+
 // Experiment 3 (joints 2, 3, 5 above the plane z = 0.25 m): a flat obstacle lets a capsule
 // lie parallel to it and tip, the motion the bound is built on, so the default sampling and
 // adversarial search come within 10 % of the recommended envelope (measured: 95.6 %, body3)
