@@ -15,12 +15,13 @@ namespace {
 // not_checked. `asb_verified`: some analysis verified the configured ASB (none does yet).
 std::vector<std::string> NotCheckedOf(const constraints::Case& loaded, bool asb_verified) {
   std::vector<std::string> not_checked;
-  // The validity analysis covers the built-in joint limits; say what else the case has.
-  std::vector<std::string> user, geometric;
+  // The validity analysis covers the built-in joint limits and the obstacle rows; say what
+  // else the case has.
+  std::vector<std::string> user;
   for (const constraints::RowInfo& c : loaded.constraints.checks()) {
     if (c.builtin == "f_P" || c.builtin == "f_V" || c.builtin == "f_A" || c.builtin == "f_J")
       continue;
-    (c.reads_geometry ? geometric : user).push_back(c.label);
+    if (!c.reads_geometry) user.push_back(c.label);  // geometric: validity(obstacles)
   }
   const auto join = [](const std::vector<std::string>& labels) {
     std::string out;
@@ -28,12 +29,6 @@ std::vector<std::string> NotCheckedOf(const constraints::Case& loaded, bool asb_
     if (labels.size() > 6) out += ", … (" + std::to_string(labels.size()) + " in all)";
     return out;
   };
-  if (!geometric.empty())
-    not_checked.push_back(
-        "validity between samples (Def. 2, DESIGN.md §3.4) of the obstacle constraints (" +
-        join(geometric) +
-        "): not analysed — no analysis yet bounds the first-order error of the distance "
-        "between samples or sizes the envelope e_c");
   if (!user.empty())
     not_checked.push_back("validity between samples (Def. 2) of the user e-state constraints (" +
                           join(user) + "): not analysed — only the built-in joint limits are");

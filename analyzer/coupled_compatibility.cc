@@ -26,8 +26,8 @@ constexpr long kMaxLeavesPerRow = 4096;
 constexpr const char* kValidityCaveat =
     "this proof holds on every e-state within the joint limits with d_AB >= 0 for every pair; "
     "that the reachable states stay there is the validity of the constraints (Def. 2): F_O "
-    "keeps d_AB >= 0 only to first order (links rotate between samples), and the validity "
-    "analysis that bounds this error and sizes the envelope e_c is not implemented yet";
+    "keeps d_AB >= 0 only to first order (links rotate between samples): validity(obstacles) "
+    "bounds how far below 0 the distance can fall, and there F_O admits no u = 0";
 
 std::string Where(const constraints::RowInfo& info) {
   if (info.where.file.empty()) return "";

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "model/diagnostics.h"
 #include "reachability/joint_system.h"
 #include "reachability/joint_validity.h"
+#include "reachability/obstacle_validity.h"
 
 namespace ccert::analyzer {
 namespace {
@@ -23,7 +26,27 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // it gives the same answer on every machine.
 constexpr long kMaxBoxes = 200'000;
 
-std::string Num(double x) { return model::FormatShortest(x); }
+// A number for a sentence: the fewest significant digits (at least 3) that do not round it
+// down, so a bound read from the text is still a bound. report.json keeps every digit.
+std::string Num(double x) {
+  if (!std::isfinite(x)) return model::FormatShortest(x);
+  char buffer[40];
+  for (int digits = 3; digits < 17; ++digits) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);
+    if (std::strtod(buffer, nullptr) >= x) return buffer;
+  }
+  return model::FormatShortest(x);
+}
+// The same, never rounding up: for a largest admissible value (a period).
+std::string NumDown(double x) {
+  if (!std::isfinite(x)) return model::FormatShortest(x);
+  char buffer[40];
+  for (int digits = 3; digits < 17; ++digits) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);
+    if (std::strtod(buffer, nullptr) <= x) return buffer;
+  }
+  return model::FormatShortest(x);
+}
 
 // %.17g: what the certificate records, read back exactly.
 std::string Exact(double x) {
@@ -177,6 +200,128 @@ std::vector<reachability::ValidityAsk> AsksOf(const std::vector<Asked>& asked) {
   return out;
 }
 
+// What the distance analysis cannot tell from 0 [m].
+constexpr double kDistanceResolution = 1e-9;
+
+// The obstacle rows (F_O, F_C): how far the true distance falls below what the row promises
+// within a period (reachability/obstacle_validity.h). Valid only when it does not fall at all
+// (to the resolution): the coupled proof by the witness control u = 0 holds on d_AB >= 0, and
+// where d_AB < 0, F_O admits no u = 0, so a configured e_c that keeps the physical obstacle
+// clear still leaves those reachable states outside every compatibility proof. None when the
+// case has no row reading the geometry.
+std::optional<AnalysisReport> ObstacleReport(const constraints::Case& loaded,
+                                             const AnalysisContext& context) {
+  const auto& rows = loaded.constraints.rows();
+  if (std::none_of(rows.begin(), rows.end(),
+                   [](const constraints::RowInfo& r) { return r.reads_geometry; }))
+    return std::nullopt;
+  if (context.progress) context.progress("validity: obstacle rows");
+  AnalysisReport rep;
+  rep.kind = AnalysisKind::kValidity;
+  rep.name = "validity(obstacles)";
+  reachability::ObstacleValidityOptions options;
+  options.deadline = context.deadline;
+  reachability::ObstacleValidity ov;
+  try {
+    ov = reachability::AnalyseObstacleValidity(loaded, options);
+  } catch (const std::exception& e) {
+    rep.reason = std::string("not analysed: ") + e.what();
+    return rep;
+  }
+  const std::string model = constraints::ExecutionModelName(loaded.control.execution);
+  const double configured = loaded.envelopes.cartesian;
+  double observed = 0.0;
+  for (const reachability::PairValidity& p : ov.pairs) {
+    ValidityEntry e;
+    e.estate_constraint = "d(" + p.link + ", " + p.obstacle + ") >= 0";
+    for (const constraints::RowInfo& c : loaded.constraints.checks()) {
+      if (!c.reads_geometry || c.pair < 0) continue;
+      const constraints::GeometricPair& g = loaded.schema.pairs[static_cast<size_t>(c.pair)];
+      if (loaded.schema.link_names[static_cast<size_t>(g.link)] == p.link &&
+          loaded.schema.obstacle_names[static_cast<size_t>(g.obstacle)] == p.obstacle)
+        e.estate_constraint = c.label;
+    }
+    e.quantity = "distance";
+    e.unit = "m";
+    e.execution = model;
+    e.allowed = configured;
+    e.resolution = kDistanceResolution;
+    e.bound = p.required_envelope_m;
+    e.one_period_bound = p.required_envelope_m;
+    e.attained = p.observed_worst_m;
+    e.protected_by = {p.row_label};
+    e.note =
+        "the attained value is sampled (dense simulation with the project's distances), "
+        "not a replayed witness";
+    if (ov.complete && p.required_envelope_m <= kDistanceResolution) {
+      e.status = "valid";
+      e.evidence = Evidence::kProved;
+    } else {
+      e.status = "inconclusive";
+      e.evidence = Evidence::kSampled;
+    }
+    observed = std::max(observed, p.observed_worst_m);
+    if (std::find(rep.constraints.begin(), rep.constraints.end(), p.row_label) ==
+        rep.constraints.end())
+      rep.constraints.push_back(p.row_label);
+    rep.validity.push_back(std::move(e));
+  }
+  const double required = ov.required_envelope_m;
+  rep.metrics.push_back({"required_cartesian_envelope_m", required});
+  rep.metrics.push_back({"configured_cartesian_envelope_m", configured});
+  rep.metrics.push_back({"observed_distance_error_m", observed});
+  if (std::isfinite(ov.largest_dt_s)) rep.metrics.push_back({"largest_dt_s", ov.largest_dt_s});
+  const std::string where = loaded.envelopes.where.file.empty()
+                                ? ""
+                                : " (" + loaded.envelopes.where.file + ":" +
+                                      std::to_string(loaded.envelopes.where.line) + ")";
+  rep.warnings.push_back(ov.method);
+  if (!ov.complete) {
+    rep.reason = "not every obstacle row could be bounded: " + ov.reason_if_not;
+  } else if (required <= kDistanceResolution) {
+    rep.verdict = Verdict::kCertified;
+    rep.evidence = Evidence::kProved;
+    rep.reason =
+        "the true distance never falls below what the obstacle rows promise within a "
+        "period under " +
+        model + " execution: d_AB >= 0 is kept";
+  } else if (required <= configured) {
+    rep.reason = "the distance can fall up to " + Num(required) +
+                 " m below what F_O promises "
+                 "within a period under " +
+                 model + " execution (links rotate): e_c = " + Num(configured) +
+                 " m keeps the physical obstacle clear, but at d_AB < 0 F_O "
+                 "admits no u = 0, so those reachable states lie outside the coupled proof "
+                 "(which holds on d_AB >= 0)";
+    if (required * 4.0 < configured)
+      rep.recommendations.push_back("e_c = " + Num(configured) + " m" + where + " is " +
+                                    Num(std::floor(configured / required)) + "x the " +
+                                    Num(required) +
+                                    " m proved sufficient; the largest dt for it "
+                                    "is " +
+                                    NumDown(ov.largest_dt_s) + " s");
+  } else {
+    rep.reason = "the distance can fall up to " + Num(required) +
+                 " m below what the obstacle "
+                 "rows promise within a period under " +
+                 model +
+                 " execution, more than the "
+                 "configured e_c = " +
+                 Num(configured) + " m";
+    rep.recommendations.push_back("set environment.envelopes.cartesian to at least " +
+                                  Num(required) + " m" + where + " (proved sufficient)" +
+                                  (ov.largest_dt_s > 0.0 && std::isfinite(ov.largest_dt_s)
+                                       ? ", or a control period of at most " +
+                                             NumDown(ov.largest_dt_s) + " s for the configured one"
+                                       : ""));
+    if (observed > configured)
+      rep.warnings.push_back("a sampled period falls " + Num(observed) +
+                             " m below the promise, more than e_c (sampled with the project's "
+                             "distances, not a replayed witness: not reported as invalid)");
+  }
+  return rep;
+}
+
 AnalysisOutcome Validity::Run(const constraints::Case& loaded,
                               const AnalysisContext& context) const {
   AnalysisOutcome outcome;
@@ -312,6 +457,8 @@ AnalysisOutcome Validity::Run(const constraints::Case& loaded,
           " the samples can differ from it (by the bounds above), which they do not cover");
     outcome.reports.push_back(std::move(rep));
   }
+  if (std::optional<AnalysisReport> obstacles = ObstacleReport(loaded, context))
+    outcome.reports.push_back(std::move(*obstacles));
   outcome.certificate.body = certificate.str();
   return outcome;
 }

@@ -292,6 +292,7 @@ void WriteMetrics(std::ostringstream& o, const Json& analysis) {
 }
 
 std::string UnitText(const std::string& quantity) {
+  if (quantity == "distance") return "m";
   if (quantity == "velocity") return "rad/s";
   if (quantity == "acceleration") return "rad/s²";
   if (quantity == "jerk") return "rad/s³";

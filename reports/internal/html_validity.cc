@@ -9,6 +9,7 @@ namespace ccert::reports::internal {
 namespace {
 
 std::string UnitText(const std::string& quantity) {
+  if (quantity == "distance") return "m";
   if (quantity == "velocity") return "rad/s";
   if (quantity == "acceleration") return "rad/s²";
   if (quantity == "jerk") return "rad/s³";
@@ -16,6 +17,7 @@ std::string UnitText(const std::string& quantity) {
 }
 
 std::string UnitKey(const std::string& quantity) {
+  if (quantity == "distance") return "m";
   if (quantity == "velocity") return "rad_per_s";
   if (quantity == "acceleration") return "rad_per_s2";
   if (quantity == "jerk") return "rad_per_s3";

@@ -146,13 +146,16 @@ TEST(JointValidity, NoPositionRowIsNotValid) {
 }
 
 // The bounds hold against dense simulations of the ramp with the braking bound F_P' (200
-// substeps per period). One period (Def. 2): from instant-safe states on a grid, every control
-// at fixed fractions of [L, U]: the largest excursion never exceeds one_period_bound and
-// reaches at least 90 % of it (the bound is not loose). Closed loop: runs from rest at
-// several positions with controls at fixed fractions (the upper end drives the joint into
-// its limit at the largest braking rate) never exceed the invariant's bound.
-TEST(JointValidity, BoundHoldsAgainstDenseRampSimulation) {
-  const JointLimits l = PaperLimits();
+// substeps per period), for the paper's case-study limits at δt = 0.01 s and for experiment 2's
+// 6-DOF arm limits (±1 rad, ±1.5 rad/s, ±1 rad/s²) at 500 Hz and 1 kHz. One period (Def. 2):
+// from instant-safe states on a grid and on the admissible set's edge, every control at fixed
+// fractions of [L, U]: the largest excursion never exceeds one_period_bound and reaches at
+// least 90 % of it (the bound is not loose). Closed loop: runs from rest at several positions
+// with controls at fixed fractions never exceed the invariant's bound.
+class DenseRamp : public ::testing::TestWithParam<JointLimits> {};
+
+TEST_P(DenseRamp, BoundHoldsAgainstDenseRampSimulation) {
+  const JointLimits l = GetParam();
   const constraints::EStateSchema schema = OneJointSchema(l);
   const constraints::ConstraintSet set =
       Compile(schema, {Builtin("F_P'"), Builtin("F_V"), Builtin("F_A")});
@@ -160,7 +163,7 @@ TEST(JointValidity, BoundHoldsAgainstDenseRampSimulation) {
   JointValidityOptions options;
   options.execution = ExecutionModel::kLinearRamp;
   const JointValidityResult r =
-      AnalyseJointValidity(set, system, {{ValidityQuantity::kPosition, +1, 1.0}}, options);
+      AnalyseJointValidity(set, system, {{ValidityQuantity::kPosition, +1, l.q_max}}, options);
   ASSERT_TRUE(r.invariant_proved);
   const ValidityBound& b = r.bounds.at(0);
   JointRowEvaluator<double> rows(set, system);
@@ -175,12 +178,12 @@ TEST(JointValidity, BoundHoldsAgainstDenseRampSimulation) {
   // States on a grid, and on the edge of the admissible set (the largest q̇ at which F_A still
   // meets the position bound: where a joint brakes hardest against its limit).
   double one_period = -1.0;
+  const double band = l.qdd_max * l.dt;
   for (int i = 0; i <= 200; ++i) {
-    const double q = 1.0 - 0.002 * i / 200.0;
-    const double edge =
-        PointAdmissibleInterval(system, rows.Evaluate({q, 0.0, 0.0})).upper + 2.0 * l.dt;
+    const double q = l.q_max - 0.2 * band * i / 200.0 * 1e2 * l.dt;
+    const double edge = PointAdmissibleInterval(system, rows.Evaluate({q, 0.0, 0.0})).upper + band;
     std::vector<double> speeds = {edge * (1.0 - 1e-9)};
-    for (int k = 0; k <= 300; ++k) speeds.push_back(-1.5 + 3.0 * k / 300.0);
+    for (int k = 0; k <= 300; ++k) speeds.push_back(l.qd_min + (l.qd_max - l.qd_min) * k / 300.0);
     for (double qd : speeds) {
       const std::array<double, kNumStateDims> s = {q, qd, 0.0};
       const AdmissibleInterval adm = PointAdmissibleInterval(system, rows.Evaluate(s));
@@ -195,7 +198,7 @@ TEST(JointValidity, BoundHoldsAgainstDenseRampSimulation) {
   for (double q0 : {-0.9, 0.0, 0.5, 0.9, 0.99}) {
     for (double fraction : {1.0, 0.99, 0.9, 0.5}) {
       std::array<double, kNumStateDims> s = {q0, 0.0, 0.0};
-      for (int k = 0; k < 400; ++k) {
+      for (int k = 0; k < 3000; ++k) {
         const AdmissibleInterval adm = PointAdmissibleInterval(system, rows.Evaluate(s));
         if (adm.empty()) break;
         const double u = adm.lower + fraction * adm.width();
@@ -207,6 +210,17 @@ TEST(JointValidity, BoundHoldsAgainstDenseRampSimulation) {
   EXPECT_GT(closed_loop, 0.0);  // the ramp does pass the limit
   EXPECT_LE(closed_loop, b.bound);
 }
+
+JointLimits ArmLimits(double dt) {
+  JointLimits l;
+  l.qdd_min = -1.0;
+  l.qdd_max = 1.0;
+  l.dt = dt;
+  return l;
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperAndArm, DenseRamp,
+                         ::testing::Values(PaperLimits(), ArmLimits(0.002), ArmLimits(0.001)));
 
 TEST(JointValidity, InPeriodMotionFollowsTheModel) {
   const std::array<double, kNumStateDims> s = {0.5, 1.0, 0.0};
