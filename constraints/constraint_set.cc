@@ -472,7 +472,9 @@ class Compiler {
       return false;
     }
     program->coefficient_begin = static_cast<int>(coefficients.size());
-    for (int i = 0; i < schema_.num_joints(); ++i) {
+    // Only the joints whose u the inequality reads: the others' coefficients are 0 (trying
+    // every joint of every row made lowering quadratic in the number of joints).
+    for (int i : internal::ControlJoints(g)) {
       IrPtr a = internal::Derivative(g, i);
       if (internal::IsConst(a, 0.0)) continue;
       RowCoefficient c;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "model/diagnostics.h"
 
@@ -241,6 +242,18 @@ IrPtr Derivative(const IrPtr& n, int joint) {
       // Precondition violated (not affine): no derivative exists.
       return MakeConst(std::numeric_limits<double>::quiet_NaN());
   }
+}
+
+std::vector<int> ControlJoints(const IrPtr& n) {
+  std::set<int> joints;
+  std::vector<const IrNode*> stack{n.get()};
+  while (!stack.empty()) {
+    const IrNode* node = stack.back();
+    stack.pop_back();
+    if (node->op == OpCode::kU) joints.insert(node->a);
+    for (const IrPtr& k : node->kids) stack.push_back(k.get());
+  }
+  return {joints.begin(), joints.end()};
 }
 
 IrPtr WithZeroControl(const IrPtr& n) {

@@ -58,6 +58,9 @@ int Degree(const IrPtr& n, const std::function<void(const IrNode&, const std::st
 /// ∂n/∂u_joint of an affine (Degree ≤ 1) tree, folded.
 IrPtr Derivative(const IrPtr& n, int joint);
 
+/// The joints j whose u[j] the tree reads, ascending (∂n/∂u_i is 0 for every other i).
+std::vector<int> ControlJoints(const IrPtr& n);
+
 /// n with u = 0, folded.
 IrPtr WithZeroControl(const IrPtr& n);
 
