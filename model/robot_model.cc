@@ -188,6 +188,13 @@ void RobotModelBuilder::ApplySelection(const ActiveJointSelection& selection,
   const int errors_before = diagnostics->error_count();
   std::optional<std::vector<int>> active = SelectActiveJoints(selection, where, diagnostics);
   if (!active) return;
+  if (active->size() > static_cast<size_t>(kMaxActiveJoints)) {
+    Error(selection.where.file.empty() ? robot_where : selection.where,
+          std::to_string(active->size()) + " active joints; at most " +
+              std::to_string(kMaxActiveJoints) + " are analysed (a humanoid has ~60)",
+          diagnostics);
+    return;
+  }
   model_.active_joints_ = *active;
   model_.dof_of_joint_.assign(model_.joints_.size(), -1);
   for (size_t dof = 0; dof < active->size(); ++dof)

@@ -88,6 +88,14 @@ struct ChainSpec {
   SourceLocation where;
 };
 
+/// Size limits of a robot description (cases/README.md states them). Each is far above real
+/// robots (a humanoid has ~60 joints, its URDF without meshes a few hundred kB) and keeps
+/// loading and analysis bounded: beyond them the loaders report a located error.
+inline constexpr long kMaxUrdfBytes = 16L * 1024 * 1024;  // URDF file size [bytes]
+inline constexpr int kMaxRobotJoints = 1000;              // joints of a URDF or an inline chain
+inline constexpr int kMaxRobotLinks = 1001;               // links of a URDF (a chain: joints + 1)
+inline constexpr int kMaxActiveJoints = 500;              // active joints, the length of q
+
 /// A kinematic tree with a chosen set of active joints (the degrees of freedom of q).
 class RobotModel {
  public:

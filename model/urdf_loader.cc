@@ -3,9 +3,11 @@
 // urdfdom then parses joints and the tree from a copy without <collision>, <visual> and
 // <inertial> elements. Collisions are read here because urdfdom silently drops every
 // collision element of a link with a <capsule> (DESIGN.md §7) and reports no locations.
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +93,13 @@ std::pair<int, int> TooDeepElement(const std::string& xml) {
   return {0, 0};
 }
 
+// The error of a URDF of `size` bytes, more than kMaxUrdfBytes.
+std::string TooLargeMessage(std::uintmax_t size) {
+  return "the URDF is " + std::to_string(size) + " bytes; at most " +
+         std::to_string(kMaxUrdfBytes) +
+         " (16 MiB) are read (a robot's URDF without meshes is a few hundred kB)";
+}
+
 // Collects urdfdom's console_bridge messages while it parses.
 class CapturingOutputHandler : public console_bridge::OutputHandler {
  public:
@@ -130,6 +139,9 @@ class UrdfReader {
   // link indices by name), urdfdom's parse, and one joint from what urdfdom read.
   const TiXmlElement* ParseDocument(TiXmlDocument* document);
   std::map<std::string, int> ScanRobot(const TiXmlElement* robot);
+  // A link with two parent joints and a cycle of joints, before urdfdom reads the tree (it
+  // leaks memory on a cycle).
+  void CheckTree(const std::map<std::string, int>& link_index);
   urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const TiXmlDocument& document,
                                                  const SourceLocation& robot_where);
   SourceLocation CitedElement(const std::string& text, const SourceLocation& robot_where) const;
@@ -394,6 +406,10 @@ LoadResult<RobotModel> UrdfReader::Read() {
 }
 
 const TiXmlElement* UrdfReader::ParseDocument(TiXmlDocument* document) {
+  if (static_cast<long long>(xml_.size()) > kMaxUrdfBytes) {
+    result_.diagnostics.Error({file_name_, 1, 1}, TooLargeMessage(xml_.size()));  // no line
+    return nullptr;
+  }
   if (const auto [line, column] = FirstInvalidUtf8(xml_); line > 0) {
     builder_.Error({file_name_, line, column}, "the URDF is not valid UTF-8 here",
                    &result_.diagnostics);
@@ -429,8 +445,19 @@ const TiXmlElement* UrdfReader::ParseDocument(TiXmlDocument* document) {
 }
 
 std::map<std::string, int> UrdfReader::ScanRobot(const TiXmlElement* robot) {
+  int num_links = 0, num_joints = 0;
   for (const TiXmlElement* child = robot->FirstChildElement(); child != nullptr;
        child = child->NextSiblingElement()) {
+    if (child->ValueStr() == "link" && ++num_links > kMaxRobotLinks) {
+      Error(child, "more than " + std::to_string(kMaxRobotLinks) +
+                       " links; ccert reads at most that many (a humanoid has ~60)");
+      return {};
+    }
+    if (child->ValueStr() == "joint" && ++num_joints > kMaxRobotJoints) {
+      Error(child, "more than " + std::to_string(kMaxRobotJoints) +
+                       " joints; ccert reads at most that many (a humanoid has ~60)");
+      return {};
+    }
     if (child->ValueStr() == "link") ScanLink(child);
     if (child->ValueStr() == "joint") ScanJoint(child);
   }
@@ -455,7 +482,60 @@ std::map<std::string, int> UrdfReader::ScanRobot(const TiXmlElement* robot) {
       }
     }
   }
+  CheckTree(link_index);
   return link_index;
+}
+
+void UrdfReader::CheckTree(const std::map<std::string, int>& link_index) {
+  // The parent joint of every link; a second parent is an error at the second <child>.
+  std::vector<int> parent_joint(links_.size(), -1);
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    const JointInfo& joint = joints_[j];
+    const auto child = link_index.find(joint.child);
+    if (child == link_index.end() || link_index.count(joint.parent) == 0) continue;
+    int& parent = parent_joint[static_cast<size_t>(child->second)];
+    if (parent >= 0) {
+      const JointInfo& first = joints_[static_cast<size_t>(parent)];
+      Error(joint.element->FirstChildElement("child"),
+            "link " + Quoted(joint.child) + " has two parent joints: " + Quoted(first.name) +
+                " (line " + std::to_string(first.element->Row()) + ") and " + Quoted(joint.name) +
+                "; a URDF must be a tree");
+      continue;
+    }
+    parent = static_cast<int>(j);
+  }
+  // Cycles of the parent relation (each link has one parent at most now): follow parents from
+  // every link, marking the links of the current walk; meeting one again closes a cycle.
+  enum : char { kUnseen, kOnWalk, kDone };
+  std::vector<char> state(links_.size(), kUnseen);
+  for (size_t start = 0; start < links_.size(); ++start) {
+    std::vector<int> walk;
+    int link = static_cast<int>(start);
+    while (link >= 0 && state[static_cast<size_t>(link)] == kUnseen) {
+      state[static_cast<size_t>(link)] = kOnWalk;
+      walk.push_back(link);
+      const int j = parent_joint[static_cast<size_t>(link)];
+      link = j < 0 ? -1 : link_index.at(joints_[static_cast<size_t>(j)].parent);
+    }
+    if (link >= 0 && state[static_cast<size_t>(link)] == kOnWalk) {
+      // The cycle is the walk from `link` on; cite its joint written first in the file.
+      const auto from = std::find(walk.begin(), walk.end(), link);
+      std::vector<int> cycle_joints;
+      for (auto it = from; it != walk.end(); ++it)
+        cycle_joints.push_back(parent_joint[static_cast<size_t>(*it)]);
+      std::reverse(cycle_joints.begin(), cycle_joints.end());
+      std::string path;
+      for (int j : cycle_joints) {
+        const JointInfo& joint = joints_[static_cast<size_t>(j)];
+        path += (path.empty() ? "" : ", ") + Quoted(joint.name) + " (" + joint.parent + " -> " +
+                joint.child + ")";
+      }
+      const int first = *std::min_element(cycle_joints.begin(), cycle_joints.end());
+      Error(joints_[static_cast<size_t>(first)].element,
+            "the joints form a cycle: " + path + "; a URDF must be a tree");
+    }
+    for (int l : walk) state[static_cast<size_t>(l)] = kDone;
+  }
 }
 
 urdf::ModelInterfaceSharedPtr UrdfReader::ParseWithUrdfdom(const TiXmlDocument& document,
@@ -587,6 +667,13 @@ LoadResult<RobotModel> RobotModel::FromUrdfFile(const std::string& path,
   if (!in || std::filesystem::is_directory(path, error)) {
     LoadResult<RobotModel> result;
     result.diagnostics.Error({path, 0, 0}, "cannot open URDF file");
+    return result;
+  }
+  // Refuse an oversized file before reading it (FromUrdfString checks the text it is given).
+  if (const auto size = std::filesystem::file_size(path, error);
+      !error && size > static_cast<std::uintmax_t>(kMaxUrdfBytes)) {
+    LoadResult<RobotModel> result;
+    result.diagnostics.Error({path, 1, 1}, TooLargeMessage(size));
     return result;
   }
   std::ostringstream text;

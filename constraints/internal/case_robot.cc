@@ -245,6 +245,12 @@ std::optional<model::ChainSpec> CaseLoader::ReadChain(const Value& value) {
     Error(*joints, joints->path + " must list at least one joint");
     return std::nullopt;
   }
+  if (items->size() > static_cast<size_t>(model::kMaxRobotJoints)) {
+    Error((*items)[static_cast<size_t>(model::kMaxRobotJoints)],
+          joints->path + " lists " + std::to_string(items->size()) + " joints; at most " +
+              std::to_string(model::kMaxRobotJoints) + " are read (a humanoid has ~60)");
+    return std::nullopt;
+  }
   for (const Value& item : *items) {
     std::optional<model::ChainJointSpec> joint = ReadChainJoint(item);
     ok = ok && joint.has_value();

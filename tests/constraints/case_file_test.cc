@@ -92,6 +92,44 @@ std::string ReadFile(const std::string& path) {
 const std::string kSource = CCERT_SOURCE_DIR;
 const std::string kData = kSource + "/tests/constraints/data";
 
+// An inline chain of `joints` revolute joints in flow style, one a line from line 7 on.
+std::string LongChain(int joints) {
+  std::string text = "ccert: 1\nname: long\nrobot:\n  chain:\n    name: c\n    joints:\n";
+  std::string q;
+  for (int i = 0; i < joints; ++i) {
+    const std::string n = std::to_string(i);
+    text += "      - {name: j" + n + ", link: l" + n + ", type: revolute, axis: [0, 0, 1]}\n";
+    q += (i ? ", 0" : "0");
+  }
+  return text +
+         "control: {level: velocity, dt: 0.01, execution: exact}\n"
+         "limits: {position: {min: -1, max: 1}, velocity: 1.5, acceleration: 2}\n"
+         "estate_constraints:\n  - builtin: f_P\ncontrol_constraints:\n  - builtin: F_V\n"
+         "initial:\n  q: [" +
+         q + "]\nasb: none\n";
+}
+
+// Issue 17: a 5,000-joint chain took 89 s to lint. Chains are read up to kMaxRobotJoints
+// joints and analysed up to kMaxActiveJoints active ones; beyond, a located error.
+TEST(CaseFileDiagnostics, RefusesAChainOfMoreJointsThanTheLimitAtTheFirstOneBeyondIt) {
+  const std::string message = ErrorsOf(LongChain(model::kMaxRobotJoints + 1));
+  EXPECT_EQ(message.substr(0, message.find('\n')),
+            "case.yaml:" + std::to_string(7 + model::kMaxRobotJoints) +
+                ":9: error: robot.chain.joints lists 1001 joints; at most 1000 are read (a "
+                "humanoid has ~60)");
+}
+
+TEST(CaseFileDiagnostics, RefusesMoreActiveJointsThanTheLimit) {
+  EXPECT_EQ(ErrorsOf(LongChain(model::kMaxActiveJoints + 1)),
+            "case.yaml:4:3: error: 501 active joints; at most 500 are analysed (a humanoid has "
+            "~60)\n"
+            "      chain:\n"
+            "      ^\n");
+  const model::LoadResult<Case> at_limit =
+      LoadCaseString(LongChain(model::kMaxActiveJoints), "case.yaml");
+  EXPECT_TRUE(at_limit.ok()) << at_limit.diagnostics.Format();
+}
+
 TEST(CaseFile, LoadsTheBaseCaseIntoEveryField) {
   model::LoadResult<Case> result = LoadCaseString(kBase, "case.yaml");
   ASSERT_TRUE(result.ok()) << result.diagnostics.Format();

@@ -1,6 +1,8 @@
 // Tests of RobotModel::FromUrdfFile / FromUrdfString: the bundled robots load, capsules are
 // read (not dropped as urdfdom would), and every kind of bad input gives its whole
 // diagnostic text with file, line and column.
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -11,6 +13,7 @@ namespace ccert::model {
 namespace {
 
 const std::string kRobots = std::string(CCERT_SOURCE_DIR) + "/cases/robots/";
+const std::string kTestData = std::string(CCERT_SOURCE_DIR) + "/tests/model/data/";
 
 std::string Robot(const std::string& body) {
   return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n" + body + "</robot>\n";
@@ -387,6 +390,109 @@ TEST(UrdfLoader, ReportsMimicJointsInsteadOfIgnoringThem) {
             "robot.urdf:8:5: error: joint 'j': <mimic> joints are not supported\n"
             "        <mimic joint=\"other\"/>\n"
             "        ^\n");
+}
+
+// urdfdom leaks memory on a cycle of joints (LeakSanitizer): the tree is checked first, and
+// a cycle or a link with two parents is a located error.
+TEST(UrdfLoader, ReportsACycleOfJointsBeforeUrdfdomReadsTheTree) {
+  const std::string path = kTestData + "cyclic.urdf";
+  const LoadResult<RobotModel> result = RobotModel::FromUrdfFile(path);
+  EXPECT_FALSE(result.ok());
+  EXPECT_EQ(result.diagnostics.Format(),
+            path +
+                ":16:3: error: the joints form a cycle: 'j_ab' (a -> b), 'j_bc' (b -> c), "
+                "'j_ca' (c -> a); a URDF must be a tree\n"
+                "      <joint name=\"j_ab\" type=\"continuous\">\n"
+                "      ^\n");
+}
+
+TEST(UrdfLoader, ReportsACycleWithoutARootLink) {
+  const std::string path = kTestData + "pure_cycle.urdf";
+  const LoadResult<RobotModel> result = RobotModel::FromUrdfFile(path);
+  EXPECT_FALSE(result.ok());
+  EXPECT_EQ(result.diagnostics.Format(),
+            path +
+                ":7:3: error: the joints form a cycle: 'j_ab' (a -> b), 'j_ba' (b -> a); a URDF "
+                "must be a tree\n"
+                "      <joint name=\"j_ab\" type=\"fixed\">\n"
+                "      ^\n");
+}
+
+TEST(UrdfLoader, ReportsALinkWithTwoParentJointsAtTheSecondOne) {
+  const std::string path = kTestData + "two_parents.urdf";
+  const LoadResult<RobotModel> result = RobotModel::FromUrdfFile(path);
+  EXPECT_FALSE(result.ok());
+  EXPECT_EQ(result.diagnostics.Format(),
+            path +
+                ":18:5: error: link 'c' has two parent joints: 'j_ac' (line 12) and 'j_bc'; a "
+                "URDF must be a tree\n"
+                "        <child link=\"c\"/>\n"
+                "        ^\n");
+}
+
+// A serial chain of `joints` continuous joints l0 -> l1 -> ...
+std::string LongChain(int joints) {
+  std::string body = "  <link name=\"l0\"/>\n";
+  for (int i = 0; i < joints; ++i) {
+    const std::string n = std::to_string(i), next = std::to_string(i + 1);
+    body += "  <link name=\"l" + next + "\"/>\n  <joint name=\"j" + n +
+            "\" type=\"continuous\"><parent link=\"l" + n + "\"/><child link=\"l" + next +
+            "\"/><axis xyz=\"0 0 1\"/></joint>\n";
+  }
+  return Robot(body);
+}
+
+TEST(UrdfLoader, RefusesMoreLinksOrJointsThanTheLimitAtTheFirstOneBeyondIt) {
+  // Line 3 is l0; joint i adds its link (line 4 + 2i) then itself (line 5 + 2i): link 1001
+  // (the 1002nd) comes before joint 1000 (the 1001st).
+  const std::string links = Errors(LongChain(kMaxRobotJoints + 5));
+  EXPECT_EQ(links.substr(0, links.find('\n')),
+            "robot.urdf:" + std::to_string(4 + 2 * kMaxRobotJoints) +
+                ":3: error: more than 1001 links; ccert reads at most that many (a humanoid has "
+                "~60)");
+  // 1001 joints between two links: the joint limit, before the tree is looked at.
+  std::string body = "  <link name=\"a\"/>\n  <link name=\"b\"/>\n";
+  for (int i = 0; i <= kMaxRobotJoints; ++i)
+    body += "  <joint name=\"j" + std::to_string(i) +
+            "\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n";
+  const std::string joints = Errors(Robot(body));
+  EXPECT_EQ(joints.substr(0, joints.find('\n')),
+            "robot.urdf:" + std::to_string(5 + kMaxRobotJoints) +
+                ":3: error: more than 1000 joints; ccert reads at most that many (a humanoid has "
+                "~60)");
+}
+
+TEST(UrdfLoader, RefusesMoreActiveJointsThanTheLimit) {
+  EXPECT_EQ(Errors(LongChain(kMaxActiveJoints + 1)),
+            "robot.urdf:2:1: error: 501 active joints; at most 500 are analysed (a humanoid has "
+            "~60)\n"
+            "    <robot name=\"r\">\n"
+            "    ^\n");
+  const LoadResult<RobotModel> at_limit =
+      RobotModel::FromUrdfString(LongChain(kMaxActiveJoints), "robot.urdf");
+  EXPECT_TRUE(at_limit.ok()) << at_limit.diagnostics.Format();
+}
+
+// A file over the size limit is refused before it is read (the test writes it, sparse).
+TEST(UrdfLoader, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
+  const std::string path = ::testing::TempDir() + "/oversized.urdf";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << Robot("  <link name=\"a\"/>\n");
+    out.seekp(kMaxUrdfBytes);
+    out << "\n";
+  }
+  const LoadResult<RobotModel> result = RobotModel::FromUrdfFile(path);
+  std::filesystem::remove(path);
+  EXPECT_FALSE(result.ok());
+  EXPECT_EQ(result.diagnostics.Format(),
+            path +
+                ":1:1: error: the URDF is 16777217 bytes; at most 16777216 (16 MiB) are read "
+                "(a robot's URDF without meshes is a few hundred kB)\n");
+  const std::string text(static_cast<size_t>(kMaxUrdfBytes) + 1, ' ');
+  EXPECT_EQ(Errors(text),
+            "robot.urdf:1:1: error: the URDF is 16777217 bytes; at most 16777216 (16 MiB) are "
+            "read (a robot's URDF without meshes is a few hundred kB)\n");
 }
 
 }  // namespace
