@@ -218,9 +218,17 @@ std::string WitnessReason(const reachability::JointWitness& w, const WitnessRepo
              " and " + upper.constraint + (upper.where.empty() ? "" : " (" + upper.where + ")") +
              " admit no common control: they cross by " + FormatNineDigits(w.crossing) + " rad/s";
   }
+  // An overshoot means something only when the braking started from a moving state and
+  // stopped; otherwise the note says why there is none (or why it is only a lower bound).
+  const bool partial = !w.overshoot_note.empty();
   if (w.overshoot > 0.0)
     reason += "; braking at full rate from there, the joint passes its position limit by " +
-              FormatNineDigits(w.overshoot) + " rad";
+              std::string(partial ? "at least " : "") + FormatNineDigits(w.overshoot) + " rad";
+  if (partial && w.overshoot > 0.0) {
+    reason += " (" + w.overshoot_note + ")";
+  } else if (partial) {
+    reason += "; no overshoot: " + w.overshoot_note;
+  }
   return reason;
 }
 
@@ -499,6 +507,7 @@ WitnessReport JointWitnessTrace(const constraints::ConstraintSet& set,
   r.crossing = {"crossing_rad_per_s", w.crossing};
   r.strategy = w.strategy;
   r.best_effort = "brake at full rate within the velocity, acceleration and jerk limits";
+  if (!w.overshoot_note.empty()) r.best_effort += " (" + w.overshoot_note + ")";
   r.best_effort_metrics = {{"max_overshoot_rad", w.overshoot},
                            {"steps", static_cast<double>(w.best_effort_steps)}};
   r.initial_state_empty = w.controls.empty();

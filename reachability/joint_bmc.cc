@@ -111,24 +111,44 @@ bool WitnessFromControlFractions(const constraints::ConstraintSet& set, const Jo
   return confirmed;
 }
 
+int BrakingStepCap(const JointSystem& system, double qd) {
+  // Twice the steps to stop from the fastest speed that matters (|q̇| at σ_N or q̇_M) at the
+  // weakest acceleration limit, plus a slack; without a finite acceleration limit, the slack.
+  auto magnitude = [](double x) { return std::isfinite(x) ? std::fabs(x) : 0.0; };
+  const double speed =
+      std::max({std::fabs(qd), magnitude(system.limit_upper[1]), magnitude(system.limit_lower[1])});
+  const double decel = std::min(std::fabs(system.limit_lower[2]), std::fabs(system.limit_upper[2]));
+  double steps = kBrakingSlackSteps;
+  if (std::isfinite(decel) && decel > 0.0 && system.dt > 0.0)
+    steps += 2.0 * std::ceil(speed / (decel * system.dt));
+  if (!std::isfinite(steps) || steps > kMaxBrakingSteps) return kMaxBrakingSteps;
+  return static_cast<int>(steps);
+}
+
 void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem& system,
                        JointWitness* w) {
+  w->overshoot = 0.0;
+  w->best_effort_steps = 0;
+  w->overshoot_note.clear();
   if (w->states.empty()) return;
   std::vector<bool> physical;
   for (int r : system.rows) physical.push_back((RowReadDims(set, r) & 1) == 0);
   JointRowEvaluator<double> rows(set, system);
   JointState s = w->states.back();
+  w->best_effort_final = s;
   const double q_lo = system.limit_lower[0], q_hi = system.limit_upper[0];
-  double worst = 0.0;
   auto violation = [&](double q) {
     double v = 0.0;
     if (std::isfinite(q_hi)) v = std::max(v, q - q_hi);
     if (std::isfinite(q_lo)) v = std::max(v, q_lo - q);
     return v;
   };
-  worst = violation(s[0]);
+  const bool at_rest = s[1] == 0.0;
+  const int cap = BrakingStepCap(system, s[1]);
+  double worst = violation(s[0]);
   int steps = 0;
-  for (; steps < 1000000; ++steps) {
+  bool stopped = false;
+  for (; steps < cap; ++steps) {
     const auto& values = rows.Evaluate(s);
     double lo = -AdmissibleInterval::kInf, hi = AdmissibleInterval::kInf;
     for (size_t k = 0; k < values.size(); ++k) {
@@ -137,16 +157,38 @@ void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem&
       if (values[k].a > 0.0) hi = std::min(hi, bound);
       if (values[k].a < 0.0) lo = std::max(lo, bound);
     }
-    double u = lo > hi ? 0.5 * (lo + hi) : std::clamp(0.0, lo, hi);
+    if (lo > hi) {
+      // The rows that do not read q admit no control: there is no braking to follow.
+      w->overshoot_note =
+          steps == 0 ? "the velocity, acceleration and jerk rows admit no control at the final "
+                       "state: there is no braking to measure an overshoot by"
+                     : "braking reached a state where the velocity, acceleration and jerk rows "
+                       "admit no control after " +
+                           std::to_string(steps) + " steps";
+      stopped = steps == 0;
+      break;
+    }
+    double u = std::clamp(0.0, lo, hi);
     if (!std::isfinite(u)) u = 0.0;
-    if (u == 0.0 && s[1] == 0.0) break;
+    if (u == 0.0 && s[1] == 0.0) {
+      stopped = true;
+      break;
+    }
     s = Step(s, u, system.dt);
     worst = std::max(worst, violation(s[0]));
     if (u == 0.0) {
       ++steps;
+      stopped = true;
       break;
     }
   }
+  if (!stopped && w->overshoot_note.empty())
+    w->overshoot_note = "braking did not stop within " + std::to_string(cap) +
+                        " steps (twice the time to stop from full speed at the acceleration "
+                        "limit, plus " +
+                        std::to_string(kBrakingSlackSteps) + "): the overshoot is a lower bound";
+  if (at_rest && steps == 0 && w->overshoot_note.empty())
+    w->overshoot_note = "the joint is at rest at the final state: no braking, no overshoot";
   w->overshoot = worst;
   w->best_effort_steps = steps;
   w->best_effort_final = s;

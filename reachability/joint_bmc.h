@@ -42,10 +42,18 @@ struct JointWitness {
   /// Best effort from σ_N: brake towards q̇ = 0 within the rows that do not read q (velocity,
   /// acceleration, jerk limits), until the joint stops. Position violation past the e-state
   /// limit [rad] (0 when none), steps taken, and the stopping state.
+  /// At most BrakingStepCap steps. `overshoot_note` says why there is no overshoot to report
+  /// (at rest, no admissible braking control) or why it is partial (the cap was reached);
+  /// empty when the joint braked from a moving state to a stop.
   double overshoot = 0.0;
   int best_effort_steps = 0;
   JointState best_effort_final{};
+  std::string overshoot_note;
 };
+
+/// The slack and the hard cap of the best-effort braking [steps].
+inline constexpr int kBrakingSlackSteps = 100;
+inline constexpr int kMaxBrakingSteps = 1'000'000;
 
 struct BmcOptions {
   int max_depth = 4000;
@@ -80,6 +88,11 @@ bool ReplayWitness(const constraints::ConstraintSet& set, const JointSystem& sys
 bool WitnessFromControlFractions(const constraints::ConstraintSet& set, const JointSystem& system,
                                  const JointState& start, const std::vector<double>& thetas,
                                  const std::string& strategy, JointWitness* out);
+
+/// The most steps the best-effort braking from a state moving at `qd` [rad/s] takes: twice
+/// the steps to stop from max(|qd|, q̇_M) at the weakest acceleration limit, plus
+/// kBrakingSlackSteps, never more than kMaxBrakingSteps.
+int BrakingStepCap(const JointSystem& system, double qd);
 
 /// Fills the best-effort fields of a replayed witness.
 void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem& system,

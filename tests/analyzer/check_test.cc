@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -216,6 +217,30 @@ TEST(Check, InitialStateAlreadyInevitablyViolatingIsReportedAsSuch) {
       r.analyses[0].reason.rfind("the initial state is already an inevitable-violation state", 0),
       0u)
       << r.analyses[0].reason;
+}
+
+// Issue 17: two user rows that do not read q contradict each other, so the set is empty at
+// rest at q = 0. The best-effort braking has no control to brake with: it ends at once and
+// no overshoot is reported (it used to drift for 10^6 steps and report ~1799 rad).
+TEST(Check, AnEmptySetAtRestReportsWhyThereIsNoOvershootInsteadOfDrifting) {
+  auto loaded = constraints::LoadCaseFile(std::string(CCERT_SOURCE_DIR) +
+                                          "/tests/analyzer/data/empty_admissible_set_at_rest.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
+  const CheckReport r = AnalyzeCase(*loaded.value, AnalysisOptions{}).report;
+  ASSERT_EQ(r.analyses.size(), 1u);
+  const AnalysisReport& a = r.analyses[0];
+  ASSERT_TRUE(a.witness.has_value());
+  EXPECT_TRUE(a.witness->initial_state_empty);
+  ASSERT_NE(Find(a, "max_overshoot_rad"), nullptr);
+  EXPECT_EQ(Find(a, "max_overshoot_rad")->value, 0.0);
+  EXPECT_EQ(a.witness->best_effort_metrics[1].key, "steps");
+  EXPECT_EQ(a.witness->best_effort_metrics[1].value, 0.0);
+  EXPECT_EQ(a.reason.find("passes its position limit"), std::string::npos) << a.reason;
+  const std::string why =
+      "; no overshoot: the velocity, acceleration and jerk rows admit no control at the final "
+      "state: there is no braking to measure an overshoot by";
+  EXPECT_EQ(a.reason.substr(a.reason.size() - std::min(a.reason.size(), why.size())), why)
+      << a.reason;
 }
 
 TEST(Check, AViolationInsideTheInitialSetIsAReplayedWitnessFromTheProofsBaseCase) {

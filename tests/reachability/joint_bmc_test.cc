@@ -23,6 +23,37 @@ JointInitialBox Point(double q, double qd, double qdd = 0.0) {
   return b;
 }
 
+// ±1.5 rad/s, ±2 rad/s², δt = 2 ms: 375 steps to stop from full speed, doubled, plus 100.
+TEST(BestEffortBraking, IsCappedAtTwiceTheStepsToStopFromFullSpeedPlusASlack) {
+  const auto schema = OneJointSchema({});
+  const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  const JointSystem& system = ex.joints[0];
+  EXPECT_EQ(BrakingStepCap(system, 0.0), 2 * 375 + kBrakingSlackSteps);
+  EXPECT_EQ(BrakingStepCap(system, 3.0), 2 * 750 + kBrakingSlackSteps);
+  EXPECT_EQ(BrakingStepCap(system, 1e300), kMaxBrakingSteps);
+}
+
+TEST(BestEffortBraking, FromRestWithinTheLimitsTakesNoStepAndSaysSo) {
+  const auto schema = OneJointSchema({});
+  const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  const JointSystem& system = ex.joints[0];
+  JointWitness w;
+  w.states = {JointState{0.5, 0.0, 0.0}};
+  ComputeBestEffort(set, system, &w);
+  EXPECT_EQ(w.overshoot, 0.0);
+  EXPECT_EQ(w.best_effort_steps, 0);
+  EXPECT_EQ(w.overshoot_note, "the joint is at rest at the final state: no braking, no overshoot");
+  // From full speed 0.1 rad before the limit it brakes to a stop: a meaningful overshoot.
+  w.states = {JointState{0.9, 1.5, 0.0}};
+  ComputeBestEffort(set, system, &w);
+  EXPECT_GT(w.overshoot, 0.4);
+  EXPECT_LE(w.overshoot, 0.4625);
+  EXPECT_NEAR(w.best_effort_steps, 375, 1);
+  EXPECT_EQ(w.overshoot_note, "");
+}
+
 TEST(JointWitnessSearch, NaivePositionLimitOvershootsByAboutFiftySixCentiradians) {
   const auto schema = OneJointSchema({});
   const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
