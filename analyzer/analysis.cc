@@ -7,6 +7,11 @@
 
 namespace ccert::analyzer {
 
+std::string AnalysisContext::BudgetExhausted() const {
+  return std::string(kTimeBudgetExhausted) + " (" + model::FormatShortest(options.time_budget_s) +
+         " s)";
+}
+
 bool AnalysisOptions::IsValid(std::string* error) const {
   if (!(time_budget_s > 0.0)) {
     *error = "time_budget_s must be > 0, got " + model::FormatShortest(time_budget_s);

@@ -38,11 +38,20 @@ struct AnalysisOptions {
 /// from worker threads, one call at a time.
 using ProgressSink = std::function<void(const std::string&)>;
 
+/// The reason every piece of work cut short by the deadline starts with.
+inline constexpr char kTimeBudgetExhausted[] = "time budget exhausted";
+
 /// What a running analysis is given besides the case.
 struct AnalysisContext {
   const AnalysisOptions& options;
   std::chrono::steady_clock::time_point deadline;  // from options.time_budget_s
   ProgressSink progress;                           // empty: no progress lines
+
+  /// True once the deadline has passed: every long loop checks it, and the work it leaves
+  /// ends inconclusive with a reason that starts with kTimeBudgetExhausted.
+  bool expired() const { return std::chrono::steady_clock::now() > deadline; }
+  /// "time budget exhausted (2 s)".
+  std::string BudgetExhausted() const;
 };
 
 /// The rows of a case's constraint set an analysis covers, and the rows it saw but leaves to

@@ -185,7 +185,8 @@ std::string StateText(const reachability::RobotState& s) {
 }
 
 void ReportUnproved(const constraints::Case& loaded, const reachability::ZeroControlResult& proof,
-                    const reachability::CoupledSearchResult& s, AnalysisReport* rep) {
+                    const reachability::CoupledSearchResult& s, const std::string& budget_exhausted,
+                    AnalysisReport* rep) {
   rep->verdict = Verdict::kInconclusive;
   rep->evidence = Evidence::kSampled;
   rep->metrics = {{"approach_runs", static_cast<double>(s.runs)},
@@ -213,7 +214,7 @@ void ReportUnproved(const constraints::Case& loaded, const reachability::ZeroCon
   } else {
     rep->reason += "; no sampled state has an empty admissible set (evidence, not a proof)";
   }
-  if (s.deadline_hit) rep->reason += "; the time budget ran out";
+  if (s.deadline_hit) rep->reason = budget_exhausted + ": " + rep->reason;
 }
 
 class CoupledCompatibility final : public Analysis {
@@ -244,8 +245,14 @@ AnalysisOutcome CoupledCompatibility::Run(const constraints::Case& loaded,
   rep.constraints = AllLabels(loaded.constraints);
   // 1. The witness control u = 0.
   if (context.progress) context.progress("coupled: witness control u = 0");
-  const reachability::ZeroControlResult proof =
-      reachability::ProveZeroControl(loaded.constraints, loaded.schema, kMaxLeavesPerRow);
+  const reachability::ZeroControlResult proof = reachability::ProveZeroControl(
+      loaded.constraints, loaded.schema, kMaxLeavesPerRow, context.deadline);
+  if (proof.deadline_hit || (!proof.proved && context.expired())) {
+    rep.reason = context.BudgetExhausted() + ": not proved: " + proof.failure +
+                 "; no falsification attempted";
+    outcome.reports.push_back(std::move(rep));
+    return outcome;
+  }
   if (proof.proved) {
     ReportProved(loaded, proof, &rep);
     outcome.certificate.body = reachability::FormatZeroControlProof(loaded.constraints, proof);
@@ -277,7 +284,7 @@ AnalysisOutcome CoupledCompatibility::Run(const constraints::Case& loaded,
   if (search.found) {
     ReportFalsified(*evaluator.value, search, loaded, &rep);
   } else {
-    ReportUnproved(loaded, proof, search, &rep);
+    ReportUnproved(loaded, proof, search, context.BudgetExhausted(), &rep);
   }
   outcome.reports.push_back(std::move(rep));
   return outcome;

@@ -118,8 +118,9 @@ void RecommendBrakingBounds(const constraints::Case& loaded,
                             const reachability::JointSystem& system, const AnalysisContext& context,
                             reachability::ProofCache* cache, AnalysisReport& rep) {
   const std::vector<std::string>& to = ReformulationsOf("F_P");
+  const bool analyse = !context.expired();
   const std::optional<Reformulated> p1 =
-      AnalyseReformulation(loaded, "F_P", to[0], system.joint, context, cache, true);
+      AnalyseReformulation(loaded, "F_P", to[0], system.joint, context, cache, analyse);
   if (!p1) return;
   rep.remedy = Remedy::kReformulation;
   const double range_lost = RangeLost(system);
@@ -141,11 +142,12 @@ void RecommendBrakingBounds(const constraints::Case& loaded,
                  " rad/s of approach speed near the limit compared with the exact bound F_P*";
   }
   rep.recommendations.push_back(
-      std::string("replace F_P by F_P' (eq 26-29): re-analysed, ") +
-      (proved ? "proved compatible by k-induction (k = " + std::to_string(p1->induction.k) +
-                    ", smallest admissible-interval width " +
-                    FormatNineDigits(p1->induction.step.min_width_sampled) + " rad/s)"
-              : std::string("not proved: ") + p1->induction.reason) +
+      std::string("replace F_P by F_P' (eq 26-29): ") +
+      (!analyse ? "not re-analysed, " + context.BudgetExhausted()
+       : proved ? "re-analysed, proved compatible by k-induction (k = " +
+                      std::to_string(p1->induction.k) + ", smallest admissible-interval width " +
+                      FormatNineDigits(p1->induction.step.min_width_sampled) + " rad/s)"
+                : std::string("re-analysed, not proved: ") + p1->induction.reason) +
       "; it costs " + FormatNineDigits(range_lost) +
       " rad of range at each limit (|qdd| dt^2 / 8)" + speed_text);
   rep.recommendations.push_back(
@@ -334,10 +336,11 @@ JointInfo InfoOf(const constraints::EStateSchema& schema, const reachability::Jo
 }
 
 // The phase plane of the report at q̈ = 0 on a 201 × 401 grid over the position and velocity
-// limits, with the region of the continuous braking bound; none when either is unbounded.
+// limits, with the region of the continuous braking bound; none when either is unbounded or
+// the time budget runs out while sampling it.
 std::optional<PhasePlane> SamplePhasePlane(const constraints::ConstraintSet& set,
                                            const reachability::JointSystem& system,
-                                           const JointInfo& info) {
+                                           const JointInfo& info, const AnalysisContext& context) {
   constexpr int kPositions = 201, kVelocities = 401;
   for (size_t d = 0; d < 2; ++d)
     if (!std::isfinite(info.lower[d]) || !std::isfinite(info.upper[d]) ||
@@ -347,6 +350,7 @@ std::optional<PhasePlane> SamplePhasePlane(const constraints::ConstraintSet& set
   PhasePlane plane;
   const bool acceleration_ok = info.lower[2] <= 0.0 && 0.0 <= info.upper[2];
   for (int i = 0; i < kPositions; ++i) {
+    if (context.expired()) return std::nullopt;  // a picture, not a result: left out
     const double q = i + 1 == kPositions
                          ? info.upper[0]
                          : info.lower[0] + (info.upper[0] - info.lower[0]) * i / (kPositions - 1);
@@ -415,9 +419,9 @@ AnalysisOutcome JointCompatibility::Run(const constraints::Case& loaded,
   for (size_t j = 0; j < ex.joints.size(); ++j) {
     const reachability::JointSystem& system = ex.joints[j];
     JointAnalysis& a = results[j];
-    if (std::chrono::steady_clock::now() > context.deadline && !a.proved && !a.falsified)
-      a.report.reason = "time budget of " + FormatNineDigits(context.options.time_budget_s) +
-                        " s exhausted: " + a.report.reason;
+    if (context.expired() && !a.proved && !a.falsified &&
+        a.report.reason.rfind(kTimeBudgetExhausted, 0) != 0)
+      a.report.reason = context.BudgetExhausted() + ": " + a.report.reason;
     if (a.proved && !system.rows.empty()) {
       if (auto proof = reachability::CertificateOf(system, a.induction))
         proofs.push_back(std::move(*proof));
@@ -524,7 +528,13 @@ JointAnalysis AnalyzeJoint(const constraints::Case& loaded, const reachability::
   rep.name = "joint_compatibility(" + system.joint_name + ")";
   rep.constraints = Labels(set, system);
   rep.joint = InfoOf(loaded.schema, system);
-  rep.phase_plane = SamplePhasePlane(set, system, *rep.joint);
+  if (context.expired()) {
+    rep.verdict = Verdict::kInconclusive;
+    rep.evidence = Evidence::kSampled;
+    rep.reason = context.BudgetExhausted() + " before this joint was analysed";
+    return out;
+  }
+  rep.phase_plane = SamplePhasePlane(set, system, *rep.joint, context);
   if (system.rows.empty()) {
     rep.verdict = Verdict::kCertified;
     rep.evidence = Evidence::kProved;
@@ -540,6 +550,13 @@ JointAnalysis AnalyzeJoint(const constraints::Case& loaded, const reachability::
   const reachability::BmcResult bmc = reachability::SearchJointWitness(set, system, initial, bo);
   if (bmc.found) {
     ReportFalsified(loaded, system, bmc.witness, context, cache, out);
+    return out;
+  }
+  if (context.expired()) {
+    rep.verdict = Verdict::kInconclusive;
+    rep.evidence = Evidence::kSampled;
+    rep.reason = context.BudgetExhausted() + " in the witness search: no witness in " +
+                 bmc.description + "; no proof attempted";
     return out;
   }
   // 2. k-induction, with the bounded check that follows an induction which does not prove.

@@ -61,6 +61,11 @@ double Callback(unsigned, const double* x, double*, void* data) {
 
 // One NLopt run of `algorithm` from x (in place), with the shared problem.
 void Run(nlopt_algorithm algorithm, int evaluations, Problem* p, std::vector<double>* x) {
+  // NLopt's own clock stops the run at the deadline (the callback only rejects points).
+  const bool timed = p->deadline != std::chrono::steady_clock::time_point::max();
+  const double remaining =
+      std::chrono::duration<double>(p->deadline - std::chrono::steady_clock::now()).count();
+  if (timed && !(remaining > 0.0)) return;
   const unsigned dim = static_cast<unsigned>(x->size());
   nlopt_opt opt = nlopt_create(algorithm, dim);
   if (opt == nullptr) return;
@@ -69,6 +74,7 @@ void Run(nlopt_algorithm algorithm, int evaluations, Problem* p, std::vector<dou
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_min_objective(opt, Callback, p);
   nlopt_set_maxeval(opt, evaluations);
+  if (timed) nlopt_set_maxtime(opt, remaining);
   nlopt_set_stopval(opt, -1e-6);  // an empty set, clearly beyond rounding
   double f = 0.0;
   nlopt_optimize(opt, x->data(), &f);  // any outcome: the best state is kept by the callback

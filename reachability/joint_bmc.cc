@@ -235,6 +235,7 @@ class WitnessSearch {
   // The extremal runs from s0, each with its bang-bang variations, then the random runs.
   void SearchFrom(const JointState& s0) {
     for (Strategy::Kind kind : {Strategy::kUpper, Strategy::kLower}) {
+      if (std::chrono::steady_clock::now() > options_.deadline) return;
       Strategy st;
       st.kind = kind;
       const int n = Try(s0, st);
@@ -282,6 +283,8 @@ class WitnessSearch {
     std::mt19937_64 local(st.seed);
     int still = 0;
     for (int k = 0; k <= options_.max_depth; ++k) {
+      // A run is up to max_depth steps (tens of thousands at small δt): check the deadline.
+      if ((k & 1023) == 1023 && std::chrono::steady_clock::now() > options_.deadline) return -1;
       const AdmissibleInterval ai = PointAdmissibleInterval(system_, rows_.Evaluate(s));
       if (ai.empty()) return k;
       if (k == options_.max_depth) break;
@@ -350,7 +353,10 @@ BmcResult SearchJointWitness(const constraints::ConstraintSet& set, const JointS
   result.max_depth = options.max_depth;
   const std::vector<JointState> starts = StartPoints(system, initial);
   WitnessSearch search(set, system, options, &result);
-  for (const JointState& s0 : starts) search.SearchFrom(s0);
+  for (const JointState& s0 : starts) {
+    if (std::chrono::steady_clock::now() > options.deadline) break;
+    search.SearchFrom(s0);
+  }
   result.description = std::to_string(result.runs) +
                        " control sequences (extremal, bang-bang with two switches, seeded "
                        "random) of up to " +

@@ -250,10 +250,17 @@ std::string QuoteLabel(const std::string& s) {
 }  // namespace
 
 ZeroControlResult ProveZeroControl(const constraints::ConstraintSet& set,
-                                   const constraints::EStateSchema& schema, long max_leaves) {
+                                   const constraints::EStateSchema& schema, long max_leaves,
+                                   std::chrono::steady_clock::time_point deadline) {
   max_leaves = std::min(max_leaves, kMaxZeroControlLeaves);
   ZeroControlResult out;
   for (int r = 0; r < set.num_rows(); ++r) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      out.deadline_hit = true;
+      out.failure = "the time budget ran out before row " +
+                    set.rows()[static_cast<size_t>(r)].label + " was proved";
+      return out;
+    }
     ZeroControlRowProof p = ProveRow(set, schema, r, max_leaves);
     out.leaves += p.leaves;
     const bool proved = p.proved;

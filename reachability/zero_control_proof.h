@@ -6,6 +6,7 @@
 // only (no search). Standard library and constraints/ types only.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@ struct ZeroControlResult {
                                           // failure
   long leaves = 0;
   std::string failure;  // the first row's failure, with its label
+  bool deadline_hit = false;
 };
 
 /// The largest leaf budget per row ProveZeroControl accepts (and a certificate may use).
@@ -46,9 +48,11 @@ inline constexpr long kMaxZeroControlLeaves = 100000;
 /// Proves, row by row, that u = 0 satisfies every control row of `set` on the domain of
 /// `schema` (kZeroControlDomain). Stops at the first row that fails; a point of the domain
 /// where b < 0 (guard active) is a counterexample: u = 0 is then not a witness control.
-/// At most `max_leaves` (≤ kMaxZeroControlLeaves) leaves per row.
-ZeroControlResult ProveZeroControl(const constraints::ConstraintSet& set,
-                                   const constraints::EStateSchema& schema, long max_leaves);
+/// At most `max_leaves` (≤ kMaxZeroControlLeaves) leaves per row; past `deadline` it stops
+/// unproved with `deadline_hit`.
+ZeroControlResult ProveZeroControl(
+    const constraints::ConstraintSet& set, const constraints::EStateSchema& schema, long max_leaves,
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
 
 /// The certificate body of a proved result: a header line and one line per row
 /// ("row "LABEL" leaves N tree T").

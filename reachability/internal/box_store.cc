@@ -38,7 +38,8 @@ std::vector<Box> CaseChildren(const Box& box, const std::vector<int>& sides, int
 }
 
 bool OutOfBudget(const InductionOptions& options, int m, long boxes, bool count_boxes) {
-  if ((boxes & 1023) != 0) return false;
+  // Every 1024 boxes, and at the first: an obligation started after the deadline stops at once.
+  if ((boxes & 1023) != 0 && boxes != 1) return false;
   if (std::chrono::steady_clock::now() > options.deadline ||
       (count_boxes && boxes > options.max_boxes))
     return true;

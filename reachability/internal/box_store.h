@@ -25,8 +25,8 @@ std::vector<int> RowsOfSide(const JointSystem& system, const std::vector<int>& s
 std::vector<Box> CaseChildren(const Box& box, const std::vector<int>& sides, int step, int side,
                               int child_depth);
 
-// Every 1024 boxes: true when the deadline (or, with `count_boxes`, options.max_boxes) is
-// exceeded; otherwise reports progress every 20480 boxes.
+// At the first box and every 1024: true when the deadline (or, with `count_boxes`,
+// options.max_boxes) is exceeded; otherwise reports progress every 20480 boxes.
 bool OutOfBudget(const InductionOptions& options, int m, long boxes, bool count_boxes);
 
 class BoxStore {
