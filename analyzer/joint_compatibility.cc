@@ -528,7 +528,7 @@ JointAnalysis AnalyzeJoint(const constraints::Case& loaded, const reachability::
   rep.name = "joint_compatibility(" + system.joint_name + ")";
   rep.constraints = Labels(set, system);
   rep.joint = InfoOf(loaded.schema, system);
-  if (context.expired()) {
+  if (!system.rows.empty() && context.expired()) {
     rep.verdict = Verdict::kInconclusive;
     rep.evidence = Evidence::kSampled;
     rep.reason = context.BudgetExhausted() + " before this joint was analysed";
