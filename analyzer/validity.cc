@@ -175,6 +175,14 @@ std::string Describe(const ValidityEntry& e) {
   return "passed by at most " + Num(e.bound) + " " + unit;
 }
 
+// The first entry whose bound passes its limit by more than the resolution: a state no
+// compatibility proof covers (they are about the limits' box widened by the slack).
+const ValidityEntry* Beyond(const std::vector<ValidityEntry>& entries) {
+  for (const ValidityEntry& e : entries)
+    if (e.bound > e.resolution) return &e;
+  return nullptr;
+}
+
 class Validity : public Analysis {
  public:
   AnalysisKind kind() const override { return AnalysisKind::kValidity; }
@@ -219,6 +227,11 @@ std::optional<AnalysisReport> ObstacleReport(const constraints::Case& loaded,
   AnalysisReport rep;
   rep.kind = AnalysisKind::kValidity;
   rep.name = "validity(obstacles)";
+  if (std::chrono::steady_clock::now() > context.deadline) {
+    rep.reason = "not analysed: time budget exhausted (" + Num(context.options.time_budget_s) +
+                 " s) before the obstacle rows";
+    return rep;
+  }
   reachability::ObstacleValidityOptions options;
   options.deadline = context.deadline;
   reachability::ObstacleValidity ov;
@@ -334,11 +347,17 @@ AnalysisOutcome Validity::Run(const constraints::Case& loaded,
     const std::vector<Asked> asked = AskedOf(loaded, system.joint);
     if (asked.empty()) continue;
     if (context.progress) context.progress("validity: joint " + system.joint_name);
-    const reachability::JointValidityResult result = reachability::AnalyseJointValidity(
-        loaded.constraints, system, AsksOf(asked), OptionsOf(loaded, context.deadline));
     AnalysisReport rep;
     rep.kind = kind();
     rep.name = "validity(" + system.joint_name + ")";
+    if (std::chrono::steady_clock::now() > context.deadline) {
+      rep.reason = "not analysed: time budget exhausted (" + Num(context.options.time_budget_s) +
+                   " s) before this joint";
+      outcome.reports.push_back(std::move(rep));
+      continue;
+    }
+    const reachability::JointValidityResult result = reachability::AnalyseJointValidity(
+        loaded.constraints, system, AsksOf(asked), OptionsOf(loaded, context.deadline));
     const constraints::JointParameters& lim =
         loaded.schema.joint_limits[static_cast<size_t>(system.joint)];
     JointInfo info;
@@ -417,6 +436,21 @@ AnalysisOutcome Validity::Run(const constraints::Case& loaded,
         rep.recommendations.push_back(
             "if the drive ramps its velocity over the period, declare `control.execution: "
             "linear_ramp`; under a velocity step no acceleration limit holds between samples");
+    } else if (const ValidityEntry* beyond = Beyond(rep.validity)) {
+      // Within the envelope, but outside the box every compatibility proof is about.
+      rep.verdict = Verdict::kInconclusive;
+      rep.evidence = Evidence::kSampled;
+      rep.reason = "every e-state limit is kept within what the case allows under " + model +
+                   " execution (" + kept + "), but " + beyond->estate_constraint +
+                   " is passed by up to " + Num(beyond->bound) + " " + DisplayUnit(beyond->unit) +
+                   ": those reachable states lie outside the limits' box on which the "
+                   "compatibility analyses prove the set (under exact execution)";
+      if (beyond->quantity == "position" && std::isfinite(required) &&
+          loaded.envelopes.joint > 4.0 * required)
+        rep.recommendations.push_back("the configured e_j = " + Num(loaded.envelopes.joint) +
+                                      " rad is " +
+                                      Num(std::floor(loaded.envelopes.joint / required)) +
+                                      "x the " + Num(required) + " rad proved sufficient");
     } else if (any_inconclusive) {
       rep.verdict = Verdict::kInconclusive;
       rep.evidence = Evidence::kSampled;
@@ -438,11 +472,6 @@ AnalysisOutcome Validity::Run(const constraints::Case& loaded,
                  ? "; if the drive does not reach the commanded velocity at once, declare "
                    "`control.execution: linear_ramp` to size e_j for the ramp"
                  : ""));
-      else if (has_position && loaded.envelopes.joint > 4.0 * required)
-        rep.recommendations.push_back(
-            "the configured e_j = " + Num(loaded.envelopes.joint) + " rad is " +
-            Num(std::floor(loaded.envelopes.joint / required)) + "x what the motion needs (" +
-            Num(required) + " rad): the joint envelope can shrink to that");
       certificate << "joint " << system.joint << " execution " << model << " widening "
                   << Exact(result.invariant_widening[0]) << " "
                   << Exact(result.invariant_widening[1]) << " "

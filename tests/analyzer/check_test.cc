@@ -157,8 +157,9 @@ TEST(Check, ACertifiedReportRestsOnTheValidityOfItsJointLimits) {
 
 // Under linear_ramp the braking bound lets the position pass its limit inside a period (the
 // ramp from q̇ to u overshoots q + u δt): with no envelope the case is invalid (exit 1) with the
-// envelope that suffices; with e_j = 0.01 rad it is certified. A configured ASB stays listed
-// as not verified either way.
+// envelope that suffices; with e_j = 0.01 rad it is kept, but the samples beyond the limit lie
+// outside the box the compatibility proof covers: inconclusive, not certified. A configured
+// ASB stays listed as not verified either way.
 TEST(Check, ARampWithoutEnvelopeIsInvalidAndTheEnvelopeThatSufficesIsRecommended) {
   std::string text = OneJointCase("F_P'", "  q: [0]\n");
   for (const auto& [from, to] :
@@ -186,7 +187,10 @@ TEST(Check, ARampWithoutEnvelopeIsInvalidAndTheEnvelopeThatSufficesIsRecommended
                                                      "not verified (DESIGN.md §3.5): no verdict "
                                                      "rests on it"}));
   const CheckReport enveloped = Analyze(text + "environment:\n  envelopes: {joint: 0.01}\n");
-  EXPECT_EQ(enveloped.verdict, Verdict::kCertified) << enveloped.reason;
+  EXPECT_EQ(enveloped.verdict, Verdict::kInconclusive) << enveloped.reason;
+  ASSERT_EQ(enveloped.analyses.size(), 2u);
+  EXPECT_NE(enveloped.analyses[1].reason.find("outside the limits' box"), std::string::npos)
+      << enveloped.analyses[1].reason;
 }
 
 TEST(Check, TheNotCheckedLinesFollowTheNotAnalysedOnes) {
