@@ -105,13 +105,16 @@ std::shared_ptr<const ProofCache::Proof> ProofCache::Claim(const std::string& ke
   auto [it, inserted] = entries_.try_emplace(key);
   *owner = inserted;
   if (inserted) return nullptr;
-  if (it->second.pending) {
-    ++it->second.waiters;
+  // A reference, not the structured binding `it`: C++17 lambdas cannot capture a binding
+  // (clang 14 refuses it; C++20 allows it but clang implements that only from 16).
+  Entry& entry = it->second;
+  if (entry.pending) {
+    ++entry.waiters;
     waiting_.notify_all();
-    published_.wait(lock, [&] { return !it->second.pending; });
-    --it->second.waiters;
+    published_.wait(lock, [&entry] { return !entry.pending; });
+    --entry.waiters;
   }
-  return it->second.proof;
+  return entry.proof;
 }
 
 void ProofCache::AwaitWaiters(const std::string& key, int count) {

@@ -34,7 +34,7 @@ EStateSchema MakeSchema() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size < 1 || size > 4096) return 0;
+  if (size < 1 || size > (std::size_t{1} << 16)) return 0;  // 64 KB: long sums too
   static const EStateSchema schema = MakeSchema();
   const std::uint8_t mode = data[0];
   std::string text(reinterpret_cast<const char*>(data + 1), size - 1);

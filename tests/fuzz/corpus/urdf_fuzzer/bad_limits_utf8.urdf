@@ -1,0 +1,6 @@
+<robot name="rÃ©">
+  <link name="a"/><link name="b"/>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+    <limit lower="1" upper="-1" velocity="-1" effort="nan"/><mimic joint="j"/></joint>
+  <link name="ÿ"/>
+</robot>
