@@ -130,6 +130,7 @@ class UrdfReader {
   // link indices by name), urdfdom's parse, and one joint from what urdfdom read.
   const TiXmlElement* ParseDocument(TiXmlDocument* document);
   std::map<std::string, int> ScanRobot(const TiXmlElement* robot);
+  void ReportJointCycle(const std::map<std::string, int>& link_index);
   urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const TiXmlDocument& document,
                                                  const SourceLocation& robot_where);
   SourceLocation CitedElement(const std::string& text, const SourceLocation& robot_where) const;
@@ -213,8 +214,10 @@ bool UrdfReader::ReadOrigin(const TiXmlElement* parent, const std::string& owner
   if (element == nullptr) return true;
   double xyz[3] = {0, 0, 0};
   double rpy[3] = {0, 0, 0};
-  const bool ok =
-      Numbers(element, "xyz", 3, false, owner, xyz) & Numbers(element, "rpy", 3, false, owner, rpy);
+  // Both read (each reports its own errors) before either result is used.
+  const bool xyz_ok = Numbers(element, "xyz", 3, false, owner, xyz);
+  const bool rpy_ok = Numbers(element, "rpy", 3, false, owner, rpy);
+  const bool ok = xyz_ok && rpy_ok;
   origin->translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
   // URDF: fixed-axis roll about x, then pitch about y, then yaw about z.
   origin->linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
@@ -265,8 +268,8 @@ void UrdfReader::ReadCollision(const TiXmlElement* element, const std::string& l
     ok &= Numbers(shape_element, "radius", 1, true, owner, &shape.radius);
   } else if (type == "cylinder" || type == "capsule") {
     shape.kind = type == "cylinder" ? ShapeKind::kCylinder : ShapeKind::kCapsule;
-    ok &= Numbers(shape_element, "radius", 1, true, owner, &shape.radius) &
-          Numbers(shape_element, "length", 1, true, owner, &shape.length);
+    ok &= Numbers(shape_element, "radius", 1, true, owner, &shape.radius);
+    ok &= Numbers(shape_element, "length", 1, true, owner, &shape.length);
   } else if (type == "mesh") {
     shape.kind = ShapeKind::kMesh;
     ok &= Numbers(shape_element, "scale", 3, false, owner, shape.mesh_scale.data());
@@ -455,7 +458,55 @@ std::map<std::string, int> UrdfReader::ScanRobot(const TiXmlElement* robot) {
       }
     }
   }
+  ReportJointCycle(link_index);
   return link_index;
+}
+
+void UrdfReader::ReportJointCycle(const std::map<std::string, int>& link_index) {
+  // urdfdom links a parent to its children by shared_ptr: on a cycle of joints they own each
+  // other and leak, so a cycle is refused before urdfdom sees the file. Links are peeled off
+  // from the roots (Kahn); every link left has a parent that is left too, and walking up
+  // those parents from one of them must come back to a link on a cycle.
+  const size_t n = links_.size();
+  std::vector<std::vector<int>> children(n), parents(n);
+  for (const JointInfo& joint : joints_) {
+    const auto parent = link_index.find(joint.parent);
+    const auto child = link_index.find(joint.child);
+    if (parent == link_index.end() || child == link_index.end()) continue;
+    children[static_cast<size_t>(parent->second)].push_back(child->second);
+    parents[static_cast<size_t>(child->second)].push_back(parent->second);
+  }
+  std::vector<size_t> in_degree(n);
+  std::vector<int> ready;
+  for (size_t i = 0; i < n; ++i) {
+    in_degree[i] = parents[i].size();
+    if (in_degree[i] == 0) ready.push_back(static_cast<int>(i));
+  }
+  std::vector<bool> peeled(n, false);
+  while (!ready.empty()) {
+    const int link = ready.back();
+    ready.pop_back();
+    peeled[static_cast<size_t>(link)] = true;
+    for (int child : children[static_cast<size_t>(link)]) {
+      if (--in_degree[static_cast<size_t>(child)] == 0) ready.push_back(child);
+    }
+  }
+  for (size_t start = 0; start < n; ++start) {
+    if (peeled[start]) continue;
+    std::vector<bool> seen(n, false);
+    size_t link = start;
+    while (!seen[link]) {
+      seen[link] = true;
+      for (int parent : parents[link]) {
+        if (!peeled[static_cast<size_t>(parent)]) {
+          link = static_cast<size_t>(parent);
+          break;
+        }
+      }
+    }
+    Error(links_[link].element, "link " + Quoted(links_[link].name) + " is on a cycle of joints");
+    return;
+  }
 }
 
 urdf::ModelInterfaceSharedPtr UrdfReader::ParseWithUrdfdom(const TiXmlDocument& document,

@@ -349,6 +349,28 @@ TEST(UrdfLoader, ReportsAnUnknownChildLink) {
             "        ^\n");
 }
 
+// urdfdom's links own their children: on a cycle of joints they own each other and leaked
+// (found by tests/fuzz/urdf_fuzzer). The cycle is refused before urdfdom parses the file,
+// also behind a valid root and for a joint that is its own parent.
+TEST(UrdfLoader, RefusesACycleOfJointsBeforeUrdfdomParsesIt) {
+  EXPECT_EQ(Errors(Robot(R"(  <link name="root"/>
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="ra" type="fixed"><parent link="root"/><child link="a"/></joint>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>
+)")),
+            "robot.urdf:4:3: error: link 'a' is on a cycle of joints\n"
+            "      <link name=\"a\"/>\n"
+            "      ^\n");
+  EXPECT_EQ(Errors(Robot(R"(  <link name="a"/>
+  <joint name="aa" type="fixed"><parent link="a"/><child link="a"/></joint>
+)")),
+            "robot.urdf:3:3: error: link 'a' is on a cycle of joints\n"
+            "      <link name=\"a\"/>\n"
+            "      ^\n");
+}
+
 TEST(UrdfLoader, TurnsUrdfdomConsoleMessagesIntoDiagnosticsAndPrintsNothing) {
   const std::string xml = Robot(R"(  <link name="a"/>
   <link name="b"/>
