@@ -8,7 +8,11 @@ target_compile_options(ccert_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
 if(CCERT_WERROR)
   target_compile_options(ccert_options INTERFACE -Werror)
 endif()
-if(CCERT_SANITIZE)
+# The fuzzers always run under ASan + UBSan: CCERT_BUILD_FUZZERS implies CCERT_SANITIZE.
+if(CCERT_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "CCERT_BUILD_FUZZERS needs clang (libFuzzer): set CMAKE_CXX_COMPILER=clang++")
+endif()
+if(CCERT_SANITIZE OR CCERT_BUILD_FUZZERS)
   target_compile_options(ccert_options INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(ccert_options INTERFACE -fsanitize=address,undefined)
@@ -25,4 +29,9 @@ function(ccert_add_library folder)
   add_library(ccert::${folder} ALIAS ccert_${folder})
   target_link_libraries(ccert_${folder} PUBLIC ccert::options ${ARG_PUBLIC_DEPS}
                         PRIVATE ${ARG_PRIVATE_DEPS})
+  # Coverage feedback for the fuzzers from every library they reach; the tests and the
+  # `ccert` binary link the same instrumented libraries (ASan's runtime provides the hooks).
+  if(CCERT_BUILD_FUZZERS)
+    target_compile_options(ccert_${folder} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
