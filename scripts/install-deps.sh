@@ -10,10 +10,9 @@ packages=(
   libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium python3 python3-jsonschema
+  # The clang pass of .ci/run: sanitizers and libFuzzer (clang 14 on Debian 12).
+  clang libclang-rt-14-dev
 )
-if [[ "${CCERT_FUZZ:-0}" == 1 ]]; then
-  packages+=(clang libclang-rt-14-dev)
-fi
 
 missing=()
 for p in "${packages[@]}"; do
