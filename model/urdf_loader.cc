@@ -225,8 +225,10 @@ bool UrdfReader::ReadOrigin(const TiXmlElement* parent, const std::string& owner
   if (element == nullptr) return true;
   double xyz[3] = {0, 0, 0};
   double rpy[3] = {0, 0, 0};
-  const bool ok =
-      Numbers(element, "xyz", 3, false, owner, xyz) & Numbers(element, "rpy", 3, false, owner, rpy);
+  // Both read (each reports its own errors) before either result is used.
+  const bool xyz_ok = Numbers(element, "xyz", 3, false, owner, xyz);
+  const bool rpy_ok = Numbers(element, "rpy", 3, false, owner, rpy);
+  const bool ok = xyz_ok && rpy_ok;
   origin->translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
   // URDF: fixed-axis roll about x, then pitch about y, then yaw about z.
   origin->linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
@@ -277,8 +279,8 @@ void UrdfReader::ReadCollision(const TiXmlElement* element, const std::string& l
     ok &= Numbers(shape_element, "radius", 1, true, owner, &shape.radius);
   } else if (type == "cylinder" || type == "capsule") {
     shape.kind = type == "cylinder" ? ShapeKind::kCylinder : ShapeKind::kCapsule;
-    ok &= Numbers(shape_element, "radius", 1, true, owner, &shape.radius) &
-          Numbers(shape_element, "length", 1, true, owner, &shape.length);
+    ok &= Numbers(shape_element, "radius", 1, true, owner, &shape.radius);
+    ok &= Numbers(shape_element, "length", 1, true, owner, &shape.length);
   } else if (type == "mesh") {
     shape.kind = ShapeKind::kMesh;
     ok &= Numbers(shape_element, "scale", 3, false, owner, shape.mesh_scale.data());

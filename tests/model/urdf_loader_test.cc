@@ -352,6 +352,32 @@ TEST(UrdfLoader, ReportsAnUnknownChildLink) {
             "        ^\n");
 }
 
+// urdfdom's links own their children: on a cycle of joints they own each other and leaked
+// (found by tests/fuzz/urdf_fuzzer). The cycle is refused before urdfdom parses the file,
+// also behind a valid root and for a joint that is its own parent.
+TEST(UrdfLoader, RefusesACycleOfJointsBeforeUrdfdomParsesIt) {
+  EXPECT_EQ(Errors(Robot(R"(  <link name="root"/>
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="ra" type="fixed"><parent link="root"/><child link="a"/></joint>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>
+)")),
+            "robot.urdf:8:51: error: link 'a' has two parent joints: 'ra' (line 6) and 'ba'; a "
+            "URDF must be a tree\n"
+            "      <joint name=\"ba\" type=\"fixed\"><parent link=\"b\"/><child "
+            "link=\"a\"/></joint>\n"
+            "                                                      ^\n");
+  EXPECT_EQ(Errors(Robot(R"(  <link name="a"/>
+  <joint name="aa" type="fixed"><parent link="a"/><child link="a"/></joint>
+)")),
+            "robot.urdf:4:3: error: the joints form a cycle: 'aa' (a -> a); a URDF must be a "
+            "tree\n"
+            "      <joint name=\"aa\" type=\"fixed\"><parent link=\"a\"/><child "
+            "link=\"a\"/></joint>\n"
+            "      ^\n");
+}
+
 TEST(UrdfLoader, TurnsUrdfdomConsoleMessagesIntoDiagnosticsAndPrintsNothing) {
   const std::string xml = Robot(R"(  <link name="a"/>
   <link name="b"/>
