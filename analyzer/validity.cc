@@ -140,7 +140,7 @@ ValidityEntry EntryOf(const constraints::Case& loaded, const reachability::Joint
     e.time_s = b.time_fraction * system.dt;
     if (b.binding_row >= 0)
       e.protected_by.push_back(set.rows()[static_cast<size_t>(b.binding_row)].label);
-    if (!b.impulsive) {
+    if (!b.impulsive && b.quantity == ValidityQuantity::kPosition) {  // what the report plots
       constexpr int kSamples = 41;
       e.motion_value = reachability::InPeriodMotion(b.quantity, loaded.control.execution, b.state,
                                                     b.control, system.dt, kSamples);
@@ -486,8 +486,10 @@ AnalysisOutcome Validity::Run(const constraints::Case& loaded,
           " the samples can differ from it (by the bounds above), which they do not cover");
     outcome.reports.push_back(std::move(rep));
   }
-  if (std::optional<AnalysisReport> obstacles = ObstacleReport(loaded, context))
+  if (std::optional<AnalysisReport> obstacles = ObstacleReport(loaded, context)) {
+    if (obstacles->verdict == Verdict::kCertified) certificate << "obstacles valid\n";
     outcome.reports.push_back(std::move(*obstacles));
+  }
   outcome.certificate.body = certificate.str();
   return outcome;
 }
@@ -506,6 +508,7 @@ VerifyOutcome Validity::Verify(const constraints::Case& loaded, const Certificat
     bool seen = false;
   };
   std::vector<Claimed> claimed(extraction.joints.size());
+  bool obstacles_claimed = false;
   const auto fail = [&](const std::string& what) {
     out.ok = false;
     out.error = file + ":" + std::to_string(line_no) + ":1: error: " + what;
@@ -517,6 +520,12 @@ VerifyOutcome Validity::Verify(const constraints::Case& loaded, const Certificat
     std::istringstream words(line);
     std::string head;
     if (!(words >> head)) continue;
+    if (head == "obstacles") {
+      std::string what;
+      if (!(words >> what) || what != "valid") return fail("expected `obstacles valid`");
+      obstacles_claimed = true;
+      continue;
+    }
     int joint = -1;
     if (!(words >> joint) || joint < 0 || joint >= static_cast<int>(claimed.size()))
       return fail("expected a joint index below " + std::to_string(claimed.size()));
@@ -577,6 +586,38 @@ VerifyOutcome Validity::Verify(const constraints::Case& loaded, const Certificat
     } else {
       out.lines.push_back(name + "NOT re-proved: " + problem);
       out.ok = false;
+    }
+  }
+  const auto& rows = loaded.constraints.rows();
+  if (std::any_of(rows.begin(), rows.end(),
+                  [](const constraints::RowInfo& r) { return r.reads_geometry; })) {
+    if (!obstacles_claimed) {
+      out.missing.push_back("the obstacle rows have no validity proof");
+    } else {
+      // Re-derives the bound (no sampling: the sound part only).
+      reachability::ObstacleValidityOptions options;
+      options.samples = 0;
+      options.adversarial_steps = 0;
+      std::string problem;
+      try {
+        const reachability::ObstacleValidity ov =
+            reachability::AnalyseObstacleValidity(loaded, options);
+        if (!ov.complete)
+          problem = ov.reason_if_not;
+        else if (ov.required_envelope_m > kDistanceResolution)
+          problem = "the distance can fall " + Num(ov.required_envelope_m) +
+                    " m below what the rows promise";
+      } catch (const std::exception& e) {
+        problem = e.what();
+      }
+      if (problem.empty()) {
+        out.lines.push_back(
+            "  validity(obstacles): bound re-derived (the distance never falls "
+            "below what the obstacle rows promise)");
+      } else {
+        out.lines.push_back("  validity(obstacles): NOT re-proved: " + problem);
+        out.ok = false;
+      }
     }
   }
   return out;

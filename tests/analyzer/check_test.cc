@@ -234,7 +234,7 @@ TEST(Check, AnEmptySetAtRestReportsWhyThereIsNoOvershootInsteadOfDrifting) {
                                           "/tests/analyzer/data/empty_admissible_set_at_rest.yaml");
   ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format();
   const CheckReport r = AnalyzeCase(*loaded.value, AnalysisOptions{}).report;
-  ASSERT_EQ(r.analyses.size(), 1u);
+  ASSERT_EQ(r.analyses.size(), 2u);  // the joint's compatibility, then its validity
   const AnalysisReport& a = r.analyses[0];
   ASSERT_TRUE(a.witness.has_value());
   EXPECT_TRUE(a.witness->initial_state_empty);
