@@ -183,13 +183,13 @@ class Obligation {
         break;
       }
       queue.pop();
-      // Look ahead: cut along the dimension whose halves have the smaller worse bound (the
-      // dimensions a bound depends on differ by row and by region: the square root of a
-      // braking bound at its limit wants q cut, a velocity ramp q̇).
+      // Look ahead: cut along the dimension whose halves bound best (the dimensions a bound
+      // depends on differ by row and by region: the square root of a braking bound at its
+      // limit wants q cut, a velocity ramp q̇).
       bool cut = false;
       Node best_halves[2];
       bool best_kept[2] = {false, false};
-      double best_worse = kInf, best_relative = 0.0;
+      double best_worse = kInf, best_sum = kInf, best_relative = 0.0;
       for (int dim : variables_) {
         const Interval& x = top.box[dim];
         const double at = x.mid();
@@ -198,16 +198,33 @@ class Obligation {
         halves[0].box[dim] = Interval(x.lower(), at);
         halves[1].box[dim] = Interval(at, x.upper());
         bool kept[2];
-        double worse = -kInf;
+        // The score is the sum of the halves' bounds (a pruned half counts as the best value
+        // found): the worse half alone misleads where one half keeps a singularity (the
+        // square root of a braking bound at its limit improves only as √width) while the other
+        // becomes smooth.
+        double worse = -kInf, sum = 0.0;
         for (int h = 0; h < 2; ++h) {
           kept[h] = Bound(&halves[h]);
+          const double floor = best_lower_ > -kInf ? best_lower_ : 0.0;
           if (kept[h]) worse = std::max(worse, halves[h].upper);
+          sum += kept[h] ? std::max(halves[h].upper, floor) : floor;
         }
         boxes += 2;
         const double relative = domain_[dim].width() > 0.0 ? x.width() / domain_[dim].width() : 0.0;
-        if (!cut || worse < best_worse || (worse == best_worse && relative > best_relative)) {
+        // The worse half decides when some cut lowers it; when none does by a thousandth of
+        // the gap, the sum.
+        const double gap = top.upper - (best_lower_ > -kInf ? best_lower_ : 0.0);
+        const bool stalled = !(worse < top.upper - 1e-6 * gap);
+        const double score = stalled ? kInf : worse;
+        // Stalled, a cut that makes one half much better (by a tenth of the gap) beats the
+        // relatively wider one.
+        const double gain = 2.0 * top.upper - sum > 0.1 * gap ? sum : kInf;
+        if (!cut || score < best_worse ||
+            (score == best_worse &&
+             (gain < best_sum || (gain == best_sum && relative > best_relative)))) {
           cut = true;
-          best_worse = worse;
+          best_worse = score;
+          best_sum = gain;
           best_relative = relative;
           for (int h = 0; h < 2; ++h) {
             best_halves[h] = halves[h];
@@ -663,12 +680,17 @@ JointValidityResult AnalyseJointValidity(const constraints::ConstraintSet& set,
     const double tolerance = a.quantity == ValidityQuantity::kJerk
                                  ? kDomainSlack * std::fabs(a.limit) / 2.0
                                  : ValiditySlack(system, d) / 4.0;
+    // Enough to stop: a bound within half the resolution is as good as 0 for every decision
+    // made of it (the square root of a braking bound at its limit makes the last digits costly).
+    const double enough = a.quantity == ValidityQuantity::kJerk
+                              ? kDomainSlack * (std::fabs(a.limit) + std::fabs(a.limit))
+                              : ValiditySlack(system, d);
     Obligation o(set, system, a.quantity, a.side, a.limit, Horizon::kPeriod, options, dims, domain,
-                 safe, tolerance);
+                 safe, tolerance, enough);
     b = o.Run();
     // Def. 2 itself: one period from an instant-safe state (the box of the limits).
     Obligation one(set, system, a.quantity, a.side, a.limit, Horizon::kPeriod, options, dims, safe,
-                   safe, tolerance);
+                   safe, tolerance, enough);
     const ValidityBound first = one.Run();
     b.one_period_bound = first.bound;
     b.complete = b.complete && first.complete;

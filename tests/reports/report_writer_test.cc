@@ -360,19 +360,35 @@ std::string ErrorWritingReadOnly(const std::string& dir) {
   return text;
 }
 
+// True when the unprivileged child can reach `dir` at all: a build tree under a private
+// directory (mktemp -d is 0700) is not searchable for it, and then the first open of DIR
+// itself fails, with the same reason but an earlier message.
+bool Searchable(const std::string& dir) {
+  for (std::filesystem::path p = std::filesystem::path(dir).parent_path(); !p.empty();
+       p = p.parent_path()) {
+    struct stat st;
+    if (stat(p.c_str(), &st) != 0 || (st.st_mode & S_IXOTH) == 0) return false;
+    if (p == p.root_path()) break;
+  }
+  return true;
+}
+
 TEST(WriteReports, AReadOnlyDirectoryIsAnErrorWithTheSystemsReason) {
   const std::string fresh = FreshDir("writer_read_only_fresh");
   ASSERT_EQ(chmod(fresh.c_str(), 0555), 0);
+  const std::string denied = std::string(": ") + std::strerror(EACCES);
   EXPECT_EQ(ErrorWritingReadOnly(fresh),
-            fresh + "/" + kReportStoreName +
-                ": cannot create the report store: " + std::strerror(EACCES));
+            Searchable(fresh)
+                ? fresh + "/" + kReportStoreName + ": cannot create the report store" + denied
+                : fresh + denied);
   const std::string earlier = EarlierSet();
   const auto old_set = Visible(earlier);
   ASSERT_EQ(chmod(earlier.c_str(), 0555), 0);
   ASSERT_EQ(chmod((earlier + "/" + kReportStoreName).c_str(), 0555), 0);
   EXPECT_EQ(ErrorWritingReadOnly(earlier),
-            earlier + "/" + kReportStoreName +
-                ": cannot create a temporary directory: " + std::strerror(EACCES));
+            Searchable(earlier) ? earlier + "/" + kReportStoreName +
+                                      ": cannot create a temporary directory" + denied
+                                : earlier + denied);
   EXPECT_EQ(Visible(earlier), old_set);
   chmod(fresh.c_str(), 0755);
   chmod(earlier.c_str(), 0755);
