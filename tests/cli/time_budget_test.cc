@@ -36,7 +36,15 @@ std::string ChainCase(int joints) {
          q + "]\nasb: none\n";
 }
 
+// GCC defines __SANITIZE_ADDRESS__; clang (the sanitizer pass of .ci/run) has __has_feature.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define CCERT_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define CCERT_TEST_SANITIZED 1
+#endif
+#endif
+#if defined(CCERT_TEST_SANITIZED)
 constexpr bool kSanitized = true;
 #else
 constexpr bool kSanitized = false;
