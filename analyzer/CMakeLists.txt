@@ -8,3 +8,5 @@ ccert_add_library(analyzer
   SOURCES ${analyzer_sources}
   PUBLIC_DEPS ccert::reachability
   PRIVATE_DEPS Threads::Threads)
+# The version every report names (analyzer/check.h CcertVersion).
+target_compile_definitions(ccert_analyzer PRIVATE CCERT_VERSION="${PROJECT_VERSION}")

@@ -41,6 +41,9 @@ std::string FormatCertificateFile(const CertificateFile& certificate) {
   o << kMagic << "\n";
   o << "# Proofs of ccert check, one section per analysis; re-check them with\n"
        "# `ccert verify-cert CASE CERTIFICATE` (no search: every proof is re-derived).\n";
+  if (!certificate.run_id.empty())
+    o << "# written by ccert " << certificate.ccert_version << ", run " << certificate.run_id
+      << ", started " << certificate.run_started_utc << "\n";
   o << "case_hash " << certificate.case_hash << "\n";
   for (const CertificateSection& s : certificate.sections) {
     if (s.body.empty()) continue;

@@ -20,6 +20,11 @@ namespace ccert::analyzer {
 struct CertificateFile {
   std::string case_hash;  // 16 hex digits (constraints::FormatContentHash)
   std::vector<CertificateSection> sections;
+  /// The run that wrote it (CheckReport's fields of the same names), written as a comment
+  /// line when given; not read back (a comment, outside the proof).
+  std::string ccert_version;
+  std::string run_id;
+  std::string run_started_utc;
 };
 
 /// The file's text; sections with an empty body are left out.

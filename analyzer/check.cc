@@ -1,7 +1,12 @@
 #include "analyzer/check.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -84,6 +89,30 @@ CheckResult AnalyzeCase(const constraints::Case& loaded, const AnalysisOptions& 
       std::any_of(report.analyses.begin(), report.analyses.end(),
                   [](const AnalysisReport& a) { return a.verdict == Verdict::kCertifiedWithAsb; }));
   return result;
+}
+
+const char* CcertVersion() { return CCERT_VERSION; }
+
+void StampRun(std::chrono::system_clock::time_point started, bool reproducible,
+              CheckResult* result) {
+  CheckReport& report = result->report;
+  const auto ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(started.time_since_epoch()).count();
+  std::string key = report.case_hash + " " + std::to_string(ns);
+  if (!reproducible) key += " " + std::to_string(getpid());
+  // FNV-1a, 64 bits: an identifier that tells runs apart, not a security measure.
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : key) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+  char id[17];
+  std::snprintf(id, sizeof id, "%016llx", static_cast<unsigned long long>(h));
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(started);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  report.ccert_version = result->certificate.ccert_version = CcertVersion();
+  report.run_id = result->certificate.run_id = id;
+  report.run_started_utc = result->certificate.run_started_utc = when;
 }
 
 std::string FormatCheckSummary(const CheckReport& report) {

@@ -5,6 +5,7 @@
 // The command itself (options, report directory, exit code) is cli/check.cc.
 #pragma once
 
+#include <chrono>
 #include <string>
 
 #include "analyzer/analysis.h"
@@ -27,6 +28,16 @@ struct CheckResult {
 /// Precondition: options.IsValid().
 CheckResult AnalyzeCase(const constraints::Case& loaded, const AnalysisOptions& options,
                         const ProgressSink& progress = {});
+
+/// This build's version ("0.1.0", the CMake project's).
+const char* CcertVersion();
+
+/// Stamps the report and its certificate with the run: CcertVersion(), `started` as
+/// "YYYY-MM-DDTHH:MM:SSZ", and a run identifier, 16 hex digits of a hash of the case hash,
+/// `started` (to the nanosecond) and, unless `reproducible`, the process id. A reproducible
+/// run (SOURCE_DATE_EPOCH, cli/check.cc) gets the same identifier for the same case and time.
+void StampRun(std::chrono::system_clock::time_point started, bool reproducible,
+              CheckResult* result);
 
 /// The human summary `ccert check` prints: one line per analysis, the verdict, witnesses and
 /// recommendations, then a line per row not analysed ("  not analysed: …") and per analysis

@@ -193,6 +193,12 @@ struct CheckReport {
   std::string case_name;
   std::string case_file;
   std::string case_hash;  // 16 hex digits
+  /// Which run wrote this report (every file of a report directory names it): the ccert
+  /// version, an identifier of the run (16 hex digits) and when it started, in UTC
+  /// ("2026-12-17T15:40:03Z"). Empty when no run stamped the report (e.g. in tests).
+  std::string ccert_version;
+  std::string run_id;
+  std::string run_started_utc;
   Verdict verdict = Verdict::kInconclusive;
   std::string reason;
   std::vector<AnalysisReport> analyses;

@@ -4,7 +4,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <ostream>
+#include <string>
+#include <string_view>
 
 #include "analyzer/certificate_file.h"
 #include "analyzer/check.h"
@@ -100,6 +104,21 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
     err << "ccert check: error: " << invalid << "\n";
     return analyzer::kExitBadInput;
   }
+  // When the run started: now, or SOURCE_DATE_EPOCH (reproducible-builds.org) for reports
+  // that are byte-identical across runs.
+  auto started = std::chrono::system_clock::now();
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  const bool reproducible = epoch != nullptr && *epoch != '\0';
+  if (reproducible) {
+    const std::string_view digits(epoch);
+    if (digits.size() > 12 || digits.find_first_not_of("0123456789") != std::string_view::npos) {
+      err << "ccert check: error: SOURCE_DATE_EPOCH must be a number of seconds since "
+             "1970-01-01 UTC, got '"
+          << TerminalSafe(digits) << "'\n";
+      return analyzer::kExitBadInput;
+    }
+    started = std::chrono::system_clock::time_point(std::chrono::seconds(std::stoll(epoch)));
+  }
   model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(command.case_path);
   if (!loaded.ok()) {
     err << TerminalSafe(loaded.diagnostics.Format());
@@ -113,6 +132,7 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
     };
   analyzer::CheckResult result = analyzer::AnalyzeCase(*loaded.value, command.analysis, sink);
   if (progress) err << "\r\x1b[K" << std::flush;
+  analyzer::StampRun(started, reproducible, &result);
   analyzer::CheckReport& report = result.report;
   const bool write = !command.report_dir.empty();
   if (write && result.has_certificate()) report.certificate_file = reports::kCertificateFileName;

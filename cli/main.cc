@@ -14,6 +14,7 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
 
+#include "analyzer/check.h"
 #include "cli/commands.h"
 #include "reports/report_writer.h"
 
@@ -26,6 +27,7 @@ int Run(int argc, char** argv) {
   CLI::App app{
       "ccert: certifies offline that a reactive controller's constraint set is safe "
       "by construction (Rubrecht et al.)"};
+  app.set_version_flag("--version", std::string("ccert ") + ccert::analyzer::CcertVersion());
   app.require_subcommand(1);
 
   std::string lint_case;

@@ -104,6 +104,12 @@ std::vector<CsvTrace> RenderWitnessCsvs(std::string_view report_json) {
   const Json report = internal::ParseReport(report_json);
   std::vector<CsvTrace> traces;
   std::set<std::string> taken;
+  // The run that wrote the trace, as a comment line (pandas: read_csv(f, comment='#')).
+  std::string stamp;
+  if (const std::string run = internal::String(report, "run_id"); !run.empty())
+    stamp = "# ccert " + internal::String(report, "ccert_version") + ", run " + run + ", started " +
+            internal::String(report, "run_started_utc") + ", case " +
+            internal::String(report, "case_hash") + "\n";
   for (const Json& a : Array(report, "analyses")) {
     const Json* w = Find(a, "witness");
     if (w == nullptr || !w->is_object()) continue;
@@ -116,7 +122,7 @@ std::vector<CsvTrace> RenderWitnessCsvs(std::string_view report_json) {
     for (int n = 2; taken.count(name) != 0; ++n)
       name = base.substr(0, base.size() - 4) + "_" + std::to_string(n) + ".csv";
     taken.insert(name);
-    traces.push_back({name, Trace(a, *w)});
+    traces.push_back({name, stamp + Trace(a, *w)});
   }
   return traces;
 }

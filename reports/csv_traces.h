@@ -26,6 +26,9 @@ std::string WitnessCsvFileName(std::string_view joint);
 /// column per controls_<rest> array, then the other keys of its states. For a joint witness:
 ///   step,t_s,q_rad,qd_rad_per_s,qdd_rad_per_s2,u_rad_per_s,admissible_lower_rad_per_s,
 ///   admissible_upper_rad_per_s
+/// A report stamped with its run (run_id) gives every trace a first line
+///   # ccert VERSION, run RUN_ID, started UTC, case CASE_HASH
+/// (a comment: pandas reads it with comment='#'); then
 /// one row per witness state σ_0 … σ_N. u is the control applied from step k to k + 1
 /// (empty on the last row); t_s = step × dt_s when the analysis has "joint": {"dt_s"}
 /// (empty otherwise, e.g. for a coupled witness). Numbers are the shortest text that reads back to

@@ -143,7 +143,11 @@ std::string Banner(const Json& report, const std::vector<AnalysisView>& analyses
   s += "<p class=\"verdict-meaning\">" + Html(VerdictMeaning(v)) + "</p>";
   s += "<dl class=\"case-id\"><dt>case</dt><dd>" + Html(Text(report, "case"), "(not given)") +
        "</dd><dt>file</dt><dd>" + Html(Text(report, "case_file"), "(not given)") +
-       "</dd><dt>hash</dt><dd>" + Html(Text(report, "case_hash"), "(not given)") + "</dd></dl>";
+       "</dd><dt>hash</dt><dd>" + Html(Text(report, "case_hash"), "(not given)") + "</dd>";
+  if (std::optional<std::string> run = Text(report, "run_id"))
+    s += "<dt>run</dt><dd>" + Html(*run) + " (ccert " + Html(Text(report, "ccert_version"), "?") +
+         ", started " + Html(Text(report, "run_started_utc"), "?") + ")</dd>";
+  s += "</dl>";
   if (std::optional<std::string> reason = Text(report, "reason"))
     s += "<p class=\"reason\">" + Html(*reason) + "</p>";
   else

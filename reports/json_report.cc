@@ -182,6 +182,11 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
   j["case"] = report.case_name;
   j["case_file"] = report.case_file;
   j["case_hash"] = report.case_hash;
+  if (!report.run_id.empty()) {
+    j["ccert_version"] = report.ccert_version;
+    j["run_id"] = report.run_id;
+    j["run_started_utc"] = report.run_started_utc;
+  }
   j["verdict"] = analyzer::VerdictName(report.verdict);
   j["reason"] = report.reason;
   ordered_json analyses = ordered_json::array();

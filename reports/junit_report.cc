@@ -205,7 +205,8 @@ std::string RenderJunitReport(std::string_view report_json) {
     << "<testsuites name=\"ccert\"" << totals << ">\n"
     << "  <testsuite name=\"" << Xml(case_name) << "\"" << totals << " time=\"0\">\n"
     << "    <properties>\n";
-  for (const char* key : {"verdict", "reason", "case_file", "case_hash", "certificate"})
+  for (const char* key : {"verdict", "reason", "case_file", "case_hash", "certificate",
+                          "ccert_version", "run_id", "run_started_utc"})
     if (Find(report, key) != nullptr)
       o << "      <property name=\"" << key << "\" value=\"" << Xml(String(report, key))
         << "\"/>\n";

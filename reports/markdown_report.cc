@@ -371,7 +371,11 @@ void WriteHeadline(std::ostringstream& o, const Json& report) {
     o << " from " << Code(file);
   if (const std::string hash = String(report, "case_hash"); !hash.empty())
     o << " (content hash " << Code(hash) << ")";
-  o << ".\n\n";
+  o << ".";
+  if (const std::string run = String(report, "run_id"); !run.empty())
+    o << " Written by ccert " << Code(String(report, "ccert_version")) << ", run " << Code(run)
+      << ", started " << Code(String(report, "run_started_utc")) << ".";
+  o << "\n\n";
   if (const std::string certificate = String(report, "certificate"); !certificate.empty())
     o << "Proof certificate: " << Code(certificate) << " (re-checked independently by "
       << Code("ccert verify-cert") << ").\n\n";

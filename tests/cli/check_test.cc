@@ -6,12 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "analyzer/check.h"
 #include "cli/commands.h"
 #include "tests/reports/report_samples.h"
 
@@ -147,6 +150,66 @@ TEST_F(Check, WritesTheChosenFormatsAndTheWitnessTrace) {
             analyzer::kExitCertified);
   EXPECT_EQ(Files(dir), (std::set<std::string>{"report.md", "witness_j0.csv"}));
   EXPECT_EQ(ReadText(dir + "/report.md").rfind("## ❌ Do not deploy: incompatible.", 0), 0u);
+}
+
+// Restores an environment variable on destruction.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    if (value != nullptr)
+      setenv(name, value, 1);
+    else
+      unsetenv(name);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      setenv(name_, old_->c_str(), 1);
+    else
+      unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+TEST_F(Check, EveryFileNamesTheRunAndSourceDateEpochMakesItReproducible) {
+  const auto run_of = [](const std::string& dir) {
+    const std::string json = ReadText(dir + "/report.json");
+    const size_t at = json.find("\"run_id\": \"");
+    return at == std::string::npos ? std::string() : json.substr(at + 11, 16);
+  };
+  const ScopedEnv unset("SOURCE_DATE_EPOCH", nullptr);
+  const std::string a = FreshDir("check_command_run_a"), b = FreshDir("check_command_run_b");
+  ASSERT_EQ(Run(testing::kIncompatibleCase, {}, AllReportFormats(), a), analyzer::kExitCertified);
+  ASSERT_EQ(Run(testing::kIncompatibleCase, {}, AllReportFormats(), b), analyzer::kExitCertified);
+  const std::string run = run_of(a);
+  ASSERT_EQ(run.size(), 16u) << ReadText(a + "/report.json");
+  EXPECT_NE(run_of(b), run);  // two runs, two identifiers
+  for (const std::string& file : Files(a))
+    EXPECT_NE(ReadText(a + "/" + file).find(run), std::string::npos) << file;
+  EXPECT_NE(ReadText(a + "/report.json")
+                .find("\"ccert_version\": \"" + std::string(analyzer::CcertVersion())),
+            std::string::npos);
+
+  const ScopedEnv epoch("SOURCE_DATE_EPOCH", "1797000000");
+  const std::string c = FreshDir("check_command_run_c"), d = FreshDir("check_command_run_d");
+  ASSERT_EQ(Run(testing::kIncompatibleCase, {}, AllReportFormats(), c), analyzer::kExitCertified);
+  ASSERT_EQ(Run(testing::kIncompatibleCase, {}, AllReportFormats(), d), analyzer::kExitCertified);
+  EXPECT_NE(ReadText(c + "/report.json").find("\"run_started_utc\": \"2026-12-11T"),
+            std::string::npos)
+      << ReadText(c + "/report.json");
+  for (const std::string& file : Files(c))
+    EXPECT_EQ(ReadText(c + "/" + file), ReadText(d + "/" + file)) << file;
+
+  const ScopedEnv bad("SOURCE_DATE_EPOCH", "yesterday");
+  err_.str("");
+  EXPECT_EQ(
+      Run(testing::kIncompatibleCase, {}, AllReportFormats(), FreshDir("check_command_run_e")),
+      analyzer::kExitBadInput);
+  EXPECT_NE(err_.str().find("SOURCE_DATE_EPOCH must be a number of seconds"), std::string::npos)
+      << err_.str();
 }
 
 TEST(TerminalSafe, EscapesControlCharactersButNewlinesAndTabs) {

@@ -119,6 +119,20 @@ void ExpectConsistentDirectory(const fs::path& dir, const std::string& json,
   }
   if (report.contains("certificate")) expected.insert(report["certificate"].get<std::string>());
   EXPECT_EQ(testing::Files(dir.string()), expected);
+  // Every file names the run that wrote the directory.
+  ASSERT_TRUE(report.contains("run_id"));
+  const std::string run = report["run_id"].get<std::string>();
+  for (const std::string& file : expected)
+    EXPECT_NE(Read(dir / file).find(run), std::string::npos)
+        << file << " does not name run " << run;
+}
+
+// The report without what changes from run to run (run_id, run_started_utc): the part a golden
+// file holds. ccert_version stays: a new version is a reviewed change of every golden.
+ordered_json WithoutRun(ordered_json report) {
+  report.erase("run_id");
+  report.erase("run_started_utc");
+  return report;
 }
 
 class GoldenReport : public ::testing::TestWithParam<std::string> {};
@@ -159,7 +173,7 @@ TEST_P(GoldenReport, MatchesTheCheckedInReport) {
   const fs::path golden = root / "tests" / "reports" / "golden" / (stem + ".json");
   const fs::path actual = dir / "report.json";
   if (const char* update = std::getenv("CCERT_UPDATE_GOLDEN"); update && *update == '1') {
-    std::ofstream(golden, std::ios::binary) << text;
+    std::ofstream(golden, std::ios::binary) << WithoutRun(report).dump(2) << "\n";
     GTEST_SKIP() << "wrote " << golden;
   }
   // The report validates against the shipped JSON Schema (and the invariants it cannot say).
@@ -169,7 +183,7 @@ TEST_P(GoldenReport, MatchesTheCheckedInReport) {
   ASSERT_TRUE(fs::exists(golden)) << "no golden report " << golden
                                   << "; create it with CCERT_UPDATE_GOLDEN=1";
   const std::string d =
-      Diff(ordered_json::parse(Read(golden)), ordered_json::parse(text), stem + ".json");
+      Diff(WithoutRun(ordered_json::parse(Read(golden))), WithoutRun(report), stem + ".json");
   EXPECT_TRUE(d.empty()) << d << "\n(the actual report is " << actual << ")";
 }
 
