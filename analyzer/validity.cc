@@ -597,6 +597,7 @@ VerifyOutcome Validity::Verify(const constraints::Case& loaded, const Certificat
       // Re-derives the bound (no sampling: the sound part only).
       reachability::ObstacleValidityOptions options;
       options.samples = 0;
+      options.line_scans = 0;
       options.adversarial_steps = 0;
       std::string problem;
       try {

@@ -55,6 +55,7 @@ void BM_ObstacleValidityBoundOnly(benchmark::State& state, const std::string& fi
   reachability::ObstacleValidityOptions options;
   options.samples = 0;
   options.adversarial_steps = 0;
+  options.line_scans = 0;
   for (auto _ : state) benchmark::DoNotOptimize(reachability::AnalyseObstacleValidity(c, options));
 }
 

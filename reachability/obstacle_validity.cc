@@ -450,7 +450,12 @@ class Simulator {
 
   // errors[p] = max_t (d − J_AB Δq(t) − D(t)), times[p] its t; false when the start is
   // unusable (NaN distance).
-  bool Run(const Trial& trial, std::vector<double>* errors, std::vector<double>* times) {
+  // `substeps` (0: the simulator's) sets the time resolution of this run. Substeps where the
+  // pair penetrates (D(t) < 0) are skipped: FCL's penetration depths are approximate (EPA),
+  // and this is a lower bound on the error, evidence only.
+  bool Run(const Trial& trial, std::vector<double>* errors, std::vector<double>* times,
+           int substeps = 0) {
+    const int steps = substeps > 0 ? substeps : substeps_;
     const size_t n = trial.q.size();
     const int pairs = ev_->num_pairs();
     state_.q = trial.q;
@@ -466,8 +471,8 @@ class Simulator {
     errors->assign(static_cast<size_t>(pairs), -kInf);
     times->assign(static_cast<size_t>(pairs), 0.0);
     std::vector<double> dq(n);
-    for (int s = 1; s <= substeps_; ++s) {
-      const double t = dt_ * s / substeps_;
+    for (int s = 1; s <= steps; ++s) {
+      const double t = dt_ * s / steps;
       for (size_t j = 0; j < n; ++j) {
         dq[j] = ramp_ ? trial.qd[j] * t + (trial.u[j] - trial.qd[j]) * t * t / (2 * dt_)
                       : trial.u[j] * t;
@@ -480,6 +485,7 @@ class Simulator {
         if (!(d0_[static_cast<size_t>(p)] >= 0.0)) continue;
         double predicted = d0_[static_cast<size_t>(p)];
         for (size_t j = 0; j < n; ++j) predicted -= jab0_[static_cast<size_t>(p) * n + j] * dq[j];
+        if (!(ev_->distance(p) >= 0.0)) continue;
         const double err = predicted - ev_->distance(p);
         if (err > (*errors)[static_cast<size_t>(p)]) {
           (*errors)[static_cast<size_t>(p)] = err;
@@ -693,8 +699,9 @@ ObstacleValidity AnalyseObstacleValidity(const constraints::Case& loaded,
   };
   std::vector<Trial> best_trial(out.pairs.size());
   std::vector<double> errors, times;
-  auto record = [&](const Trial& tr) {
-    if (!sim.Run(tr, &errors, &times)) return;
+  // Runs one trial at `substeps` (0: options.substeps); keeps each pair's worst.
+  auto record = [&](const Trial& tr, int substeps) {
+    if (!sim.Run(tr, &errors, &times, substeps)) return false;
     for (size_t i = 0; i < out.pairs.size(); ++i) {
       const int p = tasks[i].pair;
       const double err = errors[static_cast<size_t>(p)];
@@ -707,22 +714,52 @@ ObstacleValidity AnalyseObstacleValidity(const constraints::Case& loaded,
         best_trial[i] = tr;
       }
     }
+    return true;
   };
   auto out_of_time = [&]() { return std::chrono::steady_clock::now() > options.deadline; };
-  for (int s = 0; s < options.samples && !out_of_time(); ++s) record(random_trial());
+  for (int s = 0; s < options.samples && !out_of_time(); ++s) record(random_trial(), 0);
+
+  // Line scans. The error is largest where an element's closest point is about to jump to its
+  // other end (a capsule parallel to a face or an edge, tipping toward it): a thin ridge in q
+  // that random states miss. Along the line q + s·u of joint space the element turns through
+  // such configurations; scan it, coarsely in time.
+  const int coarse = std::max(1, options.coarse_substeps);
+  for (int l = 0; l < options.line_scans && !out_of_time(); ++l) {
+    const Trial start = random_trial();
+    double s_lo = -kInf, s_hi = kInf;
+    for (size_t j = 0; j < n; ++j) {
+      if (start.u[j] == 0.0) continue;
+      const double a = (strict.lo[j] - start.q[j]) / start.u[j];
+      const double b = (strict.hi[j] - start.q[j]) / start.u[j];
+      s_lo = std::max(s_lo, std::min(a, b));
+      s_hi = std::min(s_hi, std::max(a, b));
+    }
+    if (!(s_lo <= s_hi) || !std::isfinite(s_hi - s_lo)) continue;
+    Trial tr = start;
+    for (int i = 0; i <= options.line_points && !out_of_time(); ++i) {
+      const double along = s_lo + (s_hi - s_lo) * i / std::max(1, options.line_points);
+      for (size_t j = 0; j < n; ++j)
+        tr.q[j] = std::clamp(start.q[j] + along * start.u[j], strict.lo[j], strict.hi[j]);
+      record(tr, coarse);
+    }
+  }
+
+  // Then a local adversarial search per pair: perturb its worst state (q, one sign of u).
   std::normal_distribution<double> perturb(0.0, 0.05);
   for (size_t i = 0; i < out.pairs.size() && !out_of_time(); ++i) {
     if (best_trial[i].q.empty()) continue;
+    record(best_trial[i], 0);  // the line scan's best, densely in time
     for (int step = 0; step < options.adversarial_steps && !out_of_time(); ++step) {
-      Trial tr = best_trial[i];
+      Trial next = best_trial[i];
       for (size_t j = 0; j < n; ++j)
-        tr.q[j] = std::clamp(tr.q[j] + perturb(rng), strict.lo[j], strict.hi[j]);
+        next.q[j] = std::clamp(next.q[j] + perturb(rng), strict.lo[j], strict.hi[j]);
       const size_t flip = static_cast<size_t>(rng() % n);
-      if (unit(rng) < 0.5) tr.u[flip] = -tr.u[flip];
+      if (unit(rng) < 0.5) next.u[flip] = -next.u[flip];
       for (size_t j = 0; j < n; ++j)
-        tr.qd[j] = std::clamp(std::clamp(tr.qd[j], tr.u[j] - box.band[j], tr.u[j] + box.band[j]),
-                              -box.v[j], box.v[j]);
-      record(tr);
+        next.qd[j] =
+            std::clamp(std::clamp(next.qd[j], next.u[j] - box.band[j], next.u[j] + box.band[j]),
+                       -box.v[j], box.v[j]);
+      record(next, 0);
     }
   }
   if (out_of_time()) incomplete("the sampling stopped at the deadline");

@@ -22,7 +22,13 @@ struct ObstacleValidityOptions {
   int samples = 32;
   /// Substeps per period of the dense simulation (≥ 100 is what Def. 2 checks call dense).
   int substeps = 100;
-  /// Local-search steps (perturb q, flip signs of u) from the worst sample of each pair.
+  /// Line scans q + s·u (s over the joint limits) from random states, `line_points` states
+  /// each, simulated with `coarse_substeps`: they find the configurations where an element's
+  /// closest point jumps (a capsule parallel to a face, tipping), which random states miss.
+  int line_scans = 8;
+  int line_points = 120;
+  int coarse_substeps = 10;
+  /// Random perturbations (q, one sign of u) of each pair's worst state after the scans.
   int adversarial_steps = 8;
   /// Seed of the sampler (std::mt19937_64); the same seed gives the same report.
   unsigned long long seed = 1;
@@ -46,8 +52,9 @@ struct PairValidity {
   /// distance never falls more than this below what the row promises — 0 for F_O (f_O,
   /// eq 16–17), min(d(k), d_s) for F_C (the damper's security distance).
   double required_envelope_m = 0.0;
-  /// Largest linearisation error found [m] (dense simulation + adversarial search with the
-  /// project's distances; a lower bound on error_bound_m, evidence only), and where.
+  /// Largest linearisation error found [m] (dense simulation, line scans and local perturbation,
+  /// with the project's distances, over separated states only: D(t) ≥ 0 at the substep; a
+  /// lower bound on error_bound_m, evidence only), and where.
   double observed_worst_m = 0.0;
   std::vector<double> q, qd, u;
   double at_time_s = 0.0;

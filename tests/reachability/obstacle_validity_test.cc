@@ -316,8 +316,17 @@ TEST(ObstacleValidity, Experiment2RandomAdmissibleMotionsNeverExceedTheEnvelope)
     } else {
       EXPECT_NEAR(v.required_envelope_m, required_500hz / 2, 0.02 * required_500hz);
     }
-    for (const PairValidity& p : v.pairs)
+    double observed = 0.0;
+    for (const PairValidity& p : v.pairs) {
       EXPECT_LE(p.observed_worst_m, p.error_bound_m) << p.row_label;
+      observed = std::max(observed, p.observed_worst_m);
+    }
+    // How tight the envelope is on this arm: the line scans find tipping motions of body5
+    // (a capsule crossing parallel to the wheel or the frame) at 34–57 % of the bound
+    // (random states alone found 1 %). Not the 90 % of the single link: the bound takes the
+    // largest angular speed ⊥ the element in any direction, and the obstacles' normals let
+    // only part of it tip the element toward them (analysed in the note).
+    EXPECT_GE(observed, 0.25 * v.required_envelope_m) << dt;
     const DenseResult r = DenseSimulation(c, v, 60, 11);
     EXPECT_GT(r.checked, 30);
     EXPECT_LE(r.worst_error_ratio, 1.0) << dt;
