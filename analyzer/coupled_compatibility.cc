@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,17 @@ WitnessReport TraceOf(const reachability::CoupledEvaluator& e,
   }
   r.crossing = {"margin_rad_per_s", w.samples.back().margin};
   r.strategy = w.strategy;
+  char margins[96];
+  std::snprintf(margins, sizeof margins, "%g (1 + |b|)|%g", reachability::kWitnessRowMargin,
+                reachability::kWitnessMinCrossing);
+  const std::string text(margins);
+  const size_t bar = text.find('|');
+  r.confirmation = "replayed from the initial state in double precision: every control keeps " +
+                   text.substr(0, bar) +
+                   " inside every active row at every step; the final admissible set's "
+                   "Chebyshev margin is below -" +
+                   text.substr(bar + 1) +
+                   " rad/s and it is empty in exact rational arithmetic (CGAL)";
   r.best_effort = "brake every joint at full rate (its acceleration limit) from the final state";
   r.best_effort_metrics = {{"min_distance_m", w.braking_min_distance},
                            {"steps", static_cast<double>(w.braking_steps)}};

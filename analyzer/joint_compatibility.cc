@@ -510,6 +510,7 @@ WitnessReport JointWitnessTrace(const constraints::ConstraintSet& set,
                      ""};
   r.crossing = {"crossing_rad_per_s", w.crossing};
   r.strategy = w.strategy;
+  r.confirmation = w.confirmation;
   r.best_effort = "brake at full rate within the velocity, acceleration and jerk limits";
   if (!w.overshoot_note.empty()) r.best_effort += " (" + w.overshoot_note + ")";
   r.best_effort_metrics = {{"max_overshoot_rad", w.overshoot},

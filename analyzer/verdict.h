@@ -96,6 +96,7 @@ struct WitnessReport {
   std::vector<ConflictRow> conflict;  // the rows whose bounds cross at σ_N
   Metric crossing;                    // by how much, e.g. {"crossing_rad_per_s", L − U}
   std::string strategy;               // how the witness was found
+  std::string confirmation;           // how its replay confirmed it (empty: not said)
   /// What happens if the robot does its best from σ_N: a description and its numbers.
   std::string best_effort;
   std::vector<Metric> best_effort_metrics;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 
 namespace ccert::reachability {
@@ -14,6 +16,53 @@ double Inside(double u, const AdmissibleInterval& ai) {
   const double eta = 1e-12 * std::max({1.0, std::fabs(ai.lower), std::fabs(ai.upper)});
   if (ai.upper - ai.lower <= 2.0 * eta) return 0.5 * (ai.lower + ai.upper);
   return std::clamp(u, ai.lower + eta, ai.upper - eta);
+}
+
+// The controls the interval replay (ReplayWitness) accepts at the interval state `is`: the
+// bounds of every row that may be active, as outward-rounded enclosures, i.e. [max of the
+// lower bounds' upper ends, min of the upper bounds' lower ends]; lower > upper when the
+// enclosures overlap (or a row with a zero coefficient may fail).
+AdmissibleInterval CertifiedInterval(const std::vector<JointRowValue<Interval>>& rows) {
+  AdmissibleInterval c;
+  c.lower = -std::numeric_limits<double>::infinity();
+  c.upper = std::numeric_limits<double>::infinity();
+  for (const JointRowValue<Interval>& v : rows) {
+    if (v.active == Truth::kFalse) continue;
+    if (v.a.lower() > 0.0) {
+      c.upper = std::min(c.upper, (v.b / v.a).lower());
+    } else if (v.a.upper() < 0.0) {
+      c.lower = std::max(c.lower, (v.b / v.a).upper());
+    } else if (!(v.a.lower() == 0.0 && v.a.upper() == 0.0 && v.b.lower() >= 0.0)) {
+      c.lower = std::numeric_limits<double>::infinity();  // no control is certain
+    }
+  }
+  return c;
+}
+
+// The report's sentence on how a witness whose controls kept `scale` hairs was confirmed.
+std::string ConfirmationText(double scale) {
+  char margin[32];
+  std::snprintf(margin, sizeof margin, "%.0e", scale * 1e-12);
+  return std::string(
+             "replayed in outward-rounded interval arithmetic: every control is inside "
+             "every row's enclosure at every step, by ") +
+         margin +
+         " relative (placed inside the enclosures, not only inside [L, U]), and the final "
+         "admissible set is empty for certain";
+}
+
+// `u` (a control in the point interval) moved inside the certified interval by `scale`
+// relative hairs (1e-12 relative each), so that the replay's rounded row check passes; the
+// point interval's Inside when the certified one is too narrow for that (the replay then
+// decides).
+double Confirmable(double u, const AdmissibleInterval& point, const AdmissibleInterval& certified,
+                   double scale) {
+  const double eta =
+      scale * 1e-12 * std::max({1.0, std::fabs(point.lower), std::fabs(point.upper)});
+  const double lo = std::max(point.lower, certified.lower) + eta;
+  const double hi = std::min(point.upper, certified.upper) - eta;
+  if (!(lo <= hi)) return Inside(u, point);
+  return std::clamp(u, lo, hi);
 }
 
 struct Strategy {
@@ -96,17 +145,22 @@ bool WitnessFromControlFractions(const constraints::ConstraintSet& set, const Jo
   w.strategy = strategy;
   w.states = {start};
   JointRowEvaluator<double> rows(set, system);
+  JointRowEvaluator<Interval> irows(set, system);
   JointState s = start;
+  std::array<Interval, kNumStateDims> is{Interval(s[0]), Interval(s[1]), Interval(s[2])};
   for (double theta : thetas) {
     const AdmissibleInterval ai = PointAdmissibleInterval(system, rows.Evaluate(s));
     if (ai.empty()) break;  // the path ends early: the replay says it is not a witness
-    const double u = Inside(ai.lower + theta * ai.width(), ai);
+    const double u =
+        Confirmable(ai.lower + theta * ai.width(), ai, CertifiedInterval(irows.Evaluate(is)), 1);
     w.controls.push_back(u);
     s = Step(s, u, system.dt);
+    is = Step(is, Interval(u), system.dt);
   }
   // A path that meets an empty set before its last fraction is a (shorter) witness too.
   const bool confirmed = ReplayWitness(set, system, &w);
   if (confirmed) ComputeBestEffort(set, system, &w);
+  if (confirmed) w.confirmation = ConfirmationText(1);
   *out = std::move(w);
   return confirmed;
 }
@@ -230,6 +284,7 @@ class WitnessSearch {
         options_(options),
         result_(result),
         rows_(set, system),
+        irows_(set, system),
         rng_(options.seed) {}
 
   // The extremal runs from s0, each with its bang-bang variations, then the random runs.
@@ -269,17 +324,27 @@ class WitnessSearch {
 
   // Runs one strategy and considers its path when it meets an empty set; returns its
   // number of steps, or −1.
+  // A path that meets an empty set is run first with controls a hair inside [L, U] (no
+  // interval arithmetic: most paths meet none); one the replay rejects (its controls too close
+  // to a bound whose enclosure is wide) is run again with controls inside the certified
+  // bounds, further inside each time, before it is dropped.
   int Try(const JointState& s0, const Strategy& st) {
     ++result_->runs;
-    const int n = Run(s0, st);
-    if (n >= 0) Consider(s0, st);
+    const int n = Run(s0, st, 0.0);
+    if (n < 0 || Consider(s0, st, 0.0)) return n;
+    for (const double scale : {1.0, 1e3, 1e6}) {
+      if (Run(s0, st, scale) >= 0 && Consider(s0, st, scale)) break;
+    }
     return n;
   }
 
   // Runs one strategy into controls_; returns the number of steps to an empty set, or -1.
-  int Run(const JointState& s0, const Strategy& st) {
+  // `scale`: how far inside the certified bounds the controls go (Confirmable); 0: inside
+  // [L, U] by a hair only (Inside), without interval arithmetic.
+  int Run(const JointState& s0, const Strategy& st, double scale) {
     controls_.clear();
     JointState s = s0;
+    std::array<Interval, kNumStateDims> is{Interval(s0[0]), Interval(s0[1]), Interval(s0[2])};
     std::mt19937_64 local(st.seed);
     int still = 0;
     for (int k = 0; k <= options_.max_depth; ++k) {
@@ -290,7 +355,12 @@ class WitnessSearch {
       if (k == options_.max_depth) break;
       double u = Control(st, k, ai, &local);
       if (!std::isfinite(u)) return -1;
-      u = Inside(u, ai);
+      if (scale > 0.0) {
+        u = Confirmable(u, ai, CertifiedInterval(irows_.Evaluate(is)), scale);
+        is = Step(is, Interval(u), system_.dt);
+      } else {
+        u = Inside(u, ai);
+      }
       controls_.push_back(u);
       const JointState next = Step(s, u, system_.dt);
       still = (next == s) ? still + 1 : 0;
@@ -319,12 +389,14 @@ class WitnessSearch {
     return 0.0;
   }
 
-  void Consider(const JointState& s0, const Strategy& st) {
+  // True when the path replays as a witness.
+  bool Consider(const JointState& s0, const Strategy& st, double scale) {
     JointWitness w;
     w.states = {s0};
     w.controls = controls_;
     w.strategy = st.Name();
-    if (!ReplayWitness(set_, system_, &w)) return;
+    if (!ReplayWitness(set_, system_, &w)) return false;
+    w.confirmation = ConfirmationText(scale);
     ComputeBestEffort(set_, system_, &w);
     const bool better = !result_->found || w.overshoot > result_->witness.overshoot ||
                         (w.overshoot == result_->witness.overshoot &&
@@ -333,6 +405,7 @@ class WitnessSearch {
       result_->found = true;
       result_->witness = std::move(w);
     }
+    return true;
   }
 
   const constraints::ConstraintSet& set_;
@@ -340,6 +413,7 @@ class WitnessSearch {
   const BmcOptions& options_;
   BmcResult* result_;
   JointRowEvaluator<double> rows_;
+  JointRowEvaluator<Interval> irows_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::vector<double> controls_;

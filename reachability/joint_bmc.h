@@ -39,6 +39,8 @@ struct JointWitness {
   double crossing = 0.0;                      // L − U at σ_N [rad/s], > 0
   bool confirmed = false;                     // interval replay confirmed every step
   std::string strategy;
+  /// How the replay confirmed it, in words (the margin its controls keep), for the report.
+  std::string confirmation;
   /// Best effort from σ_N: brake towards q̇ = 0 within the rows that do not read q (velocity,
   /// acceleration, jerk limits), until the joint stops. Position violation past the e-state
   /// limit [rad] (0 when none), steps taken, and the stopping state.

@@ -318,6 +318,8 @@ std::string WitnessDetails(const AnalysisView& a) {
     s += "<tr><th>initial state already empty</th><td>" + YesNo(*ivs) + "</td></tr>";
   if (std::optional<bool> replayed = internal::Bool(w, "replayed"))
     s += "<tr><th>replayed</th><td>" + YesNo(*replayed) + "</td></tr>";
+  if (std::optional<std::string> how = Text(w, "confirmation"))
+    s += "<tr><th>confirmed</th><td>" + Html(*how) + "</td></tr>";
   return s;
 }
 

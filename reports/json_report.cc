@@ -81,6 +81,7 @@ ordered_json Witness(const analyzer::WitnessReport& w) {
   for (const analyzer::Metric& m : w.best_effort_metrics) best[m.key] = Number(m.value);
   j["best_effort"] = best;
   j["replayed"] = true;
+  if (!w.confirmation.empty()) j["confirmation"] = w.confirmation;
   return j;
 }
 

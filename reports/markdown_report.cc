@@ -129,6 +129,8 @@ void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_n
   const std::string strategy = String(w, "strategy");
   if (!strategy.empty()) o << " (" << Text(strategy) << ")";
   o << ".\n\n";
+  if (const std::string how = String(w, "confirmation"); !how.empty())
+    o << "Confirmed: " << Text(how) << ".\n\n";
 
   const Json& states = Array(w, "states");
   const Json* initial = states.empty() ? Find(w, "initial_state") : &states.front();

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "reachability/joint_induction.h"
 #include "tests/reachability/joint_test_cases.h"
@@ -74,6 +76,47 @@ TEST(JointWitnessSearch, NaivePositionLimitOvershootsByAboutFiftySixCentiradians
   for (size_t k = 0; k < w.controls.size(); ++k) {
     EXPECT_GE(w.controls[k], w.intervals[k].lower);
     EXPECT_LE(w.controls[k], w.intervals[k].upper);
+  }
+}
+
+// A continuous-time braking bound u <= sqrt(c · q̈_M · (q_M − q)) with c < 2 looks
+// conservative but is incompatible in discrete time: the always-upper approach decelerates by
+// (c/2)·q̈_M·δt per step (within F_A), until a step lands within c·q̈_M·δt² of the limit, where
+// the bound drops below u − q̈_M·δt (F_A's lower bound). The empty set is met a few µrad before
+// the limit with a gap of ~1e-5 rad/s, where the interval enclosure of the square root is
+// ~1e-11 wide (its derivative is unbounded): controls placed 1e-12 inside [L, U] failed the
+// interval replay and the search reported nothing. Controls placed inside the certified
+// (outward-rounded) bounds, retried further inside when rejected, confirm it.
+TEST(JointWitnessSearch, ContinuousBrakingBoundsThatDiscreteTimeEmptiesAreFalsified) {
+  struct Case {
+    double c, dt, q_min, q_max, qdd;
+  };
+  for (const Case k : {Case{1.5, 0.002, -1.0, 1.0, 2.0}, Case{1.9, 0.001, -1.0, 1.0, 2.0},
+                       Case{1.5, 0.005, -0.5, 1.2, 3.0}, Case{1.8, 0.0005, -2.0, 0.7, 1.0}}) {
+    testing::JointLimits limits;
+    limits.q_min = k.q_min, limits.q_max = k.q_max;
+    limits.qdd_min = -k.qdd, limits.qdd_max = k.qdd;
+    limits.dt = k.dt;
+    const auto schema = OneJointSchema(limits);
+    const std::string c = std::to_string(k.c);
+    const auto set = Compile(
+        schema, {Builtin("F_V"), Builtin("F_A"),
+                 testing::UserRow("brake_upper",
+                                  "u[j] <= sqrt(" + c + " * qdd_max[j] * max(q_max[j] - q[j], 0))"),
+                 testing::UserRow("brake_lower", "u[j] >= -sqrt(" + c +
+                                                     " * qdd_max[j] * max(q[j] - q_min[j], 0))")});
+    const JointExtraction ex = ExtractJointSystems(set, schema);
+    const BmcResult r = SearchJointWitness(set, ex.joints[0], Point(0, 0), {});
+    ASSERT_TRUE(r.found) << "c " << k.c << " dt " << k.dt << ": " << r.description;
+    const JointWitness& w = r.witness;
+    EXPECT_TRUE(w.confirmed);
+    EXPECT_TRUE(w.intervals.back().empty());
+    const JointState& last = w.states.back();
+    // Near a limit (the witness kept is the one with the largest overshoot, which may meet
+    // the empty set a few steps before the band c·q̈_M·δt²).
+    EXPECT_LT(std::min(k.q_max - last[0], last[0] - k.q_min), 1e-4) << k.c << " " << k.dt;
+    EXPECT_GT(w.crossing, 0.0);
+    EXPECT_LT(w.crossing, k.qdd * k.dt);
   }
 }
 
