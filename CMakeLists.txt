@@ -24,6 +24,7 @@ include(cmake/ccert_options.cmake)
 add_subdirectory(model)
 add_subdirectory(constraints)
 add_subdirectory(reachability)
+add_subdirectory(controller)
 add_subdirectory(analyzer)
 add_subdirectory(reports)
 # The command line composes every library: the `ccert` executable.

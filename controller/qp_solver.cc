@@ -1,0 +1,357 @@
+// Goldfarb–Idnani dual active-set method (Math. Programming 27, 1983), written for the
+// inequality form A u ≤ b. Internally every row is normalised and negated into the paper's
+// form n_iᵀu ≥ c_i with n_i = −a_i/‖a_i‖, c_i = −b_i/‖a_i‖. With H = L Lᵀ and N the active
+// normals, L⁻¹N = Q [R; 0] (Q orthogonal, R upper triangular); the solver keeps J = L⁻ᵀQ,
+// split J = [J₁ J₂] after the q active columns, and R. For an entering row p, d = Jᵀn_p:
+//   primal direction z = J₂d₂ (keeps the active rows tight, raises n_pᵀu),
+//   dual direction   r = R⁻¹d₁ (how the active multipliers fall per unit of p's multiplier).
+// Only the hot loop's arithmetic is here, in plain loops over the preallocated workspace: no
+// Eigen expression that could create a temporary.
+#include "controller/qp_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ccert::controller {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// (c, s) with [c s; −s c] [a; b] = [hypot(a, b); 0]; the identity when a = b = 0.
+struct Givens {
+  double c = 1.0;
+  double s = 0.0;
+};
+
+Givens MakeGivens(double a, double b) {
+  const double h = std::hypot(a, b);
+  if (h == 0.0) return {};
+  return {a / h, b / h};
+}
+
+// Columns i and k of m (first `rows` entries) ← (c m_i + s m_k, −s m_i + c m_k).
+void RotateColumns(Eigen::MatrixXd& m, int rows, int i, int k, Givens gv) {
+  for (int row = 0; row < rows; ++row) {
+    const double a = m(row, i);
+    const double b = m(row, k);
+    m(row, i) = gv.c * a + gv.s * b;
+    m(row, k) = -gv.s * a + gv.c * b;
+  }
+}
+
+bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& m) {
+  for (Eigen::Index c = 0; c < m.cols(); ++c)
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+      if (!std::isfinite(m(r, c))) return false;
+  return true;
+}
+
+}  // namespace
+
+const char* ToString(QpStatus status) {
+  switch (status) {
+    case QpStatus::kOptimal:
+      return "optimal";
+    case QpStatus::kInfeasible:
+      return "infeasible";
+    case QpStatus::kIterationLimit:
+      return "iteration_limit";
+    case QpStatus::kNotPositiveDefinite:
+      return "not_positive_definite";
+    case QpStatus::kBadInput:
+      return "bad_input";
+  }
+  return "unknown";
+}
+
+void TaskObjective(const Eigen::Ref<const Eigen::MatrixXd>& task_jacobian,
+                   const Eigen::Ref<const Eigen::VectorXd>& desired_task_velocity,
+                   double regularisation, Eigen::Ref<Eigen::MatrixXd> hessian,
+                   Eigen::Ref<Eigen::VectorXd> gradient) noexcept {
+  const Eigen::Index rows = task_jacobian.rows();
+  const Eigen::Index n = task_jacobian.cols();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index k = 0; k <= i; ++k) {
+      double sum = 0.0;
+      for (Eigen::Index t = 0; t < rows; ++t) sum += task_jacobian(t, i) * task_jacobian(t, k);
+      hessian(i, k) = sum;
+      hessian(k, i) = sum;
+    }
+    hessian(i, i) += regularisation;
+    double gi = 0.0;
+    for (Eigen::Index t = 0; t < rows; ++t) gi += task_jacobian(t, i) * desired_task_velocity(t);
+    gradient(i) = -gi;
+  }
+}
+
+QpSolver::QpSolver(int max_variables, int max_rows, QpSettings settings)
+    : max_n_(max_variables), max_m_(max_rows), settings_(settings) {
+  if (max_variables < 1) throw std::invalid_argument("QpSolver: max_variables must be >= 1");
+  if (max_rows < 0) throw std::invalid_argument("QpSolver: max_rows must be >= 0");
+  auto in_unit = [](double t) { return t >= 0.0 && t < 1.0; };
+  if (!in_unit(settings.feasibility_tolerance) || !in_unit(settings.dependence_tolerance))
+    throw std::invalid_argument("QpSolver: tolerances must be in [0, 1)");
+  if (settings.max_iterations < 0)
+    throw std::invalid_argument("QpSolver: max_iterations must be >= 0");
+  l_.setZero(max_n_, max_n_);
+  j_.setZero(max_n_, max_n_);
+  r_.setZero(max_n_, max_n_);
+  x_.setZero(max_n_);
+  d_.setZero(max_n_);
+  z_.setZero(max_n_);
+  dual_step_.setZero(max_n_);
+  lambda_.setZero(max_n_);
+  inverse_norm_.setZero(std::max(max_m_, 1));
+  row_state_.assign(static_cast<size_t>(std::max(max_m_, 1)), kIgnored);
+  active_.assign(static_cast<size_t>(max_n_), -1);
+  multipliers_.assign(static_cast<size_t>(max_n_), 0.0);
+}
+
+QpStatus QpSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
+                         const Eigen::Ref<const Eigen::VectorXd>& g,
+                         const Eigen::Ref<const Eigen::MatrixXd>& A,
+                         const Eigen::Ref<const Eigen::VectorXd>& b,
+                         Eigen::Ref<Eigen::VectorXd> u) noexcept {
+  status_ = QpStatus::kBadInput;
+  objective_ = std::numeric_limits<double>::quiet_NaN();
+  iterations_ = 0;
+  num_active_ = 0;
+  infeasible_row_ = -1;
+  const Eigen::Index n = H.rows();
+  const Eigen::Index m = A.rows();
+  if (n < 1 || n > max_n_ || H.cols() != n || g.size() != n || u.size() != n) return status_;
+  if (m > max_m_ || b.size() != m || (m > 0 && A.cols() != n)) return status_;
+  if (!AllFinite(H) || !AllFinite(g) || !AllFinite(A)) return status_;
+  for (Eigen::Index i = 0; i < m; ++i)
+    if (std::isnan(b(i))) return status_;
+  status_ = Run(H, g, A, b, static_cast<int>(n), static_cast<int>(m));
+  if (status_ == QpStatus::kBadInput || status_ == QpStatus::kNotPositiveDefinite)
+    return status_;
+  for (int i = 0; i < n; ++i) u(i) = x_(i);
+  // Multipliers of the rows as given: λ_i = λ̂_i/‖a_i‖.
+  for (int k = 0; k < num_active_; ++k)
+    multipliers_[static_cast<size_t>(k)] =
+        lambda_(k) * inverse_norm_(active_[static_cast<size_t>(k)]);
+  if (status_ == QpStatus::kOptimal) {
+    double f = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double hx = 0.0;
+      for (int k = 0; k < n; ++k) hx += (k <= i ? H(i, k) : H(k, i)) * x_(k);
+      f += x_(i) * (0.5 * hx + g(i));
+    }
+    objective_ = f;
+  }
+  return status_;
+}
+
+QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
+                       const Eigen::Ref<const Eigen::VectorXd>& g,
+                       const Eigen::Ref<const Eigen::MatrixXd>& A,
+                       const Eigen::Ref<const Eigen::VectorXd>& b, int n, int m) noexcept {
+  // Cholesky H = L Lᵀ from the lower triangle. A pivot that is not clearly positive (below
+  // 1e-14 of its diagonal entry, where the factor would have lost every digit) fails.
+  for (int c = 0; c < n; ++c) {
+    double pivot = H(c, c);
+    for (int k = 0; k < c; ++k) pivot -= l_(c, k) * l_(c, k);
+    if (!(pivot > 1e-14 * std::abs(H(c, c)))) return QpStatus::kNotPositiveDefinite;
+    const double diagonal = std::sqrt(pivot);
+    l_(c, c) = diagonal;
+    for (int i = c + 1; i < n; ++i) {
+      double sum = H(i, c);
+      for (int k = 0; k < c; ++k) sum -= l_(i, k) * l_(c, k);
+      l_(i, c) = sum / diagonal;
+    }
+  }
+  // J = L⁻ᵀ (Q = I while no row is active): column c of J is row c of L⁻¹, found by forward
+  // substitution L y = e_c; J is upper triangular.
+  for (int k = 0; k < n; ++k) {
+    // Column k of L⁻¹: y with L y = e_k (y_i = 0 for i < k), stored as row k of J.
+    for (int i = 0; i < k; ++i) j_(k, i) = 0.0;
+    for (int i = k; i < n; ++i) {
+      double sum = i == k ? 1.0 : 0.0;
+      for (int t = k; t < i; ++t) sum -= l_(i, t) * j_(k, t);
+      j_(k, i) = sum / l_(i, i);  // J(k, i) = L⁻¹(i, k)
+    }
+  }
+  // Unconstrained minimum x = −H⁻¹g = −J Jᵀ g.
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) sum += j_(k, i) * g(k);
+    d_(i) = sum;
+  }
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) sum += j_(i, k) * d_(k);
+    x_(i) = -sum;
+  }
+
+  // Rows: normalise; a zero row is ignored when 0 ≤ b_i, and infeasible otherwise.
+  for (int i = 0; i < m; ++i) {
+    double norm2 = 0.0;
+    for (int k = 0; k < n; ++k) norm2 += A(i, k) * A(i, k);
+    const double norm = std::sqrt(norm2);
+    row_state_[static_cast<size_t>(i)] = kInactive;
+    inverse_norm_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
+    if (b(i) == kInfinity) {
+      row_state_[static_cast<size_t>(i)] = kIgnored;
+    } else if (b(i) == -kInfinity) {
+      infeasible_row_ = i;
+      return QpStatus::kInfeasible;
+    } else if (norm == 0.0 || !std::isfinite(inverse_norm_(i))) {
+      // ‖a_i‖ = 0 with b_i ≥ 0: holds for every u. A row so small (subnormal) that 1/‖a_i‖
+      // overflows is treated as zero too: it could only bind at |u| beyond 1e300.
+      if (b(i) < 0.0) {
+        infeasible_row_ = i;
+        return QpStatus::kInfeasible;
+      }
+      row_state_[static_cast<size_t>(i)] = kIgnored;
+    }
+  }
+
+  const int limit = settings_.max_iterations > 0 ? settings_.max_iterations : 50 + 10 * (n + m);
+  const double feasibility_tolerance = settings_.feasibility_tolerance;
+  const double dependence_tolerance = settings_.dependence_tolerance;
+  num_active_ = 0;
+  for (;;) {
+    // The most violated inactive row, on the normalised rows.
+    double x_norm2 = 0.0;
+    for (int k = 0; k < n; ++k) x_norm2 += x_(k) * x_(k);
+    const double x_norm = std::sqrt(x_norm2);
+    int p = -1;
+    double worst = 0.0;
+    for (int i = 0; i < m; ++i) {
+      if (row_state_[static_cast<size_t>(i)] != kInactive) continue;
+      double ax = 0.0;
+      for (int k = 0; k < n; ++k) ax += A(i, k) * x_(k);
+      const double scale = inverse_norm_(i);
+      const double bi = b(i) * scale;
+      const double violation = ax * scale - bi;
+      if (violation > feasibility_tolerance * (std::abs(bi) + x_norm) && violation > worst) {
+        worst = violation;
+        p = i;
+      }
+    }
+    if (p < 0) return QpStatus::kOptimal;
+
+    // Add row p: its multiplier starts at 0 and grows while the active ones adapt.
+    const double scale_p = inverse_norm_(p);
+    double lambda_p = 0.0;
+    for (;;) {
+      if (++iterations_ > limit) return QpStatus::kIterationLimit;
+      const int q = num_active_;
+      // d = Jᵀ n_p with n_p = −a_p/‖a_p‖.
+      double d_norm2 = 0.0;
+      double d2_norm2 = 0.0;
+      for (int i = 0; i < n; ++i) {
+        double sum = 0.0;
+        for (int k = 0; k < n; ++k) sum += j_(k, i) * A(p, k);
+        d_(i) = -sum * scale_p;
+        d_norm2 += d_(i) * d_(i);
+        if (i >= q) d2_norm2 += d_(i) * d_(i);
+      }
+      // Dependent on the active rows: no primal step is possible.
+      const bool dependent = d2_norm2 <= dependence_tolerance * dependence_tolerance * d_norm2;
+      // r = R⁻¹ d₁ by back substitution.
+      double r_max = 0.0;
+      for (int i = q - 1; i >= 0; --i) {
+        double sum = d_(i);
+        for (int k = i + 1; k < q; ++k) sum -= r_(i, k) * dual_step_(k);
+        dual_step_(i) = sum / r_(i, i);
+        r_max = std::max(r_max, std::abs(dual_step_(i)));
+      }
+      // Partial (dual) step: the first active multiplier to reach zero. Entries of r below
+      // 1e-12 of the largest are rounding noise of a zero entry.
+      double t1 = kInfinity;
+      int drop = -1;
+      for (int k = 0; k < q; ++k) {
+        if (dual_step_(k) > 1e-12 * r_max) {
+          const double t = lambda_(k) / dual_step_(k);
+          if (t < t1) {
+            t1 = t;
+            drop = k;
+          }
+        }
+      }
+      // Full (primal) step: row p becomes tight. violation = a_p·x/‖a_p‖ − b̂_p ≥ 0, and
+      // zᵀn_p = ‖d₂‖².
+      double t2 = kInfinity;
+      if (!dependent) {
+        double ax = 0.0;
+        for (int k = 0; k < n; ++k) ax += A(p, k) * x_(k);
+        const double violation = std::max(0.0, ax * scale_p - b(p) * scale_p);
+        t2 = violation / d2_norm2;
+      }
+      if (t1 == kInfinity && t2 == kInfinity) {
+        // No primal step and no active multiplier limits the dual step: the dual is
+        // unbounded, the rows are infeasible.
+        infeasible_row_ = p;
+        return QpStatus::kInfeasible;
+      }
+      const double t = std::min(t1, t2);
+      if (!dependent) {
+        // z = J₂ d₂.
+        for (int i = 0; i < n; ++i) {
+          double sum = 0.0;
+          for (int k = q; k < n; ++k) sum += j_(i, k) * d_(k);
+          z_(i) = sum;
+        }
+        for (int i = 0; i < n; ++i) x_(i) += t * z_(i);
+      }
+      for (int k = 0; k < q; ++k) lambda_(k) -= t * dual_step_(k);
+      lambda_p += t;
+      if (t2 <= t1) {
+        AddActive(p, lambda_p, n);
+        break;
+      }
+      lambda_(drop) = 0.0;
+      DropActive(drop, n);
+    }
+  }
+}
+
+// Appends row p (its d = Jᵀn_p is in d_) to the active set: Givens rotations from the bottom
+// reduce d₂ to (‖d₂‖, 0, …, 0), applied to the columns q.. of J; R gains the column d₀..d_q.
+void QpSolver::AddActive(int row, double multiplier, int n) noexcept {
+  const int q = num_active_;
+  for (int k = n - 1; k > q; --k) {
+    const Givens gv = MakeGivens(d_(k - 1), d_(k));
+    if (gv.s == 0.0 && gv.c == 1.0) continue;
+    d_(k - 1) = gv.c * d_(k - 1) + gv.s * d_(k);
+    d_(k) = 0.0;
+    RotateColumns(j_, n, k - 1, k, gv);
+  }
+  for (int i = 0; i <= q; ++i) r_(i, q) = d_(i);
+  active_[static_cast<size_t>(q)] = row;
+  lambda_(q) = multiplier;
+  row_state_[static_cast<size_t>(row)] = kActive;
+  num_active_ = q + 1;
+}
+
+// Removes the active row at `position`: R loses that column and becomes upper Hessenberg from
+// there; Givens rotations on rows (k, k+1) restore the triangle, applied to columns k, k+1 of J.
+void QpSolver::DropActive(int position, int n) noexcept {
+  const int q = num_active_;
+  row_state_[static_cast<size_t>(active_[static_cast<size_t>(position)])] = kInactive;
+  for (int k = position; k < q - 1; ++k) {
+    active_[static_cast<size_t>(k)] = active_[static_cast<size_t>(k + 1)];
+    lambda_(k) = lambda_(k + 1);
+    for (int i = 0; i <= k + 1; ++i) r_(i, k) = r_(i, k + 1);
+  }
+  for (int k = position; k < q - 1; ++k) {
+    const Givens gv = MakeGivens(r_(k, k), r_(k + 1, k));
+    for (int c = k; c < q - 1; ++c) {
+      const double top = r_(k, c);
+      const double bottom = r_(k + 1, c);
+      r_(k, c) = gv.c * top + gv.s * bottom;
+      r_(k + 1, c) = -gv.s * top + gv.c * bottom;
+    }
+    r_(k + 1, k) = 0.0;
+    RotateColumns(j_, n, k, k + 1, gv);
+  }
+  for (int i = 0; i < q; ++i) r_(i, q - 1) = 0.0;
+  num_active_ = q - 1;
+}
+
+}  // namespace ccert::controller
