@@ -14,6 +14,13 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmar
 foreach(source ${bench_sources})
   get_filename_component(stem ${source} NAME_WE)
   add_executable(${stem} ${source})
-  target_link_libraries(${stem} PRIVATE ${ccert_libraries} benchmark::benchmark)
+  if(stem STREQUAL "qp_solver_benchmark")
+    # The QP solve alone needs the controller only; CGAL times the exact solve beside it.
+    find_package(CGAL REQUIRED)
+    target_link_libraries(${stem} PRIVATE ccert::controller CGAL::CGAL gmpxx gmp
+                          benchmark::benchmark)
+  else()
+    target_link_libraries(${stem} PRIVATE ${ccert_libraries} benchmark::benchmark)
+  endif()
   target_compile_definitions(${stem} PRIVATE CCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

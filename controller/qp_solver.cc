@@ -127,8 +127,7 @@ QpStatus QpSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
   for (Eigen::Index i = 0; i < m; ++i)
     if (std::isnan(b(i))) return status_;
   status_ = Run(H, g, A, b, static_cast<int>(n), static_cast<int>(m));
-  if (status_ == QpStatus::kBadInput || status_ == QpStatus::kNotPositiveDefinite)
-    return status_;
+  if (status_ == QpStatus::kBadInput || status_ == QpStatus::kNotPositiveDefinite) return status_;
   for (int i = 0; i < n; ++i) u(i) = x_(i);
   // Multipliers of the rows as given: λ_i = λ̂_i/‖a_i‖.
   for (int k = 0; k < num_active_; ++k)

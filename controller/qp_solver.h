@@ -88,7 +88,8 @@ class QpSolver {
   QpStatus Solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
                  const Eigen::Ref<const Eigen::VectorXd>& g,
                  const Eigen::Ref<const Eigen::MatrixXd>& A,
-                 const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> u) noexcept;
+                 const Eigen::Ref<const Eigen::VectorXd>& b,
+                 Eigen::Ref<Eigen::VectorXd> u) noexcept;
 
   /// Results of the last Solve.
   QpStatus status() const { return status_; }
@@ -124,17 +125,17 @@ class QpSolver {
   int max_m_;
   QpSettings settings_;
 
-  Eigen::MatrixXd l_;            // Cholesky factor of H (lower), max_n × max_n
-  Eigen::MatrixXd j_;            // J = L⁻ᵀQ, max_n × max_n
-  Eigen::MatrixXd r_;            // R (upper triangular, num_active_ × num_active_ used)
-  Eigen::VectorXd x_;            // primal iterate
-  Eigen::VectorXd d_;            // Jᵀn_p of the entering row
-  Eigen::VectorXd z_;            // primal step direction
-  Eigen::VectorXd dual_step_;    // R⁻¹d₁: change of the active multipliers per unit step
-  Eigen::VectorXd lambda_;       // multipliers of the normalised active rows, max_n
-  Eigen::VectorXd inverse_norm_;  // 1/‖a_i‖₂ per row, max_m
-  std::vector<char> row_state_;  // RowState per row, max_m
-  std::vector<int> active_;      // row index per active position, max_n
+  Eigen::MatrixXd l_;                // Cholesky factor of H (lower), max_n × max_n
+  Eigen::MatrixXd j_;                // J = L⁻ᵀQ, max_n × max_n
+  Eigen::MatrixXd r_;                // R (upper triangular, num_active_ × num_active_ used)
+  Eigen::VectorXd x_;                // primal iterate
+  Eigen::VectorXd d_;                // Jᵀn_p of the entering row
+  Eigen::VectorXd z_;                // primal step direction
+  Eigen::VectorXd dual_step_;        // R⁻¹d₁: change of the active multipliers per unit step
+  Eigen::VectorXd lambda_;           // multipliers of the normalised active rows, max_n
+  Eigen::VectorXd inverse_norm_;     // 1/‖a_i‖₂ per row, max_m
+  std::vector<char> row_state_;      // RowState per row, max_m
+  std::vector<int> active_;          // row index per active position, max_n
   std::vector<double> multipliers_;  // λ of the rows as given, max_n
 
   QpStatus status_ = QpStatus::kBadInput;

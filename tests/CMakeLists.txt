@@ -25,6 +25,9 @@ ccert_add_folder_tests(constraints)
 # Interval tests check against exact rationals (GMP); scalar tests evaluate with ceres::Jet.
 find_package(Ceres REQUIRED)
 ccert_add_folder_tests(reachability gmpxx gmp Ceres::ceres fcl)  # fcl: CCD cross-check of obstacle_validity_test
+# The QP solver is cross-checked against CGAL's exact QP solver (one test file includes CGAL).
+find_package(CGAL REQUIRED)
+ccert_add_folder_tests(controller CGAL::CGAL gmpxx gmp)
 ccert_add_folder_tests(analyzer)
 find_package(nlohmann_json REQUIRED)
 ccert_add_folder_tests(reports nlohmann_json::nlohmann_json)  # the test parses report.json
