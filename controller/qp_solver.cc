@@ -19,14 +19,16 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// (c, s) with [c s; −s c] [a; b] = [hypot(a, b); 0]; the identity when a = b = 0.
+// (c, s) with [c s; −s c] [a; b] = [√(a² + b²); 0]; the identity when a = b = 0. Not
+// std::hypot (several times slower): a and b are entries of Jᵀn̂ or R, bounded by ‖L⁻¹‖ on
+// unit rows, whose squares overflow only far beyond where the Cholesky check fails.
 struct Givens {
   double c = 1.0;
   double s = 0.0;
 };
 
 Givens MakeGivens(double a, double b) {
-  const double h = std::hypot(a, b);
+  const double h = std::sqrt(a * a + b * b);
   if (h == 0.0) return {};
   return {a / h, b / h};
 }
@@ -104,6 +106,8 @@ QpSolver::QpSolver(int max_variables, int max_rows, QpSettings settings)
   dual_step_.setZero(max_n_);
   lambda_.setZero(max_n_);
   inverse_norm_.setZero(std::max(max_m_, 1));
+  rows_.setZero(max_n_, std::max(max_m_, 1));
+  b_hat_.setZero(std::max(max_m_, 1));
   row_state_.assign(static_cast<size_t>(std::max(max_m_, 1)), kIgnored);
   active_.assign(static_cast<size_t>(max_n_), -1);
   multipliers_.assign(static_cast<size_t>(max_n_), 0.0);
@@ -187,18 +191,25 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
   }
 
   // Rows: normalise; a zero row is ignored when 0 ≤ b_i, and infeasible otherwise.
+  // Rows: normalised copies â_i = a_i/‖a_i‖ (as columns of rows_, contiguous for the dot
+  // products of every iteration) and b̂_i = b_i/‖a_i‖. A zero row is ignored when 0 ≤ b_i and
+  // infeasible otherwise.
   for (int i = 0; i < m; ++i) {
     double norm2 = 0.0;
     for (int k = 0; k < n; ++k) norm2 += A(i, k) * A(i, k);
     const double norm = std::sqrt(norm2);
+    const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;
+    inverse_norm_(i) = inverse;
     row_state_[static_cast<size_t>(i)] = kInactive;
-    inverse_norm_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
     if (b(i) == kInfinity) {
       row_state_[static_cast<size_t>(i)] = kIgnored;
-    } else if (b(i) == -kInfinity) {
+      continue;
+    }
+    if (b(i) == -kInfinity) {
       infeasible_row_ = i;
       return QpStatus::kInfeasible;
-    } else if (norm == 0.0 || !std::isfinite(inverse_norm_(i))) {
+    }
+    if (norm == 0.0 || !std::isfinite(inverse)) {
       // ‖a_i‖ = 0 with b_i ≥ 0: holds for every u. A row so small (subnormal) that 1/‖a_i‖
       // overflows is treated as zero too: it could only bind at |u| beyond 1e300.
       if (b(i) < 0.0) {
@@ -206,7 +217,10 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
         return QpStatus::kInfeasible;
       }
       row_state_[static_cast<size_t>(i)] = kIgnored;
+      continue;
     }
+    for (int k = 0; k < n; ++k) rows_(k, i) = A(i, k) * inverse;
+    b_hat_(i) = b(i) * inverse;
   }
 
   const int limit = settings_.max_iterations > 0 ? settings_.max_iterations : 50 + 10 * (n + m);
@@ -220,13 +234,14 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
     const double x_norm = std::sqrt(x_norm2);
     int p = -1;
     double worst = 0.0;
+    const double* x = x_.data();
     for (int i = 0; i < m; ++i) {
       if (row_state_[static_cast<size_t>(i)] != kInactive) continue;
+      const double* row = rows_.col(i).data();
       double ax = 0.0;
-      for (int k = 0; k < n; ++k) ax += A(i, k) * x_(k);
-      const double scale = inverse_norm_(i);
-      const double bi = b(i) * scale;
-      const double violation = ax * scale - bi;
+      for (int k = 0; k < n; ++k) ax += row[k] * x[k];
+      const double bi = b_hat_(i);
+      const double violation = ax - bi;
       if (violation > feasibility_tolerance * (std::abs(bi) + x_norm) && violation > worst) {
         worst = violation;
         p = i;
@@ -235,7 +250,7 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
     if (p < 0) return QpStatus::kOptimal;
 
     // Add row p: its multiplier starts at 0 and grows while the active ones adapt.
-    const double scale_p = inverse_norm_(p);
+    const double* row_p = rows_.col(p).data();
     double lambda_p = 0.0;
     for (;;) {
       if (++iterations_ > limit) return QpStatus::kIterationLimit;
@@ -245,8 +260,9 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
       double d2_norm2 = 0.0;
       for (int i = 0; i < n; ++i) {
         double sum = 0.0;
-        for (int k = 0; k < n; ++k) sum += j_(k, i) * A(p, k);
-        d_(i) = -sum * scale_p;
+        const double* column = j_.col(i).data();
+        for (int k = 0; k < n; ++k) sum += column[k] * row_p[k];
+        d_(i) = -sum;
         d_norm2 += d_(i) * d_(i);
         if (i >= q) d2_norm2 += d_(i) * d_(i);
       }
@@ -278,8 +294,8 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
       double t2 = kInfinity;
       if (!dependent) {
         double ax = 0.0;
-        for (int k = 0; k < n; ++k) ax += A(p, k) * x_(k);
-        const double violation = std::max(0.0, ax * scale_p - b(p) * scale_p);
+        for (int k = 0; k < n; ++k) ax += row_p[k] * x_(k);
+        const double violation = std::max(0.0, ax - b_hat_(p));
         t2 = violation / d2_norm2;
       }
       if (t1 == kInfinity && t2 == kInfinity) {
