@@ -43,6 +43,25 @@ void RotateColumns(Eigen::MatrixXd& m, int rows, int i, int k, Givens gv) {
   }
 }
 
+// Σ a(k) b(k) for k < n as if in twice the working precision (Ogita, Rump and Oishi's Dot2:
+// error-free transformations of each product, with fma, and of each sum).
+template <typename A, typename B>
+double Dot2(int n, A a, B b) {
+  double sum = 0.0;
+  double error = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double ak = a(k);
+    const double bk = b(k);
+    const double product = ak * bk;
+    const double product_error = std::fma(ak, bk, -product);
+    const double t = sum + product;
+    const double z = t - sum;
+    error += ((sum - (t - z)) + (product - z)) + product_error;
+    sum = t;
+  }
+  return sum + error;
+}
+
 bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   for (Eigen::Index c = 0; c < m.cols(); ++c)
     for (Eigen::Index r = 0; r < m.rows(); ++r)
@@ -138,13 +157,12 @@ QpStatus QpSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
     multipliers_[static_cast<size_t>(k)] =
         lambda_(k) * inverse_norm_(active_[static_cast<size_t>(k)]);
   if (status_ == QpStatus::kOptimal) {
-    double f = 0.0;
-    for (int i = 0; i < n; ++i) {
-      double hx = 0.0;
-      for (int k = 0; k < n; ++k) hx += (k <= i ? H(i, k) : H(k, i)) * x_(k);
-      f += x_(i) * (0.5 * hx + g(i));
-    }
-    objective_ = f;
+    // ½uᵀHu + gᵀu with compensated sums: for an ill-conditioned H, Hu cancels heavily.
+    for (int i = 0; i < n; ++i)
+      d_(i) = Dot2(
+          n, [&](int k) { return k <= i ? H(i, k) : H(k, i); }, [&](int k) { return x_(k); });
+    objective_ = Dot2(
+        n, [&](int k) { return x_(k); }, [&](int k) { return 0.5 * d_(k) + g(k); });
   }
   return status_;
 }
@@ -228,6 +246,7 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
   const double dependence_tolerance = settings_.dependence_tolerance;
   num_active_ = 0;
   for (;;) {
+    if (num_active_ > 0) CorrectActiveResiduals(n);
     // The most violated inactive row, on the normalised rows.
     double x_norm2 = 0.0;
     for (int k = 0; k < n; ++k) x_norm2 += x_(k) * x_(k);
@@ -323,6 +342,29 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
       lambda_(drop) = 0.0;
       DropActive(drop, n);
     }
+  }
+}
+
+// One step of iterative refinement of the active rows: rounding lets x drift off them (z is
+// orthogonal to the active normals only up to the conditioning of H). With s = N₁ᵀx − c the
+// residuals (n_iᵀx ≥ c_i form), the smallest correction in the metric of H with N₁ᵀδ = −s is
+// δ = −J₁R⁻ᵀs (N₁ᵀH⁻¹N₁ = RᵀR and H⁻¹N₁ = J₁R).
+void QpSolver::CorrectActiveResiduals(int n) noexcept {
+  const int q = num_active_;
+  // y = R⁻ᵀ(−s) by forward substitution (Rᵀ is lower triangular); y in z_.
+  for (int k = 0; k < q; ++k) {
+    const double* row = rows_.col(active_[static_cast<size_t>(k)]).data();
+    double ax = 0.0;
+    for (int t = 0; t < n; ++t) ax += row[t] * x_(t);
+    // n_k = −â_k, c_k = −b̂_k: s_k = −â_k·x + b̂_k; rhs −s_k.
+    double sum = ax - b_hat_(active_[static_cast<size_t>(k)]);
+    for (int t = 0; t < k; ++t) sum -= r_(t, k) * z_(t);
+    z_(k) = sum / r_(k, k);
+  }
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int k = 0; k < q; ++k) sum += j_(i, k) * z_(k);
+    x_(i) += sum;
   }
 }
 

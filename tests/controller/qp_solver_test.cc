@@ -296,12 +296,14 @@ double Dyadic(double x) { return std::ldexp(std::round(std::ldexp(x, 16)), -16);
 // Random problems of several kinds, n ≤ 7, m ≤ 40: generic, controller-like (H = JᵀJ + εI,
 // velocity and acceleration bounds, obstacle rows), infeasible by a Farkas combination with a
 // gap, degenerate (duplicated, scaled, zero and redundant rows, many rows through one vertex),
-// and thin sets (a row and its opposite).
+// thin sets (a row and its opposite), nearly parallel rows, and ill-conditioned H (condition
+// number up to 1e10).
+constexpr int kKinds = 8;
 Problem RandomProblem(int index, std::mt19937_64& rng) {
   std::uniform_int_distribution<int> dim(1, 7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, 1.0);
-  const int kind = index % 6;
+  const int kind = index % kKinds;
   const int n = dim(rng);
   int m = std::uniform_int_distribution<int>(0, 40)(rng);
   Problem p;
@@ -343,6 +345,17 @@ Problem RandomProblem(int index, std::mt19937_64& rng) {
     }
     const int obstacles = std::uniform_int_distribution<int>(0, 40 - 4 * n)(rng);
     for (int o = 0; o < obstacles; ++o) add_around_center(random_row(), 0.05 * unit(rng) - 0.01);
+  } else if (kind == 7) {
+    // H = Q diag(σ) Qᵀ with σ spread over 10 decades.
+    const MatrixXd q = RandomSpd(n, 1.0, rng).householderQr().householderQ();
+    VectorXd sigma(n);
+    for (int k = 0; k < n; ++k) sigma(k) = std::pow(10.0, -8.0 + 10.0 * unit(rng));
+    p.h = q * sigma.asDiagonal() * q.transpose();
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < i; ++k) p.h(k, i) = p.h(i, k);
+    p.g.resize(n);
+    for (int k = 0; k < n; ++k) p.g(k) = normal(rng);
+    for (int i = 0; i < m; ++i) add_around_center(random_row(), 2.0 * unit(rng) - 0.1);
   } else {
     const double shift = std::pow(10.0, -3.0 + 3.0 * unit(rng));
     p.h = RandomSpd(n, shift, rng);
@@ -418,6 +431,19 @@ Problem RandomProblem(int index, std::mt19937_64& rng) {
       rows.push_back(-e), rhs.push_back(-center(k) + 0.1);
     }
     p.g *= 10.0;
+  }
+  if (kind == 6 && !rows.empty()) {
+    // Rows within 1e-9 to 1e-4 (relative) of another row, with nearly the same bound.
+    const int copies = std::uniform_int_distribution<int>(1, 6)(rng);
+    for (int t = 0; t < copies; ++t) {
+      const size_t i = static_cast<size_t>(
+          std::uniform_int_distribution<int>(0, static_cast<int>(rows.size()) - 1)(rng));
+      const double delta = std::pow(10.0, -9.0 + 5.0 * unit(rng)) * rows[i].norm();
+      VectorXd row = rows[i];
+      for (int k = 0; k < n; ++k) row(k) += delta * normal(rng);
+      rows.push_back(row);
+      rhs.push_back(rhs[i] + delta * normal(rng));
+    }
   }
   // Shuffle, keep at most 40 rows.
   std::vector<int> order(rows.size());
@@ -581,7 +607,7 @@ TEST(QpSolver, AgreesWithCgalsExactSolverOnRandomProblems) {
   std::mt19937_64 rng(14);
   int feasibility_agreements = 0;
   int infeasible = 0;
-  int infeasible_by_kind[6] = {};
+  int infeasible_by_kind[kKinds] = {};
   int compared_active_sets = 0;
   int active_set_agreements = 0;
   double max_relative_error = 0.0;
@@ -597,8 +623,8 @@ TEST(QpSolver, AgreesWithCgalsExactSolverOnRandomProblems) {
     ASSERT_TRUE(status == QpStatus::kOptimal || status == QpStatus::kInfeasible)
         << "problem " << index << ": " << ToString(status);
     const bool agree = (status == QpStatus::kInfeasible) == exact.infeasible;
-    EXPECT_TRUE(agree) << "problem " << index << " (kind " << index % 6 << ", n " << n << ", m "
-                       << p.a.rows() << "): solver says " << ToString(status);
+    EXPECT_TRUE(agree) << "problem " << index << " (kind " << index % kKinds << ", n " << n
+                       << ", m " << p.a.rows() << "): solver says " << ToString(status);
     feasibility_agreements += agree ? 1 : 0;
     if (!agree && std::getenv("QP_DEBUG")) {  // QP_DEBUG=1: print the problem that disagrees
       std::cout.precision(17);
@@ -611,7 +637,7 @@ TEST(QpSolver, AgreesWithCgalsExactSolverOnRandomProblems) {
       for (auto& v : exact.u) std::cout << " " << CGAL::to_double(v);
       std::cout << "\n";
     }
-    if (exact.infeasible) ++infeasible, ++infeasible_by_kind[index % 6];
+    if (exact.infeasible) ++infeasible, ++infeasible_by_kind[index % kKinds];
     if (!agree || exact.infeasible) continue;
     // Objective of the returned u, evaluated exactly, against the exact optimum; the scale is
     // the larger of |f*| and |f_unconstrained| = ½gᵀH⁻¹g.
@@ -650,7 +676,7 @@ TEST(QpSolver, AgreesWithCgalsExactSolverOnRandomProblems) {
       "iterations %d\n",
       kProblems, infeasible, feasibility_agreements, max_relative_error, compared_active_sets,
       active_set_agreements, max_violation, max_iterations);
-  std::printf("infeasible per kind (of %d each):", kProblems / 6);
+  std::printf("infeasible per kind (of %d each):", kProblems / kKinds);
   for (int k : infeasible_by_kind) std::printf(" %d", k);
   std::printf("\n");
 }
