@@ -316,10 +316,15 @@ Problem RandomProblem(int index, std::mt19937_64& rng) {
   std::vector<double> rhs;
   VectorXd center(n);
   for (int k = 0; k < n; ++k) center(k) = normal(rng);
-  auto add_around_center = [&](const VectorXd& row, double slack) {
+  // A random row with slack in [lo, hi)·‖a‖ at the centre. Row first, then slack: one
+  // statement each, so that every compiler draws them in the same order.
+  auto add_around_center = [&](double lo, double hi) {
+    const VectorXd row = random_row();
+    const double slack = lo + (hi - lo) * unit(rng);
     rows.push_back(row);
     rhs.push_back(row.dot(center) + slack * row.norm());
   };
+
   if (kind == 1) {
     // H = J_TᵀJ_T + εI for a task of 1..6 dimensions; velocity box, acceleration band around
     // q̇, obstacle rows; a desired task velocity that pushes against them.
@@ -344,7 +349,7 @@ Problem RandomProblem(int index, std::mt19937_64& rng) {
       center(k) = qd;
     }
     const int obstacles = std::uniform_int_distribution<int>(0, 40 - 4 * n)(rng);
-    for (int o = 0; o < obstacles; ++o) add_around_center(random_row(), 0.05 * unit(rng) - 0.01);
+    for (int o = 0; o < obstacles; ++o) add_around_center(-0.01, 0.04);
   } else if (kind == 7) {
     // H = Q diag(σ) Qᵀ with σ spread over 10 decades.
     const MatrixXd q = RandomSpd(n, 1.0, rng).householderQr().householderQ();
@@ -355,13 +360,13 @@ Problem RandomProblem(int index, std::mt19937_64& rng) {
       for (int k = 0; k < i; ++k) p.h(k, i) = p.h(i, k);
     p.g.resize(n);
     for (int k = 0; k < n; ++k) p.g(k) = normal(rng);
-    for (int i = 0; i < m; ++i) add_around_center(random_row(), 2.0 * unit(rng) - 0.1);
+    for (int i = 0; i < m; ++i) add_around_center(-0.1, 1.9);
   } else {
     const double shift = std::pow(10.0, -3.0 + 3.0 * unit(rng));
     p.h = RandomSpd(n, shift, rng);
     p.g.resize(n);
     for (int k = 0; k < n; ++k) p.g(k) = 3.0 * normal(rng);
-    for (int i = 0; i < m; ++i) add_around_center(random_row(), 2.0 * unit(rng) - 0.1);
+    for (int i = 0; i < m; ++i) add_around_center(-0.1, 1.9);
   }
   if (kind == 2 && !rows.empty()) {
     // −Σ w_i a_i u ≤ −Σ w_i b_i − gap contradicts Σ w_i (a_i u ≤ b_i). The rows combined are
