@@ -212,6 +212,21 @@ TEST(QpSolver, CallsASetEmptyByLessThanTheToleranceFeasible) {
   EXPECT_EQ(solver.Solve(MatrixXd::Ones(1, 1), VectorXd::Zero(1), a, b, u), QpStatus::kInfeasible);
 }
 
+TEST(QpSolver, StopsAtTheIterationLimit) {
+  // The box corner of ProjectsOntoABoxCorner needs two additions.
+  MatrixXd a(4, 2);
+  a << 1, 0, 0, 1, -1, 0, 0, -1;
+  VectorXd b = VectorXd::Ones(4);
+  VectorXd g(2);
+  g << -2.0, -3.0;
+  QpSettings settings;
+  settings.max_iterations = 1;
+  QpSolver solver(2, 4, settings);
+  VectorXd u(2);
+  EXPECT_EQ(solver.Solve(MatrixXd::Identity(2, 2), g, a, b, u), QpStatus::kIterationLimit);
+  EXPECT_EQ(std::string(ToString(solver.status())), "iteration_limit");
+}
+
 TEST(QpSolver, IgnoresRowsWithoutBound) {
   QpSolver solver(1, 2);
   VectorXd u(1);
@@ -612,6 +627,7 @@ TEST(QpSolver, AgreesWithCgalsExactSolverOnRandomProblems) {
   std::mt19937_64 rng(14);
   int feasibility_agreements = 0;
   int infeasible = 0;
+  int conflicts_confirmed = 0;
   int infeasible_by_kind[kKinds] = {};
   int compared_active_sets = 0;
   int active_set_agreements = 0;
@@ -643,6 +659,22 @@ TEST(QpSolver, AgreesWithCgalsExactSolverOnRandomProblems) {
       std::cout << "\n";
     }
     if (exact.infeasible) ++infeasible, ++infeasible_by_kind[index % kKinds];
+    if (agree && exact.infeasible) {
+      // The reported conflict (active rows and the row that could not enter) is itself
+      // infeasible, exactly.
+      Problem subset{p.h, p.g, MatrixXd(0, n), VectorXd(0)};
+      std::vector<int> conflict(solver.active_set().begin(), solver.active_set().end());
+      conflict.push_back(solver.infeasible_row());
+      subset.a.resize(static_cast<Eigen::Index>(conflict.size()), n);
+      subset.b.resize(static_cast<Eigen::Index>(conflict.size()));
+      for (size_t r = 0; r < conflict.size(); ++r) {
+        subset.a.row(static_cast<Eigen::Index>(r)) = p.a.row(conflict[r]);
+        subset.b(static_cast<Eigen::Index>(r)) = p.b(conflict[r]);
+      }
+      const bool conflict_infeasible = SolveExactly(subset).infeasible;
+      EXPECT_TRUE(conflict_infeasible) << "problem " << index << ": the conflict is feasible";
+      conflicts_confirmed += conflict_infeasible ? 1 : 0;
+    }
     if (!agree || exact.infeasible) continue;
     // Objective of the returned u, evaluated exactly, against the exact optimum; the scale is
     // the larger of |f*| and |f_unconstrained| = ½gᵀH⁻¹g.
@@ -681,6 +713,8 @@ TEST(QpSolver, AgreesWithCgalsExactSolverOnRandomProblems) {
       "iterations %d\n",
       kProblems, infeasible, feasibility_agreements, max_relative_error, compared_active_sets,
       active_set_agreements, max_violation, max_iterations);
+  std::printf("infeasible: the reported conflict is exactly infeasible in %d of %d\n",
+              conflicts_confirmed, infeasible);
   std::printf("infeasible per kind (of %d each):", kProblems / kKinds);
   for (int k : infeasible_by_kind) std::printf(" %d", k);
   std::printf("\n");
