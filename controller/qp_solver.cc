@@ -126,6 +126,7 @@ QpSolver::QpSolver(int max_variables, int max_rows, QpSettings settings)
   lambda_.setZero(max_n_);
   inverse_norm_.setZero(std::max(max_m_, 1));
   rows_.setZero(max_n_, std::max(max_m_, 1));
+  ax_.setZero(std::max(max_m_, 1));
   b_hat_.setZero(std::max(max_m_, 1));
   row_state_.assign(static_cast<size_t>(std::max(max_m_, 1)), kIgnored);
   active_.assign(static_cast<size_t>(max_n_), -1);
@@ -251,14 +252,38 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
     double x_norm2 = 0.0;
     for (int k = 0; k < n; ++k) x_norm2 += x_(k) * x_(k);
     const double x_norm = std::sqrt(x_norm2);
+    // â_i·x for every row, four rows at a time: four independent sums hide the latency of
+    // the additions (one row's sum alone is a chain of n dependent additions).
+    const double* x = x_.data();
+    int i0 = 0;
+    for (; i0 + 4 <= m; i0 += 4) {
+      const double* r0 = rows_.col(i0).data();
+      const double* r1 = rows_.col(i0 + 1).data();
+      const double* r2 = rows_.col(i0 + 2).data();
+      const double* r3 = rows_.col(i0 + 3).data();
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+      for (int k = 0; k < n; ++k) {
+        s0 += r0[k] * x[k];
+        s1 += r1[k] * x[k];
+        s2 += r2[k] * x[k];
+        s3 += r3[k] * x[k];
+      }
+      ax_(i0) = s0;
+      ax_(i0 + 1) = s1;
+      ax_(i0 + 2) = s2;
+      ax_(i0 + 3) = s3;
+    }
+    for (; i0 < m; ++i0) {
+      const double* row = rows_.col(i0).data();
+      double sum = 0.0;
+      for (int k = 0; k < n; ++k) sum += row[k] * x[k];
+      ax_(i0) = sum;
+    }
     int p = -1;
     double worst = 0.0;
-    const double* x = x_.data();
     for (int i = 0; i < m; ++i) {
       if (row_state_[static_cast<size_t>(i)] != kInactive) continue;
-      const double* row = rows_.col(i).data();
-      double ax = 0.0;
-      for (int k = 0; k < n; ++k) ax += row[k] * x[k];
+      const double ax = ax_(i);
       const double bi = b_hat_(i);
       const double violation = ax - bi;
       if (violation > feasibility_tolerance * (std::abs(bi) + x_norm) && violation > worst) {

@@ -137,6 +137,7 @@ class QpSolver {
   Eigen::VectorXd inverse_norm_;     // 1/‖a_i‖₂ per row, max_m
   Eigen::MatrixXd rows_;             // normalised rows â_i as columns, max_n × max_m
   Eigen::VectorXd b_hat_;            // b_i/‖a_i‖ per row, max_m
+  Eigen::VectorXd ax_;               // â_i·x per row, max_m
   std::vector<char> row_state_;      // RowState per row, max_m
   std::vector<int> active_;          // row index per active position, max_n
   std::vector<double> multipliers_;  // λ of the rows as given, max_n
