@@ -247,37 +247,16 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
   const double dependence_tolerance = settings_.dependence_tolerance;
   num_active_ = 0;
   for (;;) {
-    if (num_active_ > 0) CorrectActiveResiduals(n);
     // The most violated inactive row, on the normalised rows.
+    ComputeRowProducts(n, m);
     double x_norm2 = 0.0;
     for (int k = 0; k < n; ++k) x_norm2 += x_(k) * x_(k);
-    const double x_norm = std::sqrt(x_norm2);
-    // â_i·x for every row, four rows at a time: four independent sums hide the latency of
-    // the additions (one row's sum alone is a chain of n dependent additions).
-    const double* x = x_.data();
-    int i0 = 0;
-    for (; i0 + 4 <= m; i0 += 4) {
-      const double* r0 = rows_.col(i0).data();
-      const double* r1 = rows_.col(i0 + 1).data();
-      const double* r2 = rows_.col(i0 + 2).data();
-      const double* r3 = rows_.col(i0 + 3).data();
-      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-      for (int k = 0; k < n; ++k) {
-        s0 += r0[k] * x[k];
-        s1 += r1[k] * x[k];
-        s2 += r2[k] * x[k];
-        s3 += r3[k] * x[k];
-      }
-      ax_(i0) = s0;
-      ax_(i0 + 1) = s1;
-      ax_(i0 + 2) = s2;
-      ax_(i0 + 3) = s3;
-    }
-    for (; i0 < m; ++i0) {
-      const double* row = rows_.col(i0).data();
-      double sum = 0.0;
-      for (int k = 0; k < n; ++k) sum += row[k] * x[k];
-      ax_(i0) = sum;
+    double x_norm = std::sqrt(x_norm2);
+    if (num_active_ > 0 && CorrectActiveResiduals(n, x_norm)) {
+      ComputeRowProducts(n, m);
+      x_norm2 = 0.0;
+      for (int k = 0; k < n; ++k) x_norm2 += x_(k) * x_(k);
+      x_norm = std::sqrt(x_norm2);
     }
     int p = -1;
     double worst = 0.0;
@@ -370,19 +349,56 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
   }
 }
 
+// â_i·x for every row into ax_, four rows at a time: four independent sums hide the latency
+// of the additions (one row's sum alone is a chain of n dependent additions).
+void QpSolver::ComputeRowProducts(int n, int m) noexcept {
+  const double* x = x_.data();
+  int i0 = 0;
+  for (; i0 + 4 <= m; i0 += 4) {
+    const double* r0 = rows_.col(i0).data();
+    const double* r1 = rows_.col(i0 + 1).data();
+    const double* r2 = rows_.col(i0 + 2).data();
+    const double* r3 = rows_.col(i0 + 3).data();
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (int k = 0; k < n; ++k) {
+      s0 += r0[k] * x[k];
+      s1 += r1[k] * x[k];
+      s2 += r2[k] * x[k];
+      s3 += r3[k] * x[k];
+    }
+    ax_(i0) = s0;
+    ax_(i0 + 1) = s1;
+    ax_(i0 + 2) = s2;
+    ax_(i0 + 3) = s3;
+  }
+  for (; i0 < m; ++i0) {
+    const double* row = rows_.col(i0).data();
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) sum += row[k] * x[k];
+    ax_(i0) = sum;
+  }
+}
+
 // One step of iterative refinement of the active rows: rounding lets x drift off them (z is
 // orthogonal to the active normals only up to the conditioning of H). With s = N₁ᵀx − c the
 // residuals (n_iᵀx ≥ c_i form), the smallest correction in the metric of H with N₁ᵀδ = −s is
 // δ = −J₁R⁻ᵀs (N₁ᵀH⁻¹N₁ = RᵀR and H⁻¹N₁ = J₁R).
-void QpSolver::CorrectActiveResiduals(int n) noexcept {
+bool QpSolver::CorrectActiveResiduals(int n, double x_norm) noexcept {
   const int q = num_active_;
-  // y = R⁻ᵀ(−s) by forward substitution (Rᵀ is lower triangular); y in z_.
+  // Residuals within rounding (8 ulp of the terms) are left alone.
+  constexpr double kRounding = 8.0 * std::numeric_limits<double>::epsilon();
+  bool needed = false;
   for (int k = 0; k < q; ++k) {
-    const double* row = rows_.col(active_[static_cast<size_t>(k)]).data();
-    double ax = 0.0;
-    for (int t = 0; t < n; ++t) ax += row[t] * x_(t);
-    // n_k = −â_k, c_k = −b̂_k: s_k = −â_k·x + b̂_k; rhs −s_k.
-    double sum = ax - b_hat_(active_[static_cast<size_t>(k)]);
+    const int row = active_[static_cast<size_t>(k)];
+    const double bk = b_hat_(row);
+    needed |= std::abs(ax_(row) - bk) > kRounding * (std::abs(bk) + x_norm);
+  }
+  if (!needed) return false;
+  // y = R⁻ᵀ(−s) by forward substitution (Rᵀ is lower triangular); y in z_. With n_k = −â_k
+  // and c_k = −b̂_k, −s_k = â_k·x − b̂_k.
+  for (int k = 0; k < q; ++k) {
+    const int row = active_[static_cast<size_t>(k)];
+    double sum = ax_(row) - b_hat_(row);
     for (int t = 0; t < k; ++t) sum -= r_(t, k) * z_(t);
     z_(k) = sum / r_(k, k);
   }
@@ -391,6 +407,7 @@ void QpSolver::CorrectActiveResiduals(int n) noexcept {
     for (int k = 0; k < q; ++k) sum += j_(i, k) * z_(k);
     x_(i) += sum;
   }
+  return true;
 }
 
 // Appends row p (its d = Jᵀn_p is in d_) to the active set: Givens rotations from the bottom

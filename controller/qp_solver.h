@@ -119,7 +119,8 @@ class QpSolver {
                const Eigen::Ref<const Eigen::MatrixXd>& A,
                const Eigen::Ref<const Eigen::VectorXd>& b, int n, int m) noexcept;
   void AddActive(int row, double multiplier, int n) noexcept;
-  void CorrectActiveResiduals(int n) noexcept;
+  void ComputeRowProducts(int n, int m) noexcept;
+  bool CorrectActiveResiduals(int n, double x_norm) noexcept;
   void DropActive(int position, int n) noexcept;
 
   int max_n_;
