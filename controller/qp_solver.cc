@@ -186,8 +186,8 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
       l_(i, c) = sum / diagonal;
     }
   }
-  // J = L⁻ᵀ (Q = I while no row is active): column c of J is row c of L⁻¹, found by forward
-  // substitution L y = e_c; J is upper triangular.
+  // J = L⁻ᵀ (Q = I while no row is active): row k of J is column k of L⁻¹, found by forward
+  // substitution L y = e_k; J is upper triangular.
   for (int k = 0; k < n; ++k) {
     // Column k of L⁻¹: y with L y = e_k (y_i = 0 for i < k), stored as row k of J.
     for (int i = 0; i < k; ++i) j_(k, i) = 0.0;
@@ -209,14 +209,23 @@ QpStatus QpSolver::Run(const Eigen::Ref<const Eigen::MatrixXd>& H,
     x_(i) = -sum;
   }
 
-  // Rows: normalise; a zero row is ignored when 0 ≤ b_i, and infeasible otherwise.
   // Rows: normalised copies â_i = a_i/‖a_i‖ (as columns of rows_, contiguous for the dot
   // products of every iteration) and b̂_i = b_i/‖a_i‖. A zero row is ignored when 0 ≤ b_i and
   // infeasible otherwise.
   for (int i = 0; i < m; ++i) {
     double norm2 = 0.0;
     for (int k = 0; k < n; ++k) norm2 += A(i, k) * A(i, k);
-    const double norm = std::sqrt(norm2);
+    double norm = std::sqrt(norm2);
+    if (!(norm2 >= 1e-290 && norm2 < kInfinity)) {
+      // Entries beyond ~1e154 or below ~1e-145: the squares overflow or underflow; scale by
+      // the largest entry first.
+      double largest = 0.0;
+      for (int k = 0; k < n; ++k) largest = std::max(largest, std::abs(A(i, k)));
+      double scaled2 = 0.0;
+      if (largest > 0.0)
+        for (int k = 0; k < n; ++k) scaled2 += (A(i, k) / largest) * (A(i, k) / largest);
+      norm = largest * std::sqrt(scaled2);
+    }
     const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;
     inverse_norm_(i) = inverse;
     row_state_[static_cast<size_t>(i)] = kInactive;

@@ -75,7 +75,9 @@ class QpSolver {
   const QpSettings& settings() const { return settings_; }
 
   /// Solves min ½uᵀHu + gᵀu s.t. A u ≤ b and writes the minimiser to u.
-  /// H (n × n) must be symmetric positive definite; only its lower triangle is read. g has n
+  /// H (n × n) must be symmetric positive definite; only its lower triangle is read, and a
+  /// Cholesky pivot below 1e-14 of its diagonal entry (a condition number beyond ~1e14) is
+  /// kNotPositiveDefinite. g has n
   /// entries, A is m × n, b has m entries, u has n entries, 1 ≤ n ≤ max_variables,
   /// m ≤ max_rows (A may have 0 rows). Entries of b may be +∞ (the row is ignored) or −∞
   /// (infeasible); every other entry must be finite. A row of A that is exactly 0 is

@@ -212,6 +212,27 @@ TEST(QpSolver, CallsASetEmptyByLessThanTheToleranceFeasible) {
   EXPECT_EQ(solver.Solve(MatrixXd::Ones(1, 1), VectorXd::Zero(1), a, b, u), QpStatus::kInfeasible);
 }
 
+TEST(QpSolver, GivesTheSameAnswerForRowsScaledBy1e200Or1eMinus200) {
+  const MatrixXd h = MatrixXd::Identity(2, 2);
+  VectorXd g(2);
+  g << -2.0, -3.0;
+  MatrixXd a(3, 2);
+  a << 1, 1, 1, -2, -1, 0.5;
+  VectorXd b(3);
+  b << 1, 0.5, 0.25;
+  QpSolver solver(2, 3);
+  VectorXd reference(2);
+  ASSERT_EQ(solver.Solve(h, g, a, b, reference), QpStatus::kOptimal);
+  ASSERT_FALSE(solver.active_set().empty());
+  for (double scale : {1e200, 1e-200}) {
+    VectorXd u(2);
+    const MatrixXd scaled_a = scale * a;
+    const VectorXd scaled_b = scale * b;
+    ASSERT_EQ(solver.Solve(h, g, scaled_a, scaled_b, u), QpStatus::kOptimal) << scale;
+    EXPECT_NEAR((u - reference).norm(), 0.0, 1e-14) << scale;
+  }
+}
+
 TEST(QpSolver, StopsAtTheIterationLimit) {
   // The box corner of ProjectsOntoABoxCorner needs two additions.
   MatrixXd a(4, 2);
