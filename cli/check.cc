@@ -100,11 +100,11 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
     err << "ccert check: error: " << invalid << "\n";
     return analyzer::kExitBadInput;
   }
-  model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(command.case_path);
-  if (!loaded.ok()) {
-    err << TerminalSafe(loaded.diagnostics.Format());
-    return analyzer::kExitBadInput;
-  }
+  model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(
+      command.case_path, constraints::CaseLoadOptions{command.package_path});
+  // Errors, and the warnings and notes of a valid case (never dropped silently).
+  err << TerminalSafe(loaded.diagnostics.Format());
+  if (!loaded.ok()) return analyzer::kExitBadInput;
   const bool progress = command.progress.value_or(isatty(2) != 0);
   analyzer::ProgressSink sink;
   if (progress)

@@ -33,6 +33,9 @@ struct CheckCommand {
   analyzer::AnalysisOptions analysis;
   /// Progress lines on the error stream: only when it is a terminal (isatty(2)) if unset.
   std::optional<bool> progress;
+  /// --package-path: directories searched first for package:// URIs (then ROS_PACKAGE_PATH
+  /// and AMENT_PREFIX_PATH).
+  std::vector<std::string> package_path;
 
   /// incompatible, asb_required, invalid, inconclusive: every verdict that is not certified.
   static std::vector<analyzer::Verdict> DefaultFailOn();
@@ -50,7 +53,8 @@ bool ParseReportFormats(std::string_view list, std::vector<reports::ReportFormat
 bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts,
                  std::string* error);
 
-/// Loads the case (bad input: every diagnostic on `err`, exit 2), runs every analysis,
+/// Loads the case (bad input: every diagnostic on `err`, exit 2; warnings and notes of a
+/// valid case are printed on `err` too), runs every analysis,
 /// prints the summary on `out`, writes the report directory when one is given (every format
 /// chosen, the witness CSVs and, when something was proved, certificate.txt: all or nothing)
 /// and returns the exit code of the overall verdict narrowed by fail_on (4 when the report
@@ -59,11 +63,13 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err);
 
 /// `ccert lint CASE`: loads and validates the case; valid: prints the normalised problem
 /// (analyzer/lint.h) and returns 0; otherwise every diagnostic on `err` and 2.
-int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err);
+int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err,
+            const std::vector<std::string>& package_path = {});
 
 /// `ccert verify-cert CASE CERTIFICATE` (analyzer/verify_cert.h): 0 valid and covering the
 /// case, 1 invalid, 2 bad input, 3 valid but partial.
 int RunVerifyCert(const std::string& case_path, const std::string& certificate_path,
-                  std::ostream& out, std::ostream& err);
+                  std::ostream& out, std::ostream& err,
+                  const std::vector<std::string>& package_path = {});
 
 }  // namespace ccert::cli

@@ -8,8 +8,10 @@
 
 namespace ccert::cli {
 
-int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err) {
-  model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(case_path);
+int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err,
+            const std::vector<std::string>& package_path) {
+  model::LoadResult<constraints::Case> loaded =
+      constraints::LoadCaseFile(case_path, constraints::CaseLoadOptions{package_path});
   err << TerminalSafe(loaded.diagnostics.Format());
   if (!loaded.ok()) {
     const int errors = loaded.diagnostics.error_count();

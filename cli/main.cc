@@ -32,11 +32,22 @@ int Run(int argc, char** argv) {
   CLI::App* lint = app.add_subcommand(
       "lint", "Load and validate a case file, then print the normalised problem");
   lint->add_option("CASE", lint_case, "case file (YAML, ccert: 1)")->required();
+  // --package-path DIR, repeatable, one directory each time (so that it never takes CASE).
+  const char* package_path_help =
+      "directory searched first for package:// URIs of the robot and its meshes (repeatable; "
+      "then ROS_PACKAGE_PATH and AMENT_PREFIX_PATH)";
+  std::vector<std::string> lint_package_path, verify_package_path;
+  lint->add_option("--package-path", lint_package_path, package_path_help)
+      ->type_size(1)
+      ->allow_extra_args(false);
 
   ccert::cli::CheckCommand check_options;
   CLI::App* check = app.add_subcommand(
       "check", "Run every analysis the case asks for and write the report (exit code: verdict)");
   check->add_option("CASE", check_options.case_path, "case file (YAML, ccert: 1)")->required();
+  check->add_option("--package-path", check_options.package_path, package_path_help)
+      ->type_size(1)
+      ->allow_extra_args(false);
   CLI::Option* report_dir =
       check->add_option("--report-dir", check_options.report_dir,
                         "directory for the report files (created if missing): report.json, "
@@ -78,6 +89,9 @@ int Run(int argc, char** argv) {
   verify->add_option("CASE", verify_case, "case file (YAML, ccert: 1)")->required();
   verify->add_option("CERTIFICATE", verify_certificate, "certificate.txt from a report directory")
       ->required();
+  verify->add_option("--package-path", verify_package_path, package_path_help)
+      ->type_size(1)
+      ->allow_extra_args(false);
 
   try {
     app.parse(argc, argv);
@@ -86,9 +100,12 @@ int Run(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kUsageError;
   }
-  if (lint->parsed()) return ccert::cli::RunLint(lint_case, std::cout, std::cerr);
-  if (verify->parsed())
-    return ccert::cli::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr);
+  if (lint->parsed())
+    return ccert::cli::RunLint(lint_case, std::cout, std::cerr, lint_package_path);
+  if (verify->parsed()) {
+    return ccert::cli::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr,
+                                     verify_package_path);
+  }
   if (check->parsed()) {
     std::string error;
     if (!ccert::cli::ParseReportFormats(formats, &check_options.formats, &error) ||

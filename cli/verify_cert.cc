@@ -53,8 +53,10 @@ std::optional<std::string> ReadCertificate(const std::string& path, std::string*
 }  // namespace
 
 int RunVerifyCert(const std::string& case_path, const std::string& certificate_path,
-                  std::ostream& out, std::ostream& err) {
-  model::LoadResult<constraints::Case> loaded = constraints::LoadCaseFile(case_path);
+                  std::ostream& out, std::ostream& err,
+                  const std::vector<std::string>& package_path) {
+  model::LoadResult<constraints::Case> loaded =
+      constraints::LoadCaseFile(case_path, constraints::CaseLoadOptions{package_path});
   if (!loaded.ok()) {
     err << TerminalSafe(loaded.diagnostics.Format());
     return analyzer::kExitBadInput;

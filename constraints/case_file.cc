@@ -67,7 +67,8 @@ using internal::CaseLoader;
 using internal::YamlSource;
 namespace fs = std::filesystem;
 
-model::LoadResult<Case> LoadCaseString(const std::string& text, const std::string& file_name) {
+model::LoadResult<Case> LoadCaseString(const std::string& text, const std::string& file_name,
+                                       const CaseLoadOptions& options) {
   model::LoadResult<Case> result;
   if (const auto [line, column] = model::FirstInvalidUtf8(text); line > 0) {
     result.diagnostics.Error({file_name, line, column},
@@ -77,7 +78,8 @@ model::LoadResult<Case> LoadCaseString(const std::string& text, const std::strin
   const YamlSource source(text, file_name, &result.diagnostics);
   std::optional<YAML::Node> root = source.Parse();
   if (root) {
-    CaseLoader loader(source, fs::path(file_name).parent_path());
+    CaseLoader loader(source, fs::path(file_name).parent_path(),
+                      model::PackageSearch::FromEnvironment(options.package_path));
     std::optional<Case> loaded = loader.Load(*root);
     if (loaded && !result.diagnostics.has_errors()) {
       loaded->file = file_name;
@@ -88,7 +90,7 @@ model::LoadResult<Case> LoadCaseString(const std::string& text, const std::strin
   return result;
 }
 
-model::LoadResult<Case> LoadCaseFile(const std::string& path) {
+model::LoadResult<Case> LoadCaseFile(const std::string& path, const CaseLoadOptions& options) {
   std::optional<std::string> text = internal::ReadFileBytes(path);
   if (!text) {
     model::LoadResult<Case> result;
@@ -97,7 +99,7 @@ model::LoadResult<Case> LoadCaseFile(const std::string& path) {
     result.diagnostics.Error(where, "cannot read case file (no such file, or not readable)");
     return result;
   }
-  return LoadCaseString(*text, path);
+  return LoadCaseString(*text, path, options);
 }
 
 }  // namespace ccert::constraints

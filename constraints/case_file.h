@@ -125,11 +125,22 @@ struct Case {
   InitialSet initial;
   AsbSettings asb;
   /// FNV-1a 64 (offset basis 0xcbf29ce484222325, prime 0x100000001b3) over the bytes of the
-  /// case file, then, for every file it references in order (the URDF, the URDF's mesh
+  /// case file, then, for every file it references in order (the URDF, the joint-limits
+  /// file, the URDF's mesh
   /// files in link order, the obstacle mesh files in order), the file's size as 8
   /// little-endian bytes followed by its bytes. Independent of where the files are.
   std::uint64_t content_hash = 0;
   std::vector<std::string> referenced_files;  // the files hashed after the case file
+  /// `limits.from` (a MoveIt / ros2_control joint_limits.yaml) as opened; empty when absent.
+  std::string joint_limits_file;
+};
+
+/// How a case is loaded.
+struct CaseLoadOptions {
+  /// Directories searched first for `package://PKG/…` (the robot file and its meshes; the
+  /// CLI's --package-path), before ROS_PACKAGE_PATH and AMENT_PREFIX_PATH
+  /// (model::PackageSearch).
+  std::vector<std::string> package_path;
 };
 
 /// Loads and validates the case file at `path`. Every problem found is a diagnostic
@@ -137,11 +148,12 @@ struct Case {
 /// numbers, inconsistent limits, unknown names, URDF and mesh errors, constraint
 /// compilation errors). The value is set only when there is no error. Never throws for bad
 /// input.
-model::LoadResult<Case> LoadCaseFile(const std::string& path);
+model::LoadResult<Case> LoadCaseFile(const std::string& path, const CaseLoadOptions& options = {});
 
 /// As LoadCaseFile, from `text`; `file_name` is used in diagnostics and files the case
 /// references are resolved relative to its folder.
-model::LoadResult<Case> LoadCaseString(const std::string& text, const std::string& file_name);
+model::LoadResult<Case> LoadCaseString(const std::string& text, const std::string& file_name,
+                                       const CaseLoadOptions& options = {});
 
 /// FNV-1a 64 of `bytes`, continuing from `state` (the offset basis to start).
 std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t state = 0xcbf29ce484222325ULL);

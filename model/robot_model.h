@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "model/diagnostics.h"
+#include "model/package_path.h"
 #include "model/shape.h"
 
 namespace ccert::model {
@@ -33,6 +34,17 @@ struct JointLimits {
   bool has_position = false;
   bool has_velocity = false;
   bool has_effort = false;
+  /// URDF <safety_controller soft_lower_limit soft_upper_limit k_position k_velocity>, when
+  /// the joint has one. The soft limits [rad] or [m] count only when written
+  /// (has_soft_lower, has_soft_upper); URDF's default for an absent one is 0.
+  bool has_safety_controller = false;
+  bool has_soft_lower = false;
+  bool has_soft_upper = false;
+  double soft_lower = 0.0;
+  double soft_upper = 0.0;
+  double k_position = 0.0;
+  double k_velocity = 0.0;
+  SourceLocation safety_where;  // the <safety_controller> element
 };
 
 struct Joint {
@@ -102,12 +114,16 @@ class RobotModel {
   /// Loads a URDF file. Errors (missing file, malformed XML, unknown tip or joint names,
   /// inverted or negative limits, unsupported or broken geometry, meshes that do not load)
   /// are collected in the result's diagnostics with file and, where known, line and column.
-  /// Mesh files are resolved relative to the URDF's folder (package:// is not supported).
+  /// Mesh files are resolved relative to the URDF's folder, `file://` as a path, and
+  /// `package://PKG/…` through `packages` (null: PackageSearch::FromEnvironment()). A xacro
+  /// file (named *.xacro, or with xmlns:xacro, ${…} or $(…)) is an error saying to run xacro.
   static LoadResult<RobotModel> FromUrdfFile(const std::string& path,
-                                             const ActiveJointSelection& selection = {});
+                                             const ActiveJointSelection& selection = {},
+                                             const PackageSearch* packages = nullptr);
   /// As FromUrdfFile, from text; `file_name` is used in diagnostics and to resolve meshes.
   static LoadResult<RobotModel> FromUrdfString(const std::string& xml, const std::string& file_name,
-                                               const ActiveJointSelection& selection = {});
+                                               const ActiveJointSelection& selection = {},
+                                               const PackageSearch* packages = nullptr);
   /// Builds a serial chain. All joints of the chain are active unless `selection` says
   /// otherwise.
   static LoadResult<RobotModel> FromChain(const ChainSpec& chain,

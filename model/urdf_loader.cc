@@ -93,6 +93,43 @@ std::pair<int, int> TooDeepElement(const std::string& xml) {
   return {0, 0};
 }
 
+// Where a xacro file shows itself, as a 1-based line and column and what was found there:
+// a name ending in .xacro (line 1), xmlns:xacro, or a ${…} / $(…) outside comments; {0, 0}
+// when there is none. urdfdom would read such a file with its macros unexpanded.
+struct XacroSign {
+  int line = 0;
+  int column = 0;
+  std::string what;
+};
+
+XacroSign FindXacro(const std::string& xml, const std::string& file_name) {
+  if (std::filesystem::path(file_name).extension() == ".xacro") {
+    return {1, 1, "the file name ends in .xacro"};
+  }
+  int line = 1;
+  size_t line_start = 0;
+  for (size_t i = 0; i < xml.size(); ++i) {
+    if (xml[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    } else if (xml.compare(i, 4, "<!--") == 0) {
+      const size_t end = xml.find("-->", i);
+      const size_t stop = end == std::string::npos ? xml.size() : end + 3;
+      for (; i + 1 < stop; ++i)
+        if (xml[i] == '\n') {
+          ++line;
+          line_start = i + 1;
+        }
+    } else if (xml.compare(i, 11, "xmlns:xacro") == 0) {
+      return {line, static_cast<int>(i - line_start) + 1, "xmlns:xacro"};
+    } else if (xml[i] == '$' && i + 1 < xml.size() && (xml[i + 1] == '{' || xml[i + 1] == '(')) {
+      return {line, static_cast<int>(i - line_start) + 1,
+              std::string("a xacro expression '") + (xml[i + 1] == '{' ? "${...}'" : "$(...)'")};
+    }
+  }
+  return {};
+}
+
 // The error of a URDF of `size` bytes, more than kMaxUrdfBytes.
 std::string TooLargeMessage(std::uintmax_t size) {
   return "the URDF is " + std::to_string(size) + " bytes; at most " +
@@ -118,8 +155,12 @@ std::mutex& ConsoleBridgeMutex() {
 class UrdfReader {
  public:
   UrdfReader(const std::string& xml, const std::string& file_name,
-             const ActiveJointSelection& selection)
-      : xml_(xml), file_name_(file_name), selection_(selection), builder_("", file_name, xml) {}
+             const ActiveJointSelection& selection, const PackageSearch& packages)
+      : xml_(xml),
+        file_name_(file_name),
+        selection_(selection),
+        packages_(packages),
+        builder_("", file_name, xml) {}
 
   LoadResult<RobotModel> Read();
 
@@ -157,6 +198,7 @@ class UrdfReader {
   const std::string& xml_;
   const std::string& file_name_;
   const ActiveJointSelection& selection_;
+  const PackageSearch& packages_;
   RobotModelBuilder builder_;
   LoadResult<RobotModel> result_;
 
@@ -289,13 +331,23 @@ void UrdfReader::ReadCollision(const TiXmlElement* element, const std::string& l
       Error(shape_element, owner + ": <mesh> attribute 'filename' is missing");
       return;
     }
-    if (std::string(filename).find("://") != std::string::npos &&
-        std::string(filename).rfind("file://", 0) != 0) {
+    if (IsPackageUri(filename)) {
+      std::string error;
+      std::optional<std::string> path = ResolvePackageUri(filename, packages_, &error);
+      if (!path) {
+        Error(shape_element, owner + ": mesh " + error);
+        return;
+      }
+      shape.mesh_path = *path;
+    } else if (std::string(filename).find("://") != std::string::npos &&
+               std::string(filename).rfind("file://", 0) != 0) {
       Error(shape_element, owner + ": mesh URI '" + filename +
-                               "' is not supported; give a path relative to the URDF file");
+                               "' is not supported; give a path relative to the URDF file, a "
+                               "file:// or a package:// URI");
       return;
+    } else {
+      shape.mesh_path = ResolveMesh(filename);
     }
-    shape.mesh_path = ResolveMesh(filename);
   } else {
     Error(shape_element, owner + ": unsupported geometry <" + type +
                              "> (expected box, sphere, cylinder, capsule or mesh)");
@@ -414,6 +466,14 @@ const TiXmlElement* UrdfReader::ParseDocument(TiXmlDocument* document) {
   }
   if (const auto [line, column] = FirstInvalidUtf8(xml_); line > 0) {
     builder_.Error({file_name_, line, column}, "the URDF is not valid UTF-8 here",
+                   &result_.diagnostics);
+    return nullptr;
+  }
+  if (const XacroSign xacro = FindXacro(xml_, file_name_); xacro.line > 0) {
+    builder_.Error({file_name_, xacro.line, xacro.column},
+                   xacro.what +
+                       ": this is a xacro file, not a URDF; run xacro first: xacro in.urdf.xacro "
+                       "> out.urdf",
                    &result_.diagnostics);
     return nullptr;
   }
@@ -650,6 +710,19 @@ std::optional<Joint> UrdfReader::MakeJoint(const JointInfo& info, const urdf::Mo
     CheckJointLimits(builder_, joint.name, joint.type, limits, At(limit_element),
                      &result_.diagnostics);
   }
+  if (const TiXmlElement* safety = info.element->FirstChildElement("safety_controller");
+      safety != nullptr && joint.type != JointType::kFixed) {
+    JointLimits& limits = joint.limits;
+    const std::string owner = "joint " + Quoted(joint.name);
+    limits.has_safety_controller = true;
+    limits.safety_where = At(safety);
+    limits.has_soft_lower = safety->Attribute("soft_lower_limit") != nullptr;
+    limits.has_soft_upper = safety->Attribute("soft_upper_limit") != nullptr;
+    Numbers(safety, "soft_lower_limit", 1, false, owner, &limits.soft_lower);
+    Numbers(safety, "soft_upper_limit", 1, false, owner, &limits.soft_upper);
+    Numbers(safety, "k_position", 1, false, owner, &limits.k_position);
+    Numbers(safety, "k_velocity", 1, true, owner, &limits.k_velocity);
+  }
   return joint;
 }
 
@@ -657,13 +730,17 @@ std::optional<Joint> UrdfReader::MakeJoint(const JointInfo& info, const urdf::Mo
 
 LoadResult<RobotModel> RobotModel::FromUrdfString(const std::string& xml,
                                                   const std::string& file_name,
-                                                  const ActiveJointSelection& selection) {
-  UrdfReader reader(xml, file_name, selection);
+                                                  const ActiveJointSelection& selection,
+                                                  const PackageSearch* packages) {
+  const PackageSearch environment =
+      packages == nullptr ? PackageSearch::FromEnvironment() : PackageSearch();
+  UrdfReader reader(xml, file_name, selection, packages == nullptr ? environment : *packages);
   return reader.Read();
 }
 
 LoadResult<RobotModel> RobotModel::FromUrdfFile(const std::string& path,
-                                                const ActiveJointSelection& selection) {
+                                                const ActiveJointSelection& selection,
+                                                const PackageSearch* packages) {
   std::ifstream in(path, std::ios::binary);
   std::error_code error;
   if (!in || std::filesystem::is_directory(path, error)) {
@@ -680,7 +757,7 @@ LoadResult<RobotModel> RobotModel::FromUrdfFile(const std::string& path,
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return FromUrdfString(text.str(), path, selection);
+  return FromUrdfString(text.str(), path, selection, packages);
 }
 
 }  // namespace ccert::model

@@ -130,6 +130,12 @@ std::optional<ControlSettings> CaseLoader::ReadControl(const Value& value) {
       if (*number <= 0.0) {
         Error(*dt, "control.dt must be > 0 [s], got " + model::FormatShortest(*number));
         ok = false;
+      } else if (*number < 1e-5 || *number > 0.1) {
+        // Plausibility, not validity: robot controllers run between 10 kHz and 10 Hz.
+        source_.Warning(dt->mark, "control.dt is " + model::FormatShortest(*number) +
+                                      " [s], outside 1e-05 to 0.1 s (10 kHz to 10 Hz, the "
+                                      "periods of robot controllers)" +
+                                      (*number >= 0.5 ? "; milliseconds? the unit is [s]" : ""));
       }
       out.dt = *number;
     } else {
@@ -203,6 +209,7 @@ void CaseLoader::Hash(Case* out) {
   std::uint64_t hash = Fnv1a64(source_.text());
   std::vector<std::string> files;
   if (!out->robot_source.urdf_path.empty()) files.push_back(out->robot_source.urdf_path);
+  if (!out->joint_limits_file.empty()) files.push_back(out->joint_limits_file);
   for (const model::Link& link : out->robot.links())
     for (const model::CollisionElement& element : link.collisions)
       if (element.shape.kind == model::ShapeKind::kMesh) files.push_back(element.shape.mesh_path);

@@ -5,6 +5,7 @@
 // not depend on the compiler (constraint_set.cc) beyond CompileConstraints.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <set>
@@ -26,6 +27,9 @@ namespace ccert::constraints::internal {
 struct Bound {
   double min = 0.0;
   double max = 0.0;
+  bool unlimited = false;  // no limit: a continuous joint's position from the description
+  bool soft = false;       // the description's <safety_controller> soft limits
+  bool written = false;    // numbers written in the case file (checked for plausibility)
 };
 
 enum class LimitKind { kPosition, kVelocity, kAcceleration, kJerk };
@@ -60,8 +64,9 @@ bool Store(std::optional<T> read, T* target) {
 // Reads one case file into a Case, collecting every diagnostic in the source's list.
 class CaseLoader {
  public:
-  CaseLoader(const YamlSource& source, std::filesystem::path base_dir)
-      : source_(source), base_dir_(std::move(base_dir)) {}
+  CaseLoader(const YamlSource& source, std::filesystem::path base_dir,
+             model::PackageSearch packages)
+      : source_(source), base_dir_(std::move(base_dir)), packages_(std::move(packages)) {}
 
   std::optional<Case> Load(const YAML::Node& root);
 
@@ -98,10 +103,23 @@ class CaseLoader {
   bool ReadHalfSpace(const MapReader& map, model::Shape* shape);
   bool ReadMeshShape(const MapReader& map, bool ok, model::CollisionElement* out);
   bool ReadLimits(const Value& value, Case* out);
+  // Limits by kind and active joint from `limits.from` (a joint_limits.yaml), falling back
+  // for position and velocity to the robot description (as MoveIt does); nullopt where
+  // neither gives one, nullopt overall when the file does not read.
+  using FileBounds = std::vector<std::optional<Bound>>;
+  std::optional<std::array<FileBounds, 4>> ReadLimitsFile(const Value& from, Case* out);
+  // `fallback` (from limits.from, or null) gives the joints a per-joint mapping leaves out.
   std::optional<std::vector<Bound>> ReadLimitKind(const Value& value, LimitKind kind,
-                                                  const model::RobotModel& robot);
-  std::optional<Bound> ReadBound(const Value& value, LimitKind kind, const std::string& joint,
-                                 const model::JointLimits* description);
+                                                  const model::RobotModel& robot,
+                                                  const FileBounds* fallback);
+  std::optional<Bound> ReadBound(const Value& value, LimitKind kind, const model::Joint& joint);
+  // The description's own limit of `kind` (position, velocity) for `joint`, if any.
+  std::optional<Bound> DescriptionBound(LimitKind kind, const model::Joint& joint) const;
+  void WarnUnlimited(const Value& at, const std::string& joint) const;
+  // Plausibility warnings (never errors) on limits written in the case file: more than 10
+  // times the description's (degrees?), a revolute range beyond a full turn.
+  void CheckPlausible(const Value& entry, LimitKind kind, const model::RobotModel& robot,
+                      const std::vector<Bound>& bounds) const;
   bool ReadEnvironment(const Value& value, Case* out);
   bool ReadParams(const Value& value, Case* out);
   void FillGeometry(Case* out);
@@ -130,7 +148,8 @@ class CaseLoader {
 
   const YamlSource& source_;
   std::filesystem::path base_dir_;
-  bool environment_ok_ = true;  // false: obstacles are missing, so are their pairs
+  model::PackageSearch packages_;  // for package:// URIs
+  bool environment_ok_ = true;     // false: obstacles are missing, so are their pairs
                                 // The limits were read (initial values are checked against them).
   bool limits_ok_ = false;
 };

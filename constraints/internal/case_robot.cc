@@ -399,7 +399,17 @@ bool CaseLoader::ReadRobot(const Value& value, Case* out) {
   auto path = ReadString(source_, *urdf);
   if (!path || !ok) return false;
   source.urdf = *path;
-  source.urdf_path = Resolve(*path);
+  if (model::IsPackageUri(*path)) {
+    std::string why;
+    std::optional<std::string> resolved = model::ResolvePackageUri(*path, packages_, &why);
+    if (!resolved) {
+      Error(*urdf, "robot.urdf: " + why);
+      return false;
+    }
+    source.urdf_path = *resolved;
+  } else {
+    source.urdf_path = Resolve(*path);
+  }
   std::error_code error;
   if (!fs::is_regular_file(source.urdf_path, error)) {
     Error(*urdf, "robot.urdf: cannot read URDF file '" + *path + "' (looked for " +
@@ -407,7 +417,7 @@ bool CaseLoader::ReadRobot(const Value& value, Case* out) {
     return false;
   }
   model::LoadResult<model::RobotModel> robot =
-      model::RobotModel::FromUrdfFile(source.urdf_path, selection);
+      model::RobotModel::FromUrdfFile(source.urdf_path, selection, &packages_);
   source_.diagnostics()->Append(robot.diagnostics);
   if (!robot.ok()) return false;
   out->robot = std::move(*robot.value);

@@ -17,8 +17,11 @@ std::string ChildPath(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
-// The root mapping has the empty path; messages call it "the case file".
-std::string Display(const std::string& path) { return path.empty() ? "the case file" : path; }
+// The root mapping has the empty path; messages call it by the source's root name ("the
+// case file").
+std::string Display(const YamlSource& source, const std::string& path) {
+  return path.empty() ? source.root_name() : path;
+}
 
 bool IsPlain(const YAML::Node& node) { return node.Tag() == "?"; }
 
@@ -100,6 +103,14 @@ void YamlSource::Error(const model::SourceLocation& where, const std::string& me
   diagnostics_->Error(where, message, model::LineOfText(text_, where.line));
 }
 
+void YamlSource::Warning(const YAML::Mark& mark, const std::string& message) const {
+  Warning(Where(mark), message);
+}
+
+void YamlSource::Warning(const model::SourceLocation& where, const std::string& message) const {
+  diagnostics_->Warning(where, message, model::LineOfText(text_, where.line));
+}
+
 std::string DescribeNode(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
   if (node.IsMap()) return "a mapping";
@@ -124,7 +135,7 @@ MapReader::MapReader(const YamlSource& source, const Value& value,
                      std::initializer_list<std::string_view> allowed_keys)
     : source_(source), self_(value) {
   if (!value.node.IsMap()) {
-    source.Error(value.mark, Display(value.path) + " must be a mapping with keys " +
+    source.Error(value.mark, Display(source, value.path) + " must be a mapping with keys " +
                                  Join(allowed_keys) + ", got " + DescribeNode(value.node));
     return;
   }
@@ -134,19 +145,19 @@ MapReader::MapReader(const YamlSource& source, const Value& value,
     const YAML::Node key = it->first;
     if (!key.IsScalar()) {
       source.Error(MarkOr(key, value.mark),
-                   Display(value.path) + ": keys must be names, got " + DescribeNode(key));
+                   Display(source, value.path) + ": keys must be names, got " + DescribeNode(key));
       continue;
     }
     const std::string name = key.Scalar();
     bool allowed = false;
     for (std::string_view k : allowed_keys) allowed = allowed || k == name;
     if (!allowed) {
-      source.Error(key.Mark(), "unknown key '" + name + "' in " + Display(value.path) +
+      source.Error(key.Mark(), "unknown key '" + name + "' in " + Display(source, value.path) +
                                    "; expected one of: " + Join(allowed_keys));
       continue;
     }
     if (!seen.insert(name).second) {
-      source.Error(key.Mark(), "duplicate key '" + name + "' in " + Display(value.path));
+      source.Error(key.Mark(), "duplicate key '" + name + "' in " + Display(source, value.path));
       continue;
     }
     entries_.push_back(
@@ -165,8 +176,8 @@ std::optional<Value> MapReader::Optional(std::string_view key) const {
 std::optional<Value> MapReader::Required(std::string_view key) const {
   std::optional<Value> value = Optional(key);
   if (!value && ok_) {
-    source_.Error(self_.mark,
-                  Display(self_.path) + ": missing required key '" + std::string(key) + "'");
+    source_.Error(self_.mark, Display(source_, self_.path) + ": missing required key '" +
+                                  std::string(key) + "'");
   }
   return value;
 }
@@ -266,6 +277,16 @@ std::optional<std::vector<double>> ReadNumbers(const YamlSource& source, const V
   }
   if (!ok) return std::nullopt;
   return out;
+}
+
+std::optional<bool> ReadBool(const YamlSource& source, const Value& value) {
+  if (value.node.IsScalar() && IsPlain(value.node)) {
+    const std::string& text = value.node.Scalar();
+    if (text == "true" || text == "True" || text == "TRUE") return true;
+    if (text == "false" || text == "False" || text == "FALSE") return false;
+  }
+  source.Error(value.mark, value.path + " must be true or false, got " + DescribeNode(value.node));
+  return std::nullopt;
 }
 
 std::optional<std::string> ReadString(const YamlSource& source, const Value& value) {

@@ -26,6 +26,9 @@ class YamlSource {
 
   const std::string& text() const { return text_; }
   const std::string& file() const { return file_; }
+  // What messages call the top level (its path is empty): "the case file" unless set.
+  const std::string& root_name() const { return root_name_; }
+  void set_root_name(std::string name) { root_name_ = std::move(name); }
   model::Diagnostics* diagnostics() const { return diagnostics_; }
 
   // Parses the whole text. On a syntax error, adds one diagnostic at the parser's position
@@ -36,11 +39,14 @@ class YamlSource {
   model::SourceLocation Where(const YAML::Mark& mark) const;
   void Error(const YAML::Mark& mark, const std::string& message) const;
   void Error(const model::SourceLocation& where, const std::string& message) const;
+  void Warning(const YAML::Mark& mark, const std::string& message) const;
+  void Warning(const model::SourceLocation& where, const std::string& message) const;
 
  private:
   std::string text_;
   std::string file_;
   model::Diagnostics* diagnostics_;
+  std::string root_name_ = "the case file";
 };
 
 // A node with its dotted path in the document (`control.dt`, `initial.q[2]`) and the mark
@@ -98,6 +104,8 @@ bool ReadNumberTo(const YamlSource& source, const std::optional<Value>& value, d
 // A sequence of `size` numbers (any size when size < 0).
 std::optional<std::vector<double>> ReadNumbers(const YamlSource& source, const Value& value,
                                                int size, const std::string& size_reason = {});
+// true or false (also True, TRUE, False, FALSE: YAML 1.2's core schema), as a plain scalar.
+std::optional<bool> ReadBool(const YamlSource& source, const Value& value);
 // A non-empty scalar string.
 std::optional<std::string> ReadString(const YamlSource& source, const Value& value);
 // A sequence of non-empty strings.

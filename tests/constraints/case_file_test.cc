@@ -505,7 +505,7 @@ TEST(CaseFileDiagnostics, RejectsAnInvertedPositionRange) {
 TEST(CaseFileDiagnostics, RejectsAScalarPositionLimit) {
   EXPECT_EQ(
       ErrorsOf(Mutate({{"  position: {min: -1, max: 1}\n", "  position: 1\n"}})),
-      R"diag(case.yaml:29:13: error: limits.position must be {min, max} [rad] or from_urdf, got '1'
+      R"diag(case.yaml:29:13: error: limits.position must be {min, max} [rad], from_urdf or from_urdf_soft, got '1'
       position: 1
                 ^
 )diag");

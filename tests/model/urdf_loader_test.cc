@@ -312,12 +312,116 @@ TEST(UrdfLoader, ReportsAMeshFileThatDoesNotExist) {
             "                    ^\n");
 }
 
-TEST(UrdfLoader, ReportsPackageUris) {
-  EXPECT_EQ(Errors(OneCollision("", R"(<mesh filename="package://robot/m.stl"/>)")),
-            "robot.urdf:5:17: error: collision of link 'a': mesh URI 'package://robot/m.stl' is "
-            "not supported; give a path relative to the URDF file\n"
+TEST(UrdfLoader, ReportsOtherUris) {
+  EXPECT_EQ(Errors(OneCollision("", R"(<mesh filename="http://robot/m.stl"/>)")),
+            "robot.urdf:5:17: error: collision of link 'a': mesh URI 'http://robot/m.stl' is "
+            "not supported; give a path relative to the URDF file, a file:// or a package:// "
+            "URI\n"
+            "          <geometry><mesh filename=\"http://robot/m.stl\"/></geometry>\n"
+            "                    ^\n");
+}
+
+// A fake ROS tree: ros/ws/src/fake_description (a workspace, nested one level) and
+// ros/install/share/fake_support (an ament prefix), each with package.xml and a mesh.
+PackageSearch Workspace() {
+  PackageSearch search;
+  search.option_dirs = {kTestData + "ros/ws"};
+  search.ament_prefix_path = {kTestData + "ros/install"};
+  return search;
+}
+
+TEST(PackageUri, ResolvesMeshesInAWorkspaceAndAnAmentPrefix) {
+  const PackageSearch search = Workspace();
+  for (const char* name : {"fake_description", "fake_support"}) {
+    const std::string package = name;
+    const std::string xml =
+        OneCollision("", "<mesh filename=\"package://" + package + "/meshes/box.stl\"/>");
+    const LoadResult<RobotModel> result =
+        RobotModel::FromUrdfString(xml, "robot.urdf", {}, &search);
+    ASSERT_TRUE(result.ok()) << result.diagnostics.Format();
+    const std::string expected = package == "fake_description"
+                                     ? kTestData + "ros/ws/src/fake_description/meshes/box.stl"
+                                     : kTestData + "ros/install/share/fake_support/meshes/box.stl";
+    EXPECT_EQ(result.value->links()[0].collisions[0].shape.mesh_path,
+              std::filesystem::path(expected).lexically_normal().string());
+  }
+}
+
+TEST(PackageUri, FindsAPackageDirectoryNamedOnThePathItself) {
+  PackageSearch search;
+  search.ros_package_path = {kTestData + "ros/ws/src/fake_description"};
+  EXPECT_EQ(
+      FindPackage("fake_description", search),
+      std::filesystem::path(kTestData + "ros/ws/src/fake_description").lexically_normal().string());
+  EXPECT_EQ(FindPackage("other", search), std::nullopt);
+}
+
+TEST(PackageUri, NamesThePackageAndEverySearchedDirectoryWhenNotFound) {
+  PackageSearch search;
+  search.option_dirs = {"/nonexistent/ws"};
+  search.ament_prefix_path = {"/nonexistent/install"};
+  const std::string xml = OneCollision("", R"(<mesh filename="package://robot/m.stl"/>)");
+  const LoadResult<RobotModel> result = RobotModel::FromUrdfString(xml, "robot.urdf", {}, &search);
+  EXPECT_FALSE(result.ok());
+  EXPECT_EQ(result.diagnostics.Format(),
+            "robot.urdf:5:17: error: collision of link 'a': mesh package 'robot' of "
+            "'package://robot/m.stl' not found; searched: --package-path /nonexistent/ws, "
+            "AMENT_PREFIX_PATH /nonexistent/install/share\n"
             "          <geometry><mesh filename=\"package://robot/m.stl\"/></geometry>\n"
             "                    ^\n");
+  const PackageSearch nothing;
+  EXPECT_EQ(RobotModel::FromUrdfString(xml, "robot.urdf", {}, &nothing).diagnostics.Format(),
+            "robot.urdf:5:17: error: collision of link 'a': mesh package 'robot' of "
+            "'package://robot/m.stl' not found; searched: nothing (set ROS_PACKAGE_PATH or "
+            "AMENT_PREFIX_PATH, or pass --package-path DIR)\n"
+            "          <geometry><mesh filename=\"package://robot/m.stl\"/></geometry>\n"
+            "                    ^\n");
+}
+
+TEST(Xacro, RejectsAFileNamedXacro) {
+  const LoadResult<RobotModel> result = RobotModel::FromUrdfFile(kTestData + "arm.urdf.xacro");
+  EXPECT_FALSE(result.ok());
+  EXPECT_EQ(result.diagnostics.Format(),
+            kTestData +
+                "arm.urdf.xacro:1:1: error: the file name ends in .xacro: this is a xacro file, "
+                "not a URDF; run xacro first: xacro in.urdf.xacro > out.urdf\n"
+                "    <?xml version=\"1.0\"?>\n"
+                "    ^\n");
+}
+
+TEST(Xacro, RejectsTheXacroNamespaceAndExpressionsInAUrdf) {
+  EXPECT_EQ(Errors("<?xml version=\"1.0\"?>\n<robot name=\"r\" "
+                   "xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n</robot>\n"),
+            "robot.urdf:2:17: error: xmlns:xacro: this is a xacro file, not a URDF; run xacro "
+            "first: xacro in.urdf.xacro > out.urdf\n"
+            "    <robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n"
+            "                    ^\n");
+  EXPECT_EQ(
+      Errors(TwoLinks("revolute", "0 0 1", R"(lower="${-pi}" upper="1" velocity="1" effort="1")")),
+      "robot.urdf:9:19: error: a xacro expression '${...}': this is a xacro file, not a "
+      "URDF; run xacro first: xacro in.urdf.xacro > out.urdf\n"
+      "        <limit lower=\"${-pi}\" upper=\"1\" velocity=\"1\" effort=\"1\"/>\n"
+      "                      ^\n");
+  // In a comment, ${...} is only text.
+  const LoadResult<RobotModel> commented = RobotModel::FromUrdfString(
+      Robot("  <!-- generated from ${name}.xacro -->\n  <link name=\"a\"/>\n"), "robot.urdf");
+  EXPECT_TRUE(commented.ok()) << commented.diagnostics.Format();
+}
+
+TEST(SafetyController, ReadsTheSoftLimits) {
+  std::string xml = TwoLinks();
+  xml.replace(xml.find("  </joint>"), 0,
+              "    <safety_controller soft_lower_limit=\"-0.9\" soft_upper_limit=\"0.8\" "
+              "k_position=\"100\" k_velocity=\"40\"/>\n");
+  const LoadResult<RobotModel> result = RobotModel::FromUrdfString(xml, "robot.urdf");
+  ASSERT_TRUE(result.ok()) << result.diagnostics.Format();
+  const JointLimits& limits = result.value->joints()[0].limits;
+  EXPECT_TRUE(limits.has_safety_controller && limits.has_soft_lower && limits.has_soft_upper);
+  EXPECT_EQ(limits.soft_lower, -0.9);
+  EXPECT_EQ(limits.soft_upper, 0.8);
+  EXPECT_EQ(limits.k_position, 100.0);
+  EXPECT_EQ(limits.k_velocity, 40.0);
+  EXPECT_EQ(limits.safety_where.line, 10);
 }
 
 TEST(UrdfLoader, ReportsAnUnsupportedGeometryAndABadCapsule) {

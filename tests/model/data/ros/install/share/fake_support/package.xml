@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>fake_support</name>
+  <version>0.1.0</version>
+  <description>Test fixture of ccert: a package installed in an ament prefix</description>
+  <maintainer email="ccert@example.org">ccert</maintainer>
+  <license>Apache-2.0</license>
+</package>
