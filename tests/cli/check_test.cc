@@ -178,6 +178,25 @@ TEST_F(Check, InvalidOptionsAreAUsageError) {
   EXPECT_EQ(err_.str(), "ccert check: error: max_k must be between 1 and 8, got 0\n");
 }
 
+// The warnings of a valid case are printed before its analysis, never dropped (issue 16).
+TEST_F(Check, PrintsTheWarningsOfAValidCase) {
+  const std::string data = std::string(CCERT_SOURCE_DIR) + "/tests/constraints/data";
+  CheckCommand command;
+  command.case_path = data + "/ros_continuous.yaml";
+  command.package_path = {data + "/ros_ws"};
+  command.progress = false;
+  command.analysis.time_budget_s = 30;
+  EXPECT_EQ(RunCheck(command, out_, err_), analyzer::kExitCertified) << err_.str();
+  EXPECT_EQ(err_.str(), command.case_path +
+                            ":13:9: warning: limits.from: joint 'joint3' is continuous: the robot "
+                            "description gives it no position limit, so it has none here (ccert "
+                            "does not invent one; q_min/q_max, F_P and f_P cannot be used on it: "
+                            "give limits.position {min, max} for it to bound it)\n"
+                            "      from: joint_limits.yaml\n"
+                            "            ^\n");
+  EXPECT_NE(out_.str().find("case mini_continuous ("), std::string::npos) << out_.str();
+}
+
 TEST_F(Check, AMissingCaseFileExitsWithTwo) {
   CheckCommand command;
   command.case_path = "/nonexistent/case.yaml";

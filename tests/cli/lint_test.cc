@@ -186,6 +186,38 @@ tests/constraints/data/bad_broken_urdf.yaml: 1 error
 )out");
 }
 
+// Issue 16: package:// through --package-path (repeatable; it never takes CASE) and the
+// environment, and a package found nowhere.
+TEST(Lint, ResolvesPackageUrisThroughPackagePathOptionsAndTheEnvironment) {
+  unsetenv("ROS_PACKAGE_PATH");
+  unsetenv("AMENT_PREFIX_PATH");
+  const std::string ros_case = "tests/constraints/data/ros_case.yaml";
+  const RunResult one = RunCcert("lint --package-path tests/constraints/data/ros_ws " + ros_case);
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(one.err, "");
+  EXPECT_NE(one.out.find("robot mini from package://mini_description/urdf/mini.urdf\n"),
+            std::string::npos)
+      << one.out;
+  const RunResult two = RunCcert(
+      "lint --package-path /nonexistent --package-path tests/constraints/data/ros_ws " + ros_case);
+  EXPECT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(two.out, one.out);
+  setenv("ROS_PACKAGE_PATH", "tests/constraints/data/ros_ws", 1);
+  const RunResult from_environment = RunCcert("lint " + ros_case);
+  unsetenv("ROS_PACKAGE_PATH");
+  EXPECT_EQ(from_environment.exit_code, 0) << from_environment.err;
+  const RunResult missing = RunCcert("lint " + ros_case);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.err,
+            ros_case +
+                ":6:9: error: robot.urdf: package 'mini_description' of "
+                "'package://mini_description/urdf/mini.urdf' not found; searched: nothing (set "
+                "ROS_PACKAGE_PATH or AMENT_PREFIX_PATH, or pass --package-path DIR)\n"
+                "      urdf: package://mini_description/urdf/mini.urdf\n"
+                "            ^\n" +
+                ros_case + ": 1 error\n");
+}
+
 TEST(Lint, ReportsAMissingCaseFileWithExitCode2) {
   const RunResult result = RunCcert("lint cases/no_such_case.yaml");
   EXPECT_EQ(result.exit_code, 2);
