@@ -1,5 +1,7 @@
 // `initial:` (the initial e-state box, checked against the limits) and `asb:` (the
 // Alternative Safe Behaviour and the F_C damper) of a case file.
+#include <cmath>
+
 #include "constraints/internal/case_loader.h"
 
 namespace ccert::constraints::internal {
@@ -72,7 +74,56 @@ bool CaseLoader::ReadInitial(const Value& value, Case* out) {
   ok = read("q", &initial.q_min, &initial.q_max, true, LimitKind::kPosition) && ok;
   ok = read("qd", &initial.qd_min, &initial.qd_max, false, LimitKind::kVelocity) && ok;
   ok = read("qdd", &initial.qdd_min, &initial.qdd_max, false, LimitKind::kAcceleration) && ok;
+  if (ok && limits_ok_) WarnInevitableViolation(map, *out);
   return ok;
+}
+
+namespace {
+
+// The least distance a joint moving at v > 0 travels before it stands still in the discrete
+// model (q(k+1) = q(k) + u δt, u = q̇(k+1), |u − q̇(k)| <= a δt): the steps
+// v − a δt, v − 2 a δt, … while they are positive [rad].
+double DiscreteBrakingDistance(double v, double a, double dt) {
+  const double step = a * dt;
+  const double m = std::ceil(v / step) - 1.0;  // the positive steps
+  if (!(m > 0.0)) return 0.0;
+  return dt * (m * v - step * m * (m + 1.0) / 2.0);
+}
+
+}  // namespace
+
+void CaseLoader::WarnInevitableViolation(const MapReader& initial, const Case& c) const {
+  const std::optional<Value> qd = initial.Optional("qd");
+  if (!qd || !(c.control.dt > 0.0)) return;
+  const InitialSet& x = c.initial;
+  for (int i = 0; i < c.robot.num_dofs(); ++i) {
+    const JointParameters& p = c.schema.joint_limits[static_cast<size_t>(i)];
+    if (!p.has_position || !p.has_acceleration) continue;
+    // The worst corner of the box towards each limit.
+    struct Side {
+      double sign;  // +1 towards q_max, −1 towards q_min
+      double v, room, a, q, limit;
+      const char* name;
+    };
+    const Side sides[] = {
+        {1.0, x.qd_max[i], p.q_max - x.q_max[i], -p.qdd_min, x.q_max[i], p.q_max, "q_max"},
+        {-1.0, -x.qd_min[i], x.q_min[i] - p.q_min, p.qdd_max, x.q_min[i], p.q_min, "q_min"}};
+    for (const Side& side : sides) {
+      if (!(side.v > 0.0) || !(side.a > 0.0)) continue;
+      const double needs = DiscreteBrakingDistance(side.v, side.a, c.control.dt);
+      if (needs <= side.room) continue;
+      source_.Warning(qd->mark, "initial: joint " +
+                                    Quoted(c.schema.joint_names[static_cast<size_t>(i)]) +
+                                    " cannot stop before its position limit from q̇ = " +
+                                    model::FormatShortest(side.sign * side.v) +
+                                    " [rad/s]: braking at " + model::FormatShortest(side.a) +
+                                    " [rad/s²] it needs " + model::FormatNineDigits(needs) +
+                                    " [rad], it has " + model::FormatNineDigits(side.room) +
+                                    " [rad] (q = " + model::FormatShortest(side.q) + ", " +
+                                    side.name + " = " + model::FormatShortest(side.limit) +
+                                    "): every run from there violates the limit");
+    }
+  }
 }
 
 std::optional<DamperParameters> CaseLoader::ReadDamper(const Value& value) {

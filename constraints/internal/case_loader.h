@@ -142,6 +142,10 @@ class CaseLoader {
   bool ReadBuiltinParams(const MapReader& map, const Value& builtin, const Builtin& info,
                          const Case& c, ConstraintSpec* spec);
   bool ReadInitial(const Value& value, Case* out);
+  // A warning for each joint whose initial box holds a state that cannot stop before its
+  // position limit (the discrete braking distance, F_A's deceleration): an inevitable
+  // violation, explained in numbers.
+  void WarnInevitableViolation(const MapReader& initial, const Case& c) const;
   std::optional<AsbSettings> ReadAsb(const Value& value);
   std::optional<DamperParameters> ReadDamper(const Value& value);
   void Hash(Case* out);

@@ -278,6 +278,22 @@ TEST(Plausibility, WarnsOfAControlPeriodOutsideTenMicrosecondsToATenthOfASecond)
                 kCase + ":12:13: ");
 }
 
+TEST(Plausibility, ExplainsAnInitialStateThatCannotStopBeforeItsLimit) {
+  std::string text =
+      RosCase("limits:\n  from: joint_limits.yaml\n  position: {joint1: from_urdf_soft}\n");
+  text.replace(text.find("  q: [0, 0]\n"), 12, "  q: [0, 1.4]\n  qd: [0, 2.0]\n");
+  model::LoadResult<Case> result = Load(text);
+  ASSERT_TRUE(result.ok()) << result.diagnostics.Format();
+  // 2 rad/s braking at 7.5 rad/s² in steps of 1 ms: δt Σ (2 − k·0.0075) over k = 1…266.
+  EXPECT_EQ(result.diagnostics.Format(),
+            kCase +
+                ":22:7: warning: initial: joint 'joint2' cannot stop before its position limit "
+                "from q̇ = 2 [rad/s]: braking at 7.5 [rad/s²] it needs 0.2656675 [rad], it has "
+                "0.1 [rad] (q = 1.4, q_max = 1.5): every run from there violates the limit\n"
+                "      qd: [0, 2.0]\n"
+                "          ^\n");
+}
+
 TEST(PackageUri, ResolvesTheRobotThroughRosPackagePath) {
   ASSERT_EQ(setenv("ROS_PACKAGE_PATH", (kData + "/ros_ws").c_str(), 1), 0);
   model::LoadResult<Case> result =
