@@ -14,6 +14,8 @@
 #include "analyzer/check.h"
 #include "cli/commands.h"
 #include "constraints/case_file.h"
+#include "reports/github_annotations.h"
+#include "reports/json_report.h"
 
 namespace ccert::cli {
 namespace {
@@ -123,6 +125,8 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
       command.case_path, constraints::CaseLoadOptions{command.package_path});
   // Errors, and the warnings and notes of a valid case (never dropped silently).
   err << TerminalSafe(loaded.diagnostics.Format());
+  const bool annotate = GithubAnnotationsOn(command.annotations);
+  if (annotate) out << DiagnosticAnnotations(loaded.diagnostics);
   if (!loaded.ok()) return analyzer::kExitBadInput;
   const bool progress = command.progress.value_or(isatty(2) != 0);
   analyzer::ProgressSink sink;
@@ -137,6 +141,7 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
   const bool write = !command.report_dir.empty();
   if (write && result.has_certificate()) report.certificate_file = reports::kCertificateFileName;
   out << TerminalSafe(analyzer::FormatCheckSummary(report));
+  if (annotate) out << reports::RenderGithubAnnotations(reports::FormatJsonReport(report));
   if (write) {
     const std::string certificate =
         report.certificate_file.empty() ? "" : analyzer::FormatCertificateFile(result.certificate);

@@ -13,6 +13,7 @@
 
 #include "analyzer/analysis.h"
 #include "analyzer/verdict.h"
+#include "model/diagnostics.h"
 #include "reports/report_writer.h"
 
 namespace ccert::cli {
@@ -36,6 +37,9 @@ struct CheckCommand {
   /// --package-path: directories searched first for package:// URIs (then ROS_PACKAGE_PATH
   /// and AMENT_PREFIX_PATH).
   std::vector<std::string> package_path;
+  /// --annotations: "github" prints GitHub Actions workflow commands (annotations) for the
+  /// findings on stdout, "none" does not, "auto" (the default) does when GITHUB_ACTIONS=true.
+  std::string annotations = "auto";
 
   /// incompatible, asb_required, invalid, inconclusive: every verdict that is not certified.
   static std::vector<analyzer::Verdict> DefaultFailOn();
@@ -64,7 +68,16 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err);
 /// `ccert lint CASE`: loads and validates the case; valid: prints the normalised problem
 /// (analyzer/lint.h) and returns 0; otherwise every diagnostic on `err` and 2.
 int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err,
-            const std::vector<std::string>& package_path = {});
+            const std::vector<std::string>& package_path = {},
+            const std::string& annotations = "auto");
+
+/// Whether --annotations `choice` ("github", "none", "auto") prints GitHub annotations: "auto"
+/// reads GITHUB_ACTIONS (set to "true" on GitHub's runners).
+bool GithubAnnotationsOn(const std::string& choice);
+
+/// One GitHub annotation per diagnostic (error, warning, notice for a note), at most
+/// model::kMaxDiagnosticsShown of them.
+std::string DiagnosticAnnotations(const model::Diagnostics& diagnostics);
 
 /// `ccert verify-cert CASE CERTIFICATE` (analyzer/verify_cert.h): 0 valid and covering the
 /// case, 1 invalid, 2 bad input, 3 valid but partial.

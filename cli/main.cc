@@ -42,6 +42,13 @@ int Run(int argc, char** argv) {
   lint->add_option("--package-path", lint_package_path, package_path_help)
       ->type_size(1)
       ->allow_extra_args(false);
+  const char* annotations_help =
+      "GitHub Actions annotations of the findings on stdout: github, none, or auto (github when "
+      "GITHUB_ACTIONS=true)";
+  std::string lint_annotations = "auto";
+  lint->add_option("--annotations", lint_annotations, annotations_help)
+      ->check(CLI::IsMember({"auto", "github", "none"}))
+      ->capture_default_str();
 
   ccert::cli::CheckCommand check_options;
   CLI::App* check = app.add_subcommand(
@@ -50,6 +57,9 @@ int Run(int argc, char** argv) {
   check->add_option("--package-path", check_options.package_path, package_path_help)
       ->type_size(1)
       ->allow_extra_args(false);
+  check->add_option("--annotations", check_options.annotations, annotations_help)
+      ->check(CLI::IsMember({"auto", "github", "none"}))
+      ->capture_default_str();
   CLI::Option* report_dir =
       check->add_option("--report-dir", check_options.report_dir,
                         "directory for the report files (created if missing): report.json, "
@@ -103,7 +113,8 @@ int Run(int argc, char** argv) {
     return code == 0 ? 0 : kUsageError;
   }
   if (lint->parsed())
-    return ccert::cli::RunLint(lint_case, std::cout, std::cerr, lint_package_path);
+    return ccert::cli::RunLint(lint_case, std::cout, std::cerr, lint_package_path,
+                               lint_annotations);
   if (verify->parsed()) {
     return ccert::cli::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr,
                                      verify_package_path);

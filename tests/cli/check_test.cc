@@ -212,6 +212,31 @@ TEST_F(Check, EveryFileNamesTheRunAndSourceDateEpochMakesItReproducible) {
       << err_.str();
 }
 
+TEST_F(Check, GithubAnnotationsFollowTheOptionAndGithubActions) {
+  const ScopedEnv ci("GITHUB_ACTIONS", "true");
+  EXPECT_TRUE(GithubAnnotationsOn("auto"));
+  EXPECT_FALSE(GithubAnnotationsOn("none"));
+  ASSERT_EQ(Run(testing::kIncompatibleCase, {}), analyzer::kExitCertified);
+  const std::string out = out_.str();
+  EXPECT_NE(out.find("\n::error file="), std::string::npos) << out;
+  EXPECT_NE(out.find(",title=ccert%3A joint_compatibility(j0) incompatible::incompatible: "),
+            std::string::npos)
+      << out;
+  const ScopedEnv local("GITHUB_ACTIONS", nullptr);
+  EXPECT_FALSE(GithubAnnotationsOn("auto"));
+  EXPECT_TRUE(GithubAnnotationsOn("github"));
+  out_.str("");
+  ASSERT_EQ(Run(testing::kIncompatibleCase, {}), analyzer::kExitCertified);
+  EXPECT_EQ(out_.str().find("::error"), std::string::npos);
+  // Bad input: one annotation per diagnostic, at its line and column.
+  std::ostringstream lint_out, lint_err;
+  const std::string dir = FreshDir("check_command_annotations");
+  WriteText(dir + "/bad.yaml", "ccert: 1\nname: [\n");
+  EXPECT_EQ(RunLint(dir + "/bad.yaml", lint_out, lint_err, {}, "github"), analyzer::kExitBadInput);
+  EXPECT_EQ(lint_out.str().rfind("::error file=" + dir + "/bad.yaml,line=", 0), 0u)
+      << lint_out.str();
+}
+
 TEST(TerminalSafe, EscapesControlCharactersButNewlinesAndTabs) {
   EXPECT_EQ(TerminalSafe("joint \x1b[31mred\x1b[0m\r\b\x7f\n\tok \xc3\xa4"),
             "joint \\x1b[31mred\\x1b[0m\\x0d\\x08\\x7f\n\tok \xc3\xa4");
