@@ -30,6 +30,22 @@ std::vector<std::string_view> SplitCommas(std::string_view list) {
   }
 }
 
+// Where the reports went: "reports in DIR: report.json, …", or that none were written.
+std::string ClosingLine(const analyzer::CheckReport& report, const CheckCommand& command) {
+  if (command.report_dir.empty())
+    return "no report written (--report-dir DIR writes report.json, report.md, report.html, "
+           "junit.xml)";
+  std::string files;
+  for (reports::ReportFormat f : command.formats)
+    files += std::string(files.empty() ? "" : ", ") + reports::ReportFileName(f);
+  size_t traces = 0;
+  for (const analyzer::AnalysisReport& a : report.analyses) traces += a.witness ? 1 : 0;
+  if (traces > 0)
+    files += ", " + std::to_string(traces) + " witness trace" + (traces == 1 ? "" : "s") + " (CSV)";
+  if (!report.certificate_file.empty()) files += ", " + report.certificate_file;
+  return "reports in " + command.report_dir + ": " + files;
+}
+
 }  // namespace
 
 std::string TerminalSafe(std::string_view text) {
@@ -128,20 +144,41 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
   const bool annotate = GithubAnnotationsOn(command.annotations);
   if (annotate) out << DiagnosticAnnotations(loaded.diagnostics);
   if (!loaded.ok()) return analyzer::kExitBadInput;
-  const bool progress = command.progress.value_or(isatty(2) != 0);
+  using Verbosity = CheckCommand::Verbosity;
+  const bool quiet = command.verbosity == Verbosity::kQuiet;
+  const bool verbose = command.verbosity == Verbosity::kVerbose;
+  const bool progress = command.progress.value_or(!quiet);
+  const bool terminal = isatty(2) != 0 && !verbose;
   analyzer::ProgressSink sink;
-  if (progress)
+  if (progress && terminal) {
     sink = [&err](const std::string& line) {
       err << "\r" << TerminalSafe(line) << "\x1b[K" << std::flush;
     };
+  } else if (progress) {
+    // A log: whole lines, rate-limited unless verbose (the first after the interval).
+    auto last = std::chrono::steady_clock::now();
+    sink = [&err, last, verbose](const std::string& line) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      if (!verbose && std::chrono::duration<double>(now - last).count() < kProgressLogInterval)
+        return;
+      last = now;
+      err << "ccert: " << TerminalSafe(line) << "\n" << std::flush;
+    };
+  }
   analyzer::CheckResult result = analyzer::AnalyzeCase(*loaded.value, command.analysis, sink);
-  if (progress) err << "\r\x1b[K" << std::flush;
+  if (progress && terminal) err << "\r\x1b[K" << std::flush;
   analyzer::StampRun(started, reproducible, &result);
   analyzer::CheckReport& report = result.report;
   const bool write = !command.report_dir.empty();
   if (write && result.has_certificate()) report.certificate_file = reports::kCertificateFileName;
-  out << TerminalSafe(analyzer::FormatCheckSummary(report));
-  if (annotate) out << reports::RenderGithubAnnotations(reports::FormatJsonReport(report));
+  // The human text goes to stdout, or to stderr when stdout carries report.json.
+  std::ostream& human = command.json ? err : out;
+  std::string summary = analyzer::FormatCheckSummary(report);
+  if (quiet) summary = summary.substr(0, summary.find('\n') + 1);
+  human << TerminalSafe(summary);
+  if (command.json) out << reports::FormatJsonReport(report);
+  if (annotate && !command.json)
+    out << reports::RenderGithubAnnotations(reports::FormatJsonReport(report));
   if (write) {
     const std::string certificate =
         report.certificate_file.empty() ? "" : analyzer::FormatCertificateFile(result.certificate);
@@ -151,6 +188,7 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
       return analyzer::kExitInternalError;
     }
   }
+  if (!quiet) human << TerminalSafe(ClosingLine(report, command)) << "\n";
   const bool fails = std::find(command.fail_on.begin(), command.fail_on.end(), report.verdict) !=
                      command.fail_on.end();
   return fails ? analyzer::ExitCodeOf(report.verdict) : analyzer::kExitCertified;

@@ -32,8 +32,17 @@ struct CheckCommand {
   /// exits 0. Bad input (2) and internal errors (4) are not verdicts and always give theirs.
   std::vector<analyzer::Verdict> fail_on = DefaultFailOn();
   analyzer::AnalysisOptions analysis;
-  /// Progress lines on the error stream: only when it is a terminal (isatty(2)) if unset.
+  /// Progress on the error stream; unset: on, except with kQuiet. On a terminal (isatty(2))
+  /// one line rewritten in place; otherwise (piped, a CI log) a line at most every
+  /// kProgressLogInterval seconds, or every line with kVerbose.
   std::optional<bool> progress;
+  enum class Verbosity { kQuiet, kNormal, kVerbose };
+  /// kQuiet (--quiet): only the verdict line and errors; kVerbose (--verbose): every progress
+  /// line, each on its own line.
+  Verbosity verbosity = Verbosity::kNormal;
+  /// --json: report.json on stdout (for jq); the summary and the closing line go to stderr,
+  /// and no annotations are printed.
+  bool json = false;
   /// --package-path: directories searched first for package:// URIs (then ROS_PACKAGE_PATH
   /// and AMENT_PREFIX_PATH).
   std::vector<std::string> package_path;
@@ -44,6 +53,9 @@ struct CheckCommand {
   /// incompatible, asb_required, invalid, inconclusive: every verdict that is not certified.
   static std::vector<analyzer::Verdict> DefaultFailOn();
 };
+
+/// Seconds between progress lines when stderr is not a terminal (CI logs).
+inline constexpr double kProgressLogInterval = 10.0;
 
 /// Parses a comma-separated --format list ("json,md"); repeats are ignored, order does not
 /// matter (the formats are written in their canonical order). On an empty list or an unknown

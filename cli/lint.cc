@@ -46,6 +46,15 @@ int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err,
     return analyzer::kExitBadInput;
   }
   out << TerminalSafe(analyzer::FormatLint(*loaded.value));
+  // One closing line a CI log can grep.
+  const constraints::Case& c = *loaded.value;
+  int warnings = 0;
+  for (const model::Diagnostic& d : loaded.diagnostics.items())
+    warnings += d.severity == model::Severity::kWarning ? 1 : 0;
+  out << TerminalSafe(case_path) << ": valid: " << c.schema.num_joints() << " joint"
+      << (c.schema.num_joints() == 1 ? "" : "s") << ", " << c.constraints.num_rows()
+      << " control constraint rows, " << warnings << " warning" << (warnings == 1 ? "" : "s")
+      << "\n";
   return analyzer::kExitCertified;
 }
 

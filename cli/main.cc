@@ -57,6 +57,15 @@ int Run(int argc, char** argv) {
   check->add_option("--package-path", check_options.package_path, package_path_help)
       ->type_size(1)
       ->allow_extra_args(false);
+  bool check_quiet = false, check_verbose = false;
+  CLI::Option* quiet = check->add_flag("-q,--quiet", check_quiet,
+                                       "print only the verdict line (and errors); no progress");
+  check
+      ->add_flag("-v,--verbose", check_verbose,
+                 "every progress line on stderr, one per line (also on a terminal)")
+      ->excludes(quiet);
+  check->add_flag("--json", check_options.json,
+                  "print report.json on stdout (the summary goes to stderr)");
   check->add_option("--annotations", check_options.annotations, annotations_help)
       ->check(CLI::IsMember({"auto", "github", "none"}))
       ->capture_default_str();
@@ -126,6 +135,10 @@ int Run(int argc, char** argv) {
       std::cerr << "ccert check: error: " << error << "\n";
       return kUsageError;
     }
+    using Verbosity = ccert::cli::CheckCommand::Verbosity;
+    check_options.verbosity = check_quiet     ? Verbosity::kQuiet
+                              : check_verbose ? Verbosity::kVerbose
+                                              : Verbosity::kNormal;
     return ccert::cli::RunCheck(check_options, std::cout, std::cerr);
   }
   return kUsageError;

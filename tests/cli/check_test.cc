@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
@@ -235,6 +236,51 @@ TEST_F(Check, GithubAnnotationsFollowTheOptionAndGithubActions) {
   EXPECT_EQ(RunLint(dir + "/bad.yaml", lint_out, lint_err, {}, "github"), analyzer::kExitBadInput);
   EXPECT_EQ(lint_out.str().rfind("::error file=" + dir + "/bad.yaml,line=", 0), 0u)
       << lint_out.str();
+}
+
+TEST(CheckOutput, QuietJsonVerboseAndTheClosingLine) {
+  const std::string dir = FreshDir("check_command_output");
+  WriteText(dir + "/case.yaml", testing::kIncompatibleCase);
+  CheckCommand command;
+  command.case_path = dir + "/case.yaml";
+  command.analysis.time_budget_s = 0.5;
+  command.annotations = "none";
+  std::ostringstream out, err;
+  // Default, no report directory: the summary, then where the reports went (nowhere).
+  command.progress = false;
+  EXPECT_EQ(RunCheck(command, out, err), analyzer::kExitFinding);
+  EXPECT_NE(out.str().find("\nno report written (--report-dir DIR writes report.json"),
+            std::string::npos)
+      << out.str();
+  // --quiet: the verdict line only.
+  out.str("");
+  command.verbosity = CheckCommand::Verbosity::kQuiet;
+  command.report_dir = dir + "/reports";
+  EXPECT_EQ(RunCheck(command, out, err), analyzer::kExitFinding);
+  const std::string quiet = out.str();
+  EXPECT_EQ(std::count(quiet.begin(), quiet.end(), '\n'), 1) << quiet;
+  EXPECT_EQ(out.str().rfind("case one_joint_naive (", 0), 0u) << out.str();
+  // --json: report.json on stdout, byte for byte the file; the summary on stderr.
+  out.str("");
+  err.str("");
+  command.verbosity = CheckCommand::Verbosity::kNormal;
+  command.json = true;
+  EXPECT_EQ(RunCheck(command, out, err), analyzer::kExitFinding);
+  EXPECT_EQ(out.str(), ReadText(dir + "/reports/report.json"));
+  EXPECT_NE(err.str().find("): incompatible\n"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("reports in " + dir +
+                           "/reports: report.json, report.md, report.html, "
+                           "junit.xml, 1 witness trace (CSV)"),
+            std::string::npos)
+      << err.str();
+  // --verbose, not a terminal: every progress line on its own line.
+  err.str("");
+  command.json = false;
+  command.progress.reset();
+  command.verbosity = CheckCommand::Verbosity::kVerbose;
+  EXPECT_EQ(RunCheck(command, out, err), analyzer::kExitFinding);
+  EXPECT_NE(err.str().find("ccert: joint j0: witness search\n"), std::string::npos) << err.str();
+  EXPECT_EQ(err.str().find('\r'), std::string::npos);
 }
 
 TEST(TerminalSafe, EscapesControlCharactersButNewlinesAndTabs) {
