@@ -519,7 +519,7 @@ ObstacleValidity AnalyseObstacleValidity(const constraints::Case& loaded,
       "separating-plane bound: E(dt) = k*Omega*dt + A*dt^2/2 per element (tipping of the "
       "element's extent at the bounded angular speed Omega, by branch and bound over the "
       "joint box; second-order Taylor term of its centre), checked by dense simulation (" +
-      std::to_string(options.substeps) + " substeps) and adversarial search";
+      std::to_string(options.substeps) + " substeps), line scans and adversarial search";
   auto incomplete = [&](const std::string& why) {
     out.complete = false;
     if (!out.reason_if_not.empty()) out.reason_if_not += "; ";

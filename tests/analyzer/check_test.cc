@@ -205,6 +205,42 @@ TEST(Check, TheNotCheckedLinesFollowTheNotAnalysedOnes) {
             "geometry\n  not checked: validity: not analysed\n");
 }
 
+// Joints with the same problem and the same result are printed once (issue 16); a joint
+// whose name is a prefix of another's (j1, j10) is not confused with it.
+TEST(Check, TheSummaryPrintsTheSameResultOfConsecutiveJointsOnce) {
+  CheckReport r;
+  r.case_name = "c";
+  r.case_hash = "0123456789abcdef";
+  r.reason = "why";
+  auto joint = [](const std::string& name, const std::string& reason) {
+    AnalysisReport a;
+    a.name = "joint_compatibility(" + name + ")";
+    a.verdict = Verdict::kCertified;
+    a.evidence = Evidence::kProved;
+    a.reason = reason;
+    a.recommendations = {"F_P(" + name + ") is fine"};
+    a.joint = JointInfo{};
+    a.joint->name = name;
+    return a;
+  };
+  r.analyses = {joint("j1", "proved for j1"),  joint("j2", "proved for j2"),
+                joint("j3", "proved for j3"),  joint("j4", "proved for j4"),
+                joint("j10", "proved for j1"), joint("j11", "proved for j11")};
+  EXPECT_EQ(FormatCheckSummary(r),
+            "case c (0123456789abcdef): inconclusive\n  why\n"
+            "  joint_compatibility(j1 … j4: 4 joints): certified (proved) — the same result for "
+            "each; for j1:\n    proved for j1\n    recommendation: F_P(j1) is fine\n"
+            "  joint_compatibility(j10): certified (proved)\n    proved for j1\n"
+            "    recommendation: F_P(j10) is fine\n"
+            "  joint_compatibility(j11): certified (proved)\n    proved for j11\n"
+            "    recommendation: F_P(j11) is fine\n");
+  r.analyses.resize(2);
+  EXPECT_NE(FormatCheckSummary(r).find("  joint_compatibility(j1, j2): certified (proved) — the "
+                                       "same result for each; for j1:\n"),
+            std::string::npos)
+      << FormatCheckSummary(r);
+}
+
 TEST(Check, ExactBrakingBoundIsInconclusiveAsTightNeverIncompatible) {
   const CheckReport r = Analyze(OneJointCase("F_P*", "  q: [0]\n"));
   EXPECT_EQ(r.verdict, Verdict::kInconclusive);
