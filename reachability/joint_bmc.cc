@@ -39,16 +39,17 @@ AdmissibleInterval CertifiedInterval(const std::vector<JointRowValue<Interval>>&
   return c;
 }
 
-// The report's sentence on how a witness whose controls kept `scale` hairs was confirmed.
+// The report's sentence on how a witness was confirmed whose controls were placed `scale`
+// hairs inside the rows' enclosures (Confirmable), or, for `scale` 0, a hair inside [L, U].
 std::string ConfirmationText(double scale) {
   char margin[32];
-  std::snprintf(margin, sizeof margin, "%.0e", scale * 1e-12);
-  return std::string(
-             "replayed in outward-rounded interval arithmetic: every control is inside "
-             "every row's enclosure at every step, by ") +
-         margin +
-         " relative (placed inside the enclosures, not only inside [L, U]), and the final "
-         "admissible set is empty for certain";
+  std::snprintf(margin, sizeof margin, "%.0e", std::max(scale, 1.0) * 1e-12);
+  const std::string where = scale > 0.0 ? " relative inside the rows' outward-rounded enclosures"
+                                        : " relative inside the admissible interval [L, U]";
+  return "replayed in outward-rounded interval arithmetic: every control (placed " +
+         std::string(margin) + where +
+         ") satisfies every row's enclosure at every step, and the final admissible set is "
+         "empty for certain";
 }
 
 // `u` (a control in the point interval) moved inside the certified interval by `scale`
@@ -323,10 +324,9 @@ class WitnessSearch {
   }
 
   // Runs one strategy and considers its path when it meets an empty set; returns its
-  // number of steps, or −1.
-  // A path that meets an empty set is run first with controls a hair inside [L, U] (no
-  // interval arithmetic: most paths meet none); one the replay rejects (its controls too close
-  // to a bound whose enclosure is wide) is run again with controls inside the certified
+  // number of steps, or −1. A path that meets an empty set is run first with controls a hair inside
+  // [L, U] (no interval arithmetic: most paths meet none); one the replay rejects (its controls too
+  // close to a bound whose enclosure is wide) is run again with controls inside the certified
   // bounds, further inside each time, before it is dropped.
   int Try(const JointState& s0, const Strategy& st) {
     ++result_->runs;

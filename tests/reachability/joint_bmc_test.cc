@@ -72,6 +72,10 @@ TEST(JointWitnessSearch, NaivePositionLimitOvershootsByAboutFiftySixCentiradians
   EXPECT_EQ(set.rows()[static_cast<size_t>(w.lower_row)].builtin, "F_A");
   EXPECT_GE(w.overshoot, 0.560);
   EXPECT_LE(w.overshoot, 0.5625);
+  // Far from a square root, a hair inside [L, U] is enough for the interval replay.
+  EXPECT_NE(w.confirmation.find("(placed 1e-12 relative inside the admissible interval [L, U])"),
+            std::string::npos)
+      << w.confirmation;
   // Every intermediate control is admissible in plain double evaluation.
   for (size_t k = 0; k < w.controls.size(); ++k) {
     EXPECT_GE(w.controls[k], w.intervals[k].lower);
@@ -110,6 +114,11 @@ TEST(JointWitnessSearch, ContinuousBrakingBoundsThatDiscreteTimeEmptiesAreFalsif
     ASSERT_TRUE(r.found) << "c " << k.c << " dt " << k.dt << ": " << r.description;
     const JointWitness& w = r.witness;
     EXPECT_TRUE(w.confirmed);
+    EXPECT_EQ(w.confirmation.rfind("replayed in outward-rounded interval arithmetic: every "
+                                   "control (placed 1e-",
+                                   0),
+              0u)
+        << w.confirmation;
     EXPECT_TRUE(w.intervals.back().empty());
     const JointState& last = w.states.back();
     // Near a limit (the witness kept is the one with the largest overshoot, which may meet
