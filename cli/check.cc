@@ -141,7 +141,8 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
       command.case_path, constraints::CaseLoadOptions{command.package_path});
   // Errors, and the warnings and notes of a valid case (never dropped silently).
   err << TerminalSafe(loaded.diagnostics.Format());
-  const bool annotate = GithubAnnotationsOn(command.annotations);
+  // Not with --json: stdout then carries report.json alone.
+  const bool annotate = GithubAnnotationsOn(command.annotations) && !command.json;
   if (annotate) out << DiagnosticAnnotations(loaded.diagnostics);
   if (!loaded.ok()) return analyzer::kExitBadInput;
   using Verbosity = CheckCommand::Verbosity;
@@ -177,8 +178,7 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
   if (quiet) summary = summary.substr(0, summary.find('\n') + 1);
   human << TerminalSafe(summary);
   if (command.json) out << reports::FormatJsonReport(report);
-  if (annotate && !command.json)
-    out << reports::RenderGithubAnnotations(reports::FormatJsonReport(report));
+  if (annotate) out << reports::RenderGithubAnnotations(reports::FormatJsonReport(report));
   if (write) {
     const std::string certificate =
         report.certificate_file.empty() ? "" : analyzer::FormatCertificateFile(result.certificate);

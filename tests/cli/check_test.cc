@@ -260,11 +260,13 @@ TEST(CheckOutput, QuietJsonVerboseAndTheClosingLine) {
   const std::string quiet = out.str();
   EXPECT_EQ(std::count(quiet.begin(), quiet.end(), '\n'), 1) << quiet;
   EXPECT_EQ(out.str().rfind("case one_joint_naive (", 0), 0u) << out.str();
-  // --json: report.json on stdout, byte for byte the file; the summary on stderr.
+  // --json: report.json on stdout, byte for byte the file, even where annotations would be
+  // printed; the summary on stderr.
   out.str("");
   err.str("");
   command.verbosity = CheckCommand::Verbosity::kNormal;
   command.json = true;
+  command.annotations = "github";
   EXPECT_EQ(RunCheck(command, out, err), analyzer::kExitFinding);
   EXPECT_EQ(out.str(), ReadText(dir + "/reports/report.json"));
   EXPECT_NE(err.str().find("): incompatible\n"), std::string::npos) << err.str();
