@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "analyzer/reformulation.h"
+#include "constraints/robot_evaluator.h"
 #include "model/diagnostics.h"
 #include "reachability/coupled_search.h"
-#include "reachability/coupled_system.h"
 #include "reachability/joint_system.h"
 #include "reachability/zero_control_proof.h"
 
@@ -51,8 +51,7 @@ std::vector<std::string> AllLabels(const constraints::ConstraintSet& set) {
 
 // The witness as a generic trace: per-joint state and control columns, the approached pair's
 // distance and speeds and the margin beside the states, the conflicting subset.
-WitnessReport TraceOf(const reachability::CoupledEvaluator& e,
-                      const reachability::CoupledWitness& w) {
+WitnessReport TraceOf(const constraints::RobotEvaluator& e, const reachability::CoupledWitness& w) {
   const constraints::Case& loaded = e.loaded();
   const auto& names = loaded.schema.joint_names;
   WitnessReport r;
@@ -64,7 +63,7 @@ WitnessReport TraceOf(const reachability::CoupledEvaluator& e,
     r.states.push_back({"qdd_" + name + "_rad_per_s2", {}});
     r.controls.push_back({"u_" + name + "_rad_per_s", {}});
   }
-  for (const reachability::RobotState& s : w.states) {
+  for (const constraints::RobotState& s : w.states) {
     for (size_t j = 0; j < names.size(); ++j) {
       r.states[3 * j].values.push_back(s.q[j]);
       r.states[3 * j + 1].values.push_back(s.qd[j]);
@@ -128,7 +127,7 @@ void ReportProved(const constraints::Case& loaded, const reachability::ZeroContr
   rep->warnings.push_back(kValidityCaveat);
 }
 
-void ReportFalsified(reachability::CoupledEvaluator& e, const reachability::CoupledSearchResult& s,
+void ReportFalsified(constraints::RobotEvaluator& e, const reachability::CoupledSearchResult& s,
                      const constraints::Case& loaded, AnalysisReport* rep) {
   const reachability::CoupledWitness& w = s.witness;
   rep->witness = TraceOf(e, w);
@@ -186,7 +185,7 @@ void ReportFalsified(reachability::CoupledEvaluator& e, const reachability::Coup
 }
 
 // "q = [...] rad, qd = [...] rad/s" of a state, for a candidate without a path.
-std::string StateText(const reachability::RobotState& s) {
+std::string StateText(const constraints::RobotState& s) {
   auto list = [](const std::vector<double>& v) {
     std::string out = "[";
     for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatNineDigits(v[i]);
@@ -281,8 +280,8 @@ AnalysisOutcome CoupledCompatibility::Run(const constraints::Case& loaded,
     outcome.reports.push_back(std::move(rep));
     return outcome;
   }
-  model::LoadResult<reachability::CoupledEvaluator> evaluator =
-      reachability::CoupledEvaluator::Create(loaded);
+  model::LoadResult<constraints::RobotEvaluator> evaluator =
+      constraints::RobotEvaluator::Create(loaded);
   if (!evaluator.ok()) {
     rep.reason = "the collision scene could not be built: " + evaluator.diagnostics.Format();
     outcome.reports.push_back(std::move(rep));

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "constraints/case_file.h"
+#include "constraints/robot_evaluator.h"
 #include "reachability/admissible_lp.h"
 #include "reachability/coupled_search.h"
-#include "reachability/coupled_system.h"
 #include "reachability/zero_control_proof.h"
 
 namespace {
@@ -34,12 +34,12 @@ const constraints::Case& Loaded(const std::string& file) {
 // One e-state of case study 3 on its way to the block, then the fast LP on its rows.
 void BM_EvaluateRowsAndMargin(benchmark::State& state) {
   const constraints::Case& c = Loaded("05_case_study_3.yaml");
-  auto e = reachability::CoupledEvaluator::Create(c);
+  auto e = constraints::RobotEvaluator::Create(c);
   reachability::LpWorkspace ws(c.schema.num_joints(), c.constraints.num_rows());
   const reachability::LpBounds bounds = reachability::CoupledLpBounds(c.schema.num_joints());
-  reachability::RobotState s{{0.1, -0.2, 0.3, 0.0, 0.2, 0.0},
-                             {0.5, -0.8, 0.4, 0.1, 0.2, 0.0},
-                             {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  constraints::RobotState s{{0.1, -0.2, 0.3, 0.0, 0.2, 0.0},
+                            {0.5, -0.8, 0.4, 0.1, 0.2, 0.0},
+                            {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
   for (auto _ : state) {
     e.value->Evaluate(s);
     benchmark::DoNotOptimize(
@@ -57,7 +57,7 @@ BENCHMARK(BM_ZeroControlProofCaseStudy1)->Unit(benchmark::kMicrosecond);
 
 void BM_FalsifyCaseStudy3(benchmark::State& state) {
   const constraints::Case& c = Loaded("05_case_study_3.yaml");
-  auto e = reachability::CoupledEvaluator::Create(c);
+  auto e = constraints::RobotEvaluator::Create(c);
   for (auto _ : state) {
     const reachability::CoupledSearchResult r =
         reachability::SearchCoupledWitness(&*e.value, reachability::CoupledSearchOptions{});

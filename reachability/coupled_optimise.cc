@@ -18,11 +18,11 @@ constexpr double kRejected = 1e7;
 
 // x ∈ [0, 1]^(3n) is the joint-limit box (q, q̇, q̈ per joint) scaled to the unit cube.
 struct Problem {
-  CoupledEvaluator* evaluator;
+  constraints::RobotEvaluator* evaluator;
   LpWorkspace workspace;
   LpBounds bounds;
   std::vector<double> lower, upper;  // the box, 3n entries
-  RobotState state;
+  constraints::RobotState state;
   MarginSearchResult* result;
   std::chrono::steady_clock::time_point deadline;
 
@@ -40,7 +40,8 @@ struct Problem {
     ++result->evaluations;
     StateOf(x);
     if (!evaluator->Evaluate(state)) return kRejected;
-    if (!InstantSafe(evaluator->checks()) || OutsideJointReach(*evaluator, state)) return kRejected;
+    if (!constraints::InstantSafe(evaluator->checks()) || OutsideJointReach(*evaluator, state))
+      return kRejected;
     const FastLpResult fast = ChebyshevMargin(ViewOf(evaluator->rows()), bounds, &workspace);
     if (fast.status == FastLpStatus::kNumericalTrouble || fast.status == FastLpStatus::kBadInput)
       return kRejected;
@@ -83,7 +84,8 @@ void Run(nlopt_algorithm algorithm, int evaluations, Problem* p, std::vector<dou
 
 }  // namespace
 
-bool OutsideJointReach(const CoupledEvaluator& evaluator, const RobotState& state) {
+bool OutsideJointReach(const constraints::RobotEvaluator& evaluator,
+                       const constraints::RobotState& state) {
   const constraints::Case& loaded = evaluator.loaded();
   const auto& infos = loaded.constraints.rows();
   const size_t n = state.q.size();
@@ -101,7 +103,7 @@ bool OutsideJointReach(const CoupledEvaluator& evaluator, const RobotState& stat
   }
   // A joint whose own rows (one coefficient) admit no u.
   std::vector<double> lo, hi;
-  OneJointIntervals(evaluator.rows(), kInf, &lo, &hi);
+  constraints::OneJointIntervals(evaluator.rows(), kInf, &lo, &hi);
   for (size_t j = 0; j < n; ++j)
     if (lo[j] > hi[j]) return true;
   return false;
@@ -116,7 +118,7 @@ bool IsCoupledConflict(const constraints::ConstraintSet& set, const std::vector<
   return false;
 }
 
-MarginSearchResult SearchMinimumMargin(CoupledEvaluator* evaluator,
+MarginSearchResult SearchMinimumMargin(constraints::RobotEvaluator* evaluator,
                                        const MarginSearchOptions& options) {
   MarginSearchResult result;
   result.min_margin = kInf;

@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
+#include "constraints/robot_evaluator.h"
 #include "reachability/admissible_lp.h"
-#include "reachability/coupled_system.h"
 
 namespace ccert::reachability {
 
@@ -26,7 +26,7 @@ struct MarginSearchResult {
   int evaluations = 0;
   /// Smallest margin met on an instant-safe state [rad/s] (+∞ when none was met).
   double min_margin = 0.0;
-  RobotState best;  // where
+  constraints::RobotState best;  // where
   /// When min_margin < 0 and the exact LP confirms the emptiness (without the LP's box): the
   /// candidate's conflict.
   std::optional<ExactLpResult> candidate;
@@ -37,13 +37,14 @@ struct MarginSearchResult {
 /// bounds cannot stop before its position limit even in continuous time
 /// (q + q̇|q̇|/(2|q̈|) beyond it), or a joint's own one-joint rows admit no control (a
 /// joint-level conflict, which the joint analysis decides).
-bool OutsideJointReach(const CoupledEvaluator& evaluator, const RobotState& state);
+bool OutsideJointReach(const constraints::RobotEvaluator& evaluator,
+                       const constraints::RobotState& state);
 
 /// True when some row of `rows` reads several joints or the geometry.
 bool IsCoupledConflict(const constraints::ConstraintSet& set, const std::vector<int>& rows);
 
 /// Deterministic for fixed options (NLopt's generator is seeded with options.seed).
-MarginSearchResult SearchMinimumMargin(CoupledEvaluator* evaluator,
+MarginSearchResult SearchMinimumMargin(constraints::RobotEvaluator* evaluator,
                                        const MarginSearchOptions& options);
 
 }  // namespace ccert::reachability

@@ -23,12 +23,12 @@ constexpr int kStallSteps = 50;
 
 double RowSlack(double b) { return kWitnessRowMargin * (1.0 + std::abs(b)); }
 
-const constraints::JointParameters& Limits(const CoupledEvaluator& e, size_t j) {
+const constraints::JointParameters& Limits(const constraints::RobotEvaluator& e, size_t j) {
   return e.loaded().schema.joint_limits[j];
 }
 
 // The most J·u can drop in one step within the acceleration limits [m/s].
-double Absorbable(const CoupledEvaluator& e, std::span<const double> jab, double dt) {
+double Absorbable(const constraints::RobotEvaluator& e, std::span<const double> jab, double dt) {
   double sum = 0.0;
   for (size_t j = 0; j < jab.size(); ++j) {
     const constraints::JointParameters& lim = Limits(e, j);
@@ -38,7 +38,8 @@ double Absorbable(const CoupledEvaluator& e, std::span<const double> jab, double
   return sum;
 }
 
-ApproachSample SampleOf(const CoupledEvaluator& e, int pair, const RobotState& s, double margin) {
+ApproachSample SampleOf(const constraints::RobotEvaluator& e, int pair,
+                        const constraints::RobotState& s, double margin) {
   const double dt = e.loaded().schema.dt;
   ApproachSample out;
   out.distance = e.distance(pair);
@@ -92,13 +93,13 @@ int StepsFromProblem(const constraints::EStateSchema& schema) {
 // joints' intervals in the direction of J·u, as far as every row (with the witness margin)
 // and the landing row J·u ≤ (d − d_goal)/δt allow. Nullopt when c itself is not inside
 // every row by the margin (the set is too thin to step robustly).
-std::optional<std::vector<double>> ApproachControl(const CoupledEvaluator& e, int pair,
+std::optional<std::vector<double>> ApproachControl(const constraints::RobotEvaluator& e, int pair,
                                                    double landing, const FastLpResult& fast,
                                                    const ApproachSample& sample) {
   const constraints::ControlRows<double>& rows = e.rows();
   const size_t n = static_cast<size_t>(rows.num_joints);
   std::vector<double> lo, hi;
-  OneJointIntervals(rows, kUBox, &lo, &hi);
+  constraints::OneJointIntervals(rows, kUBox, &lo, &hi);
   const std::span<const double> jab = e.jab(pair);
   std::vector<double> c(fast.u.begin(), fast.u.begin() + static_cast<long>(n));
   std::vector<double> dir(n);
@@ -134,9 +135,9 @@ std::optional<std::vector<double>> ApproachControl(const CoupledEvaluator& e, in
 }
 
 // From σ_N, every joint brakes at full rate until it stops: the smallest distance of `pair`.
-void BrakeFrom(CoupledEvaluator* e, int pair, CoupledWitness* w) {
+void BrakeFrom(constraints::RobotEvaluator* e, int pair, CoupledWitness* w) {
   const double dt = e->loaded().schema.dt;
-  RobotState s = w->states.back();
+  constraints::RobotState s = w->states.back();
   const size_t n = s.q.size();
   w->braking_min_distance = e->distance(pair);
   std::vector<double> u(n);
@@ -148,7 +149,7 @@ void BrakeFrom(CoupledEvaluator* e, int pair, CoupledWitness* w) {
       moving = moving || s.qd[j] != 0.0;
     }
     if (!moving) break;
-    s = StepRobot(s, u, dt);
+    s = constraints::StepRobot(s, u, dt);
     w->braking_steps = step + 1;
     if (!e->Evaluate(s)) break;
     w->braking_min_distance = std::min(w->braking_min_distance, e->distance(pair));
@@ -161,8 +162,9 @@ struct RunOutcome {
   double min_margin = kInf;
 };
 
-RunOutcome ApproachRun(CoupledEvaluator* e, const RobotState& start, int pair, double landing,
-                       int max_steps, const CoupledSearchOptions& options) {
+RunOutcome ApproachRun(constraints::RobotEvaluator* e, const constraints::RobotState& start,
+                       int pair, double landing, int max_steps,
+                       const CoupledSearchOptions& options) {
   RunOutcome out;
   const constraints::ControlRows<double>& rows = e->rows();
   const int n = e->num_joints();
@@ -175,8 +177,8 @@ RunOutcome ApproachRun(CoupledEvaluator* e, const RobotState& start, int pair, d
   int stalled = 0;
   for (int k = 0; k <= max_steps; ++k) {
     if ((k & 63) == 0 && std::chrono::steady_clock::now() > options.deadline) return out;
-    const RobotState& s = w.states.back();
-    if (!e->Evaluate(s) || !InstantSafe(e->checks())) return out;
+    const constraints::RobotState& s = w.states.back();
+    if (!e->Evaluate(s) || !constraints::InstantSafe(e->checks())) return out;
     ++out.states;
     const FastLpResult fast = ChebyshevMargin(ViewOf(rows), bounds, &workspace);
     if (fast.status == FastLpStatus::kNumericalTrouble || fast.status == FastLpStatus::kBadInput)
@@ -205,13 +207,13 @@ RunOutcome ApproachRun(CoupledEvaluator* e, const RobotState& start, int pair, d
     stalled = (change < 1e-12 && w.samples.back().approach_speed <= 1e-12) ? stalled + 1 : 0;
     if (stalled > kStallSteps) return out;
     w.controls.push_back(*u);
-    w.states.push_back(StepRobot(s, *u, dt));
+    w.states.push_back(constraints::StepRobot(s, *u, dt));
   }
   return out;
 }
 
-RobotState InitialState(const constraints::Case& c) {
-  RobotState s;
+constraints::RobotState InitialState(const constraints::Case& c) {
+  constraints::RobotState s;
   const auto& in = c.initial;
   const int n = c.schema.num_joints();
   for (int j = 0; j < n; ++j) {
@@ -227,14 +229,15 @@ RobotState InitialState(const constraints::Case& c) {
 }
 
 // States of the joint-limit box, collision-free and instant-safe: emptiness candidates.
-void Sample(CoupledEvaluator* e, const CoupledSearchOptions& options, CoupledSearchResult* out) {
+void Sample(constraints::RobotEvaluator* e, const CoupledSearchOptions& options,
+            CoupledSearchResult* out) {
   const int n = e->num_joints();
   std::mt19937_64 rng(options.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   LpWorkspace workspace(n, e->loaded().constraints.num_rows());
   const LpBounds bounds = CoupledLpBounds(n);
   out->min_margin_sampled = kInf;
-  RobotState s;
+  constraints::RobotState s;
   s.q.resize(static_cast<size_t>(n));
   s.qd.resize(static_cast<size_t>(n));
   s.qdd.resize(static_cast<size_t>(n));
@@ -254,7 +257,8 @@ void Sample(CoupledEvaluator* e, const CoupledSearchOptions& options, CoupledSea
       s.qdd[j] = draw(lim.qdd_min, lim.qdd_max);
     }
     ++out->samples_drawn;
-    if (!e->Evaluate(s) || !InstantSafe(e->checks()) || OutsideJointReach(*e, s)) continue;
+    if (!e->Evaluate(s) || !constraints::InstantSafe(e->checks()) || OutsideJointReach(*e, s))
+      continue;
     ++out->samples_kept;
     const FastLpResult fast = ChebyshevMargin(ViewOf(e->rows()), bounds, &workspace);
     if (fast.status == FastLpStatus::kNumericalTrouble || fast.status == FastLpStatus::kBadInput)
@@ -270,7 +274,7 @@ void Sample(CoupledEvaluator* e, const CoupledSearchOptions& options, CoupledSea
 }
 
 // The pair of the conflict's obstacle row (F_O, F_C or a user row on a pair), or `fallback`.
-int ConflictPair(const CoupledEvaluator& e, const CoupledWitness& w, int fallback) {
+int ConflictPair(const constraints::RobotEvaluator& e, const CoupledWitness& w, int fallback) {
   const auto& infos = e.loaded().constraints.rows();
   for (const ConflictMember& m : w.exact.conflict)
     if (m.kind == ConflictMember::Kind::kRow && infos[static_cast<size_t>(m.index)].pair >= 0)
@@ -279,12 +283,12 @@ int ConflictPair(const CoupledEvaluator& e, const CoupledWitness& w, int fallbac
 }
 
 // Recomputes the samples and the braking run of `w` for `pair` along the same path.
-void AnnotateFor(CoupledEvaluator* e, int pair, CoupledWitness* w) {
+void AnnotateFor(constraints::RobotEvaluator* e, int pair, CoupledWitness* w) {
   LpWorkspace workspace(e->num_joints(), e->loaded().constraints.num_rows());
   const LpBounds bounds = CoupledLpBounds(e->num_joints());
   w->pair = pair;
   w->samples.clear();
-  for (const RobotState& s : w->states) {
+  for (const constraints::RobotState& s : w->states) {
     e->Evaluate(s);
     const FastLpResult fast = ChebyshevMargin(ViewOf(e->rows()), bounds, &workspace);
     w->samples.push_back(SampleOf(*e, pair, s, fast.margin));
@@ -301,13 +305,13 @@ LpBounds CoupledLpBounds(int num_joints) {
   return b;
 }
 
-CoupledSearchResult SearchCoupledWitness(CoupledEvaluator* evaluator,
+CoupledSearchResult SearchCoupledWitness(constraints::RobotEvaluator* evaluator,
                                          const CoupledSearchOptions& options) {
   CoupledSearchResult out;
   const constraints::Case& loaded = evaluator->loaded();
   out.max_steps = options.max_steps > 0 ? options.max_steps : StepsFromProblem(loaded.schema);
   out.min_margin_seen = kInf;
-  const RobotState start = InitialState(loaded);
+  const constraints::RobotState start = InitialState(loaded);
   // Pairs in order of their distance at σ0 (closest first), ties by index.
   std::vector<int> pairs(static_cast<size_t>(evaluator->num_pairs()));
   std::iota(pairs.begin(), pairs.end(), 0);
@@ -375,20 +379,22 @@ CoupledSearchResult SearchCoupledWitness(CoupledEvaluator* evaluator,
   return out;
 }
 
-std::string ReplayCoupledWitness(CoupledEvaluator* evaluator, const CoupledWitness& witness) {
+std::string ReplayCoupledWitness(constraints::RobotEvaluator* evaluator,
+                                 const CoupledWitness& witness) {
   const constraints::Case& loaded = evaluator->loaded();
   const double dt = loaded.schema.dt;
   if (witness.states.size() != witness.controls.size() + 1) return "states and controls differ";
   for (size_t k = 0; k < witness.states.size(); ++k) {
-    const RobotState& s = witness.states[k];
+    const constraints::RobotState& s = witness.states[k];
     if (k > 0) {
-      const RobotState expected = StepRobot(witness.states[k - 1], witness.controls[k - 1], dt);
+      const constraints::RobotState expected =
+          constraints::StepRobot(witness.states[k - 1], witness.controls[k - 1], dt);
       if (expected.q != s.q || expected.qd != s.qd || expected.qdd != s.qdd)
         return "state " + std::to_string(k) + " does not follow from the previous one";
     }
     if (!evaluator->Evaluate(s))
       return "the rows cannot be evaluated at state " + std::to_string(k);
-    if (!InstantSafe(evaluator->checks()))
+    if (!constraints::InstantSafe(evaluator->checks()))
       return "state " + std::to_string(k) + " violates an e-state constraint";
     if (k + 1 < witness.states.size()) {
       if (!HoldsWithMargin(evaluator->rows(), witness.controls[k]))

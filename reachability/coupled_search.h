@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "constraints/robot_evaluator.h"
 #include "reachability/admissible_lp.h"
-#include "reachability/coupled_system.h"
 
 namespace ccert::reachability {
 
@@ -37,10 +37,10 @@ struct ApproachSample {
 };
 
 struct CoupledWitness {
-  std::vector<RobotState> states;             // σ_0 … σ_N
-  std::vector<std::vector<double>> controls;  // u_0 … u_{N−1}, per joint [rad/s]
-  std::vector<ApproachSample> samples;        // per state
-  int pair = -1;                              // the approached schema pair
+  std::vector<constraints::RobotState> states;  // σ_0 … σ_N
+  std::vector<std::vector<double>> controls;    // u_0 … u_{N−1}, per joint [rad/s]
+  std::vector<ApproachSample> samples;          // per state
+  int pair = -1;                                // the approached schema pair
   std::string strategy;
   ExactLpResult exact;  // at σ_N: empty, with a minimal conflicting subset
   /// Braking every joint at full rate from σ_N until it stops: the smallest distance of the
@@ -74,7 +74,7 @@ struct CoupledSearchResult {
   /// evaluations, smallest margin, and a candidate state with its exact conflict, if any.
   int optimiser_evaluations = 0;
   double optimiser_min_margin = 0;
-  std::optional<RobotState> optimiser_candidate;
+  std::optional<constraints::RobotState> optimiser_candidate;
   std::vector<int> optimiser_conflict;  // rows of the candidate's minimal conflict
   bool deadline_hit = false;
   std::string description;  // what was searched, in one sentence
@@ -82,7 +82,7 @@ struct CoupledSearchResult {
 
 /// Searches for a replayed path from the initial state (the centre of the initial box) to an
 /// instant-safe e-state with an empty admissible set. Deterministic for fixed options.
-CoupledSearchResult SearchCoupledWitness(CoupledEvaluator* evaluator,
+CoupledSearchResult SearchCoupledWitness(constraints::RobotEvaluator* evaluator,
                                          const CoupledSearchOptions& options);
 
 /// Replays `witness` from its σ_0: every control keeps kWitnessRowMargin inside every active
@@ -90,7 +90,8 @@ CoupledSearchResult SearchCoupledWitness(CoupledEvaluator* evaluator,
 /// step, and the final admissible set is empty by more than kWitnessMinCrossing in double
 /// precision and empty exactly, with no box face in its conflict.
 /// Empty string when it replays; otherwise what failed.
-std::string ReplayCoupledWitness(CoupledEvaluator* evaluator, const CoupledWitness& witness);
+std::string ReplayCoupledWitness(constraints::RobotEvaluator* evaluator,
+                                 const CoupledWitness& witness);
 
 /// The LP bounds the coupled analysis decides emptiness in: |u_j| ≤ 1e6 (a box far beyond
 /// any joint's limits that only keeps the LP bounded; a conflict that needs it is rejected).

@@ -13,8 +13,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "constraints/robot_evaluator.h"
 #include "model/kinematics.h"
-#include "reachability/coupled_system.h"
 
 // Derivation of the bound (DESIGN.md §3.4). Notation: link element A (convex), obstacle B
 // (convex), closest points a0 ∈ A, b0 ∈ B at the start of the period, d = |b0 − a0|, unit
@@ -440,7 +440,7 @@ struct Trial {
 
 class Simulator {
  public:
-  Simulator(CoupledEvaluator* evaluator, double dt, bool ramp, int substeps)
+  Simulator(constraints::RobotEvaluator* evaluator, double dt, bool ramp, int substeps)
       : ev_(evaluator), dt_(dt), ramp_(ramp), substeps_(std::max(1, substeps)) {
     const size_t n = static_cast<size_t>(ev_->num_joints());
     state_.q.assign(n, 0.0);
@@ -497,11 +497,11 @@ class Simulator {
   }
 
  private:
-  CoupledEvaluator* ev_;
+  constraints::RobotEvaluator* ev_;
   double dt_;
   bool ramp_;
   int substeps_;
-  RobotState state_;
+  constraints::RobotState state_;
   std::vector<double> d0_, jab0_;
 };
 
@@ -676,7 +676,8 @@ ObstacleValidity AnalyseObstacleValidity(const constraints::Case& loaded,
   }
 
   // Dense simulation of random admissible motions, then a local adversarial search per pair.
-  model::LoadResult<CoupledEvaluator> evaluator = CoupledEvaluator::Create(loaded);
+  model::LoadResult<constraints::RobotEvaluator> evaluator =
+      constraints::RobotEvaluator::Create(loaded);
   if (!evaluator.ok())
     throw std::invalid_argument("obstacle validity: the case's scene cannot be built");
   Simulator sim(&*evaluator.value, dt, ramp, options.substeps);

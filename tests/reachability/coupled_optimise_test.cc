@@ -17,7 +17,7 @@ using testing::LoadBundledCase;
 
 TEST(MarginSearch, FindsAnEmptySetNearTheWall) {
   const constraints::Case c = LoadBundledCase("11_planar_wall_conflict.yaml");
-  auto e = CoupledEvaluator::Create(c);
+  auto e = constraints::RobotEvaluator::Create(c);
   ASSERT_TRUE(e.ok());
   const MarginSearchResult r = SearchMinimumMargin(&*e.value, MarginSearchOptions{});
   EXPECT_LT(r.min_margin, 0.0);
@@ -34,7 +34,7 @@ TEST(MarginSearch, FindsAnEmptySetNearTheWall) {
 
 TEST(MarginSearch, FindsNoEmptySetWhereEveryJointStopsInOneStep) {
   const constraints::Case c = LoadBundledCase("12_planar_wall_slow.yaml");
-  auto e = CoupledEvaluator::Create(c);
+  auto e = constraints::RobotEvaluator::Create(c);
   ASSERT_TRUE(e.ok());
   MarginSearchOptions options;
   options.global_evaluations = 5000;

@@ -16,11 +16,11 @@ namespace {
 
 using testing::LoadBundledCase;
 
-TEST(CoupledEvaluator, ObstacleRowIsJabAgainstDistanceOverDt) {
+TEST(RobotEvaluator, ObstacleRowIsJabAgainstDistanceOverDt) {
   const constraints::Case c = LoadBundledCase("11_planar_wall_conflict.yaml");
-  auto e = CoupledEvaluator::Create(c);
+  auto e = constraints::RobotEvaluator::Create(c);
   ASSERT_TRUE(e.ok()) << e.diagnostics.Format();
-  RobotState s{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+  constraints::RobotState s{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
   ASSERT_TRUE(e.value->Evaluate(s));
   // Stretched along +x, the tool capsule (radius 0.05) ends at x = 1.25 behind the face at
   // x = 1.0: link3 penetrates; link2 ends at x = 0.9 + 0.05 = 0.95, 0.05 m from the face.
@@ -40,7 +40,7 @@ TEST(CoupledEvaluator, ObstacleRowIsJabAgainstDistanceOverDt) {
 
 TEST(CoupledSearch, FindsAReplayedConflictOfTheObstacleRowAndTheAccelerationLimits) {
   const constraints::Case c = LoadBundledCase("11_planar_wall_conflict.yaml");
-  auto e = CoupledEvaluator::Create(c);
+  auto e = constraints::RobotEvaluator::Create(c);
   ASSERT_TRUE(e.ok());
   const CoupledSearchResult r = SearchCoupledWitness(&*e.value, CoupledSearchOptions{});
   ASSERT_TRUE(r.found) << r.description;
@@ -68,7 +68,7 @@ TEST(CoupledSearch, FindsAReplayedConflictOfTheObstacleRowAndTheAccelerationLimi
   // Tampering: a control moved outside a row, or a state that does not follow.
   CoupledWitness moved = w;
   moved.controls[0][0] += 1.0;  // beyond F_A: |Δu| ≤ q̈ δt = 0.004 rad/s
-  moved.states[1] = StepRobot(moved.states[0], moved.controls[0], c.schema.dt);
+  moved.states[1] = constraints::StepRobot(moved.states[0], moved.controls[0], c.schema.dt);
   EXPECT_NE(ReplayCoupledWitness(&*e.value, moved), "");
   CoupledWitness shifted = w;
   shifted.states.back().q[0] += 1e-3;
@@ -83,7 +83,7 @@ TEST(CoupledSearch, FindsNothingWhereEveryJointStopsInOneStep) {
   // Case 12: u = 0 is always admissible (proved elsewhere); the search must not invent a
   // finding: no run and no sample meets an empty set.
   const constraints::Case c = LoadBundledCase("12_planar_wall_slow.yaml");
-  auto e = CoupledEvaluator::Create(c);
+  auto e = constraints::RobotEvaluator::Create(c);
   ASSERT_TRUE(e.ok());
   CoupledSearchOptions options;
   options.max_steps = 400;

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "constraints/case_file.h"
-#include "reachability/coupled_system.h"
+#include "constraints/robot_evaluator.h"
 #include "tests/reachability/bundled_case.h"
 
 namespace ccert::reachability {
@@ -111,10 +111,10 @@ TEST(ObstacleValidity, ASingleLinkTippingThroughFlatComesWithinTwoPercentOfTheBo
   const constraints::Case c = Load(SingleLinkCase("zoh_velocity"));
   const ObstacleValidity v = AnalyseObstacleValidity(c, FewSamples());
   ASSERT_EQ(v.pairs.size(), 1u);
-  auto evaluator = CoupledEvaluator::Create(c);
+  auto evaluator = constraints::RobotEvaluator::Create(c);
   ASSERT_TRUE(evaluator.ok());
   const double beta = 1e-4, u = -1.5, dt = 0.01;
-  RobotState s{{beta}, {0.0}, {0.0}};
+  constraints::RobotState s{{beta}, {0.0}, {0.0}};
   ASSERT_TRUE(evaluator.value->Evaluate(s));
   const double d0 = evaluator.value->distance(0);
   const double jab = evaluator.value->jab(0)[0];
@@ -123,7 +123,7 @@ TEST(ObstacleValidity, ASingleLinkTippingThroughFlatComesWithinTwoPercentOfTheBo
   double worst = 0.0;
   for (int k = 1; k <= 100; ++k) {
     const double t = dt * k / 100;
-    RobotState st{{beta + u * t}, {u}, {0.0}};
+    constraints::RobotState st{{beta + u * t}, {u}, {0.0}};
     ASSERT_TRUE(evaluator.value->Evaluate(st));
     worst = std::max(worst, d0 - jab * u * t - evaluator.value->distance(0));
   }
@@ -156,9 +156,9 @@ struct DenseResult {
 DenseResult DenseSimulation(const constraints::Case& c, const ObstacleValidity& v, int samples,
                             unsigned seed) {
   DenseResult out;
-  auto evaluator = CoupledEvaluator::Create(c);
+  auto evaluator = constraints::RobotEvaluator::Create(c);
   EXPECT_TRUE(evaluator.ok());
-  CoupledEvaluator& ev = *evaluator.value;
+  constraints::RobotEvaluator& ev = *evaluator.value;
   const int n = ev.num_joints(), pairs = ev.num_pairs();
   const double dt = c.control.dt;
   const bool ramp = c.control.execution == constraints::ExecutionModel::kLinearRamp;
@@ -172,7 +172,7 @@ DenseResult DenseSimulation(const constraints::Case& c, const ObstacleValidity& 
     required[static_cast<size_t>(p)] = v.pairs[i].required_envelope_m;
   }
   for (int s = 0; s < samples; ++s) {
-    RobotState st;
+    constraints::RobotState st;
     st.q.resize(static_cast<size_t>(n));
     st.qd.assign(static_cast<size_t>(n), 0.0);
     st.qdd.assign(static_cast<size_t>(n), 0.0);
@@ -424,7 +424,7 @@ asb: none
   EXPECT_EQ(v.pairs[0].required_envelope_m, 0.0);
   EXPECT_EQ(v.pairs[0].largest_dt_s, std::numeric_limits<double>::infinity());
 
-  auto evaluator = CoupledEvaluator::Create(c);
+  auto evaluator = constraints::RobotEvaluator::Create(c);
   ASSERT_TRUE(evaluator.ok());
   const auto link = std::make_shared<fcl::Boxd>(0.2, 0.2, 0.2);
   const auto wall = std::make_shared<fcl::Boxd>(0.2, 1.0, 1.0);
@@ -446,7 +446,7 @@ asb: none
   int binding = 0;
   for (int s = 0; s < 50; ++s) {
     const double q0 = 0.8 + 0.099 * unit(rng);  // d in (0.001, 0.1) m
-    RobotState st{{q0}, {0.0}, {0.0}};
+    constraints::RobotState st{{q0}, {0.0}, {0.0}};
     ASSERT_TRUE(evaluator.value->Evaluate(st));
     const double d = evaluator.value->distance(0), jab = evaluator.value->jab(0)[0];
     EXPECT_NEAR(d, 0.9 - q0, 1e-9);

@@ -1,8 +1,10 @@
-// The coupled problem of a case (DESIGN.md §3.3): every control row of the case, joint rows
-// and coupled rows together, evaluated at a point e-state of the whole robot — q, q̇, q̈ of
-// every active joint and the geometry (distance d_AB and row J_AB of every (link, obstacle)
-// pair) computed from q by model/ — and the exact-execution step of the whole robot.
-// No Eigen or FCL type appears here; the scene and workspaces are behind a pointer.
+// Every control row of a case, joint rows and coupled rows together, evaluated at a point
+// e-state of the whole robot: q, q̇, q̈ of every active joint and the geometry (distance d_AB
+// and row J_AB of every (link, obstacle) pair) computed from q by model/; and the
+// exact-execution step of the whole robot. The one evaluator of the analyzer's searches
+// (reachability/) and of the online controller (controller/), so that both see the rows the
+// DSL lowers in the same way. No Eigen or FCL type appears here; the scene and workspaces are
+// behind a pointer.
 #pragma once
 
 #include <memory>
@@ -14,7 +16,7 @@
 #include "constraints/constraint_set.h"
 #include "model/diagnostics.h"
 
-namespace ccert::reachability {
+namespace ccert::constraints {
 
 /// A point e-state of the robot's joints; the geometry follows from q.
 struct RobotState {
@@ -27,27 +29,27 @@ RobotState StepRobot(const RobotState& state, std::span<const double> u, double 
 
 /// The interval [lo_j, hi_j] of u_j that the active rows on joint j alone (one non-zero
 /// coefficient: F_P', F_V, F_A, …) admit, within ±`bound`; lo_j > hi_j when they conflict.
-void OneJointIntervals(const constraints::ControlRows<double>& rows, double bound,
-                       std::vector<double>* lo, std::vector<double>* hi);
+void OneJointIntervals(const ControlRows<double>& rows, double bound, std::vector<double>* lo,
+                       std::vector<double>* hi);
 
 /// True when no e-state check is violated (kFalse) in `checks`.
-bool InstantSafe(const constraints::EStateValues<double>& checks);
+bool InstantSafe(const EStateValues<double>& checks);
 
 /// Evaluates the case's rows and e-state checks at point e-states. One per thread (it owns
 /// kinematics and geometry workspaces); Evaluate does not allocate.
-class CoupledEvaluator {
+class RobotEvaluator {
  public:
   /// Builds the collision scene of `loaded` (robot links with geometry, obstacles) and maps
   /// the schema's pairs onto it. Errors of the scene (none for a case that loaded) are
   /// diagnostics. `loaded` must outlive the evaluator.
-  static model::LoadResult<CoupledEvaluator> Create(const constraints::Case& loaded);
-  ~CoupledEvaluator();
-  CoupledEvaluator(CoupledEvaluator&&) noexcept;
-  CoupledEvaluator& operator=(CoupledEvaluator&&) noexcept;
-  CoupledEvaluator(const CoupledEvaluator&) = delete;
-  CoupledEvaluator& operator=(const CoupledEvaluator&) = delete;
+  static model::LoadResult<RobotEvaluator> Create(const Case& loaded);
+  ~RobotEvaluator();
+  RobotEvaluator(RobotEvaluator&&) noexcept;
+  RobotEvaluator& operator=(RobotEvaluator&&) noexcept;
+  RobotEvaluator(const RobotEvaluator&) = delete;
+  RobotEvaluator& operator=(const RobotEvaluator&) = delete;
 
-  const constraints::Case& loaded() const;
+  const Case& loaded() const;
   int num_joints() const;
   int num_pairs() const;  // the schema's pairs, in its order
 
@@ -57,8 +59,8 @@ class CoupledEvaluator {
   /// model/geometry.h: FCL distances are not guaranteed).
   bool Evaluate(const RobotState& state);
 
-  const constraints::ControlRows<double>& rows() const;
-  const constraints::EStateValues<double>& checks() const;
+  const ControlRows<double>& rows() const;
+  const EStateValues<double>& checks() const;
   /// Signed distance of schema pair `pair` at the last Evaluate [m].
   double distance(int pair) const;
   /// J_AB of `pair` at the last Evaluate: num_joints() entries [m/rad]; J_AB·q̇ is the
@@ -71,8 +73,8 @@ class CoupledEvaluator {
 
  private:
   struct Impl;
-  explicit CoupledEvaluator(std::unique_ptr<Impl> impl);
+  explicit RobotEvaluator(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace ccert::reachability
+}  // namespace ccert::constraints

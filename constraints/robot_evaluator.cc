@@ -1,4 +1,4 @@
-#include "reachability/coupled_system.h"
+#include "constraints/robot_evaluator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "model/geometry.h"
 #include "model/kinematics.h"
 
-namespace ccert::reachability {
+namespace ccert::constraints {
 
 RobotState StepRobot(const RobotState& state, std::span<const double> u, double dt) {
   RobotState next = state;
@@ -21,13 +21,13 @@ RobotState StepRobot(const RobotState& state, std::span<const double> u, double 
   return next;
 }
 
-void OneJointIntervals(const constraints::ControlRows<double>& rows, double bound,
-                       std::vector<double>* lo, std::vector<double>* hi) {
+void OneJointIntervals(const ControlRows<double>& rows, double bound, std::vector<double>* lo,
+                       std::vector<double>* hi) {
   const size_t n = static_cast<size_t>(rows.num_joints);
   lo->assign(n, -bound);
   hi->assign(n, bound);
   for (int r = 0; r < rows.num_rows(); ++r) {
-    if (rows.active[static_cast<size_t>(r)] == constraints::Truth::kFalse) continue;
+    if (rows.active[static_cast<size_t>(r)] == Truth::kFalse) continue;
     const double* a = rows.a.data() + static_cast<size_t>(r) * n;
     int joint = -1, nonzeros = 0;
     for (size_t j = 0; j < n; ++j)
@@ -46,24 +46,24 @@ void OneJointIntervals(const constraints::ControlRows<double>& rows, double boun
   }
 }
 
-bool InstantSafe(const constraints::EStateValues<double>& checks) {
+bool InstantSafe(const EStateValues<double>& checks) {
   return std::none_of(checks.satisfied.begin(), checks.satisfied.end(),
-                      [](constraints::Truth t) { return t == constraints::Truth::kFalse; });
+                      [](Truth t) { return t == Truth::kFalse; });
 }
 
-struct CoupledEvaluator::Impl {
-  Impl(const constraints::Case& c, model::CollisionScene s)
+struct RobotEvaluator::Impl {
+  Impl(const Case& c, model::CollisionScene s)
       : loaded(c),
         scene(std::move(s)),
         kinematics(scene.robot()),
         geometry(scene),
         distances(scene),
         scene_rows(scene.num_pairs(), scene.robot().num_dofs()),
-        rows(constraints::MakeControlRows<double>(c.constraints)),
-        checks(constraints::MakeEStateValues<double>(c.constraints)),
+        rows(MakeControlRows<double>(c.constraints)),
+        checks(MakeEStateValues<double>(c.constraints)),
         q(scene.robot().num_dofs()) {}
 
-  const constraints::Case& loaded;
+  const Case& loaded;
   model::CollisionScene scene;
   model::KinematicsWorkspace kinematics;
   model::GeometryWorkspace geometry;
@@ -71,18 +71,18 @@ struct CoupledEvaluator::Impl {
   Eigen::MatrixXd scene_rows;         // J_AB of every scene pair
   std::vector<int> scene_pair;        // scene pair of each schema pair
   std::vector<double> distance, jab;  // schema order; jab is pairs × joints
-  constraints::ControlRows<double> rows;
-  constraints::EStateValues<double> checks;
+  ControlRows<double> rows;
+  EStateValues<double> checks;
   Eigen::VectorXd q;
 };
 
-CoupledEvaluator::CoupledEvaluator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-CoupledEvaluator::~CoupledEvaluator() = default;
-CoupledEvaluator::CoupledEvaluator(CoupledEvaluator&&) noexcept = default;
-CoupledEvaluator& CoupledEvaluator::operator=(CoupledEvaluator&&) noexcept = default;
+RobotEvaluator::RobotEvaluator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RobotEvaluator::~RobotEvaluator() = default;
+RobotEvaluator::RobotEvaluator(RobotEvaluator&&) noexcept = default;
+RobotEvaluator& RobotEvaluator::operator=(RobotEvaluator&&) noexcept = default;
 
-model::LoadResult<CoupledEvaluator> CoupledEvaluator::Create(const constraints::Case& loaded) {
-  model::LoadResult<CoupledEvaluator> out;
+model::LoadResult<RobotEvaluator> RobotEvaluator::Create(const Case& loaded) {
+  model::LoadResult<RobotEvaluator> out;
   std::vector<model::Obstacle> obstacles;
   for (const model::CollisionElement& e : loaded.obstacles) obstacles.push_back({e.name, e});
   model::LoadResult<model::CollisionScene> scene =
@@ -90,9 +90,9 @@ model::LoadResult<CoupledEvaluator> CoupledEvaluator::Create(const constraints::
   out.diagnostics = scene.diagnostics;
   if (!scene.ok()) return out;
   auto impl = std::make_unique<Impl>(loaded, std::move(*scene.value));
-  const constraints::EStateSchema& schema = loaded.schema;
+  const EStateSchema& schema = loaded.schema;
   const std::vector<model::LinkObstaclePair>& scene_pairs = impl->scene.pairs();
-  for (const constraints::GeometricPair& p : schema.pairs) {
+  for (const GeometricPair& p : schema.pairs) {
     const int link = loaded.robot.FindLink(schema.link_names[static_cast<size_t>(p.link)]);
     int found = -1;
     for (size_t i = 0; i < scene_pairs.size(); ++i)
@@ -111,15 +111,15 @@ model::LoadResult<CoupledEvaluator> CoupledEvaluator::Create(const constraints::
   const size_t n = static_cast<size_t>(schema.num_joints());
   impl->distance.assign(schema.pairs.size(), 0.0);
   impl->jab.assign(schema.pairs.size() * n, 0.0);
-  out.value.emplace(CoupledEvaluator(std::move(impl)));
+  out.value.emplace(RobotEvaluator(std::move(impl)));
   return out;
 }
 
-const constraints::Case& CoupledEvaluator::loaded() const { return impl_->loaded; }
-int CoupledEvaluator::num_joints() const { return impl_->loaded.schema.num_joints(); }
-int CoupledEvaluator::num_pairs() const { return impl_->loaded.schema.num_pairs(); }
+const Case& RobotEvaluator::loaded() const { return impl_->loaded; }
+int RobotEvaluator::num_joints() const { return impl_->loaded.schema.num_joints(); }
+int RobotEvaluator::num_pairs() const { return impl_->loaded.schema.num_pairs(); }
 
-bool CoupledEvaluator::Evaluate(const RobotState& state) {
+bool RobotEvaluator::Evaluate(const RobotState& state) {
   Impl& m = *impl_;
   const size_t n = static_cast<size_t>(num_joints());
   for (size_t j = 0; j < n; ++j) {
@@ -140,9 +140,9 @@ bool CoupledEvaluator::Evaluate(const RobotState& state) {
         m.jab[p * n + j] = m.scene_rows(s, static_cast<Eigen::Index>(j));
     }
   }
-  const constraints::EStateView<double> sigma{state.q, state.qd, state.qdd, m.distance, m.jab};
-  constraints::LowerControlConstraints(m.loaded.constraints, sigma, &m.rows);
-  constraints::EvaluateEStateConstraints(m.loaded.constraints, sigma, &m.checks);
+  const EStateView<double> sigma{state.q, state.qd, state.qdd, m.distance, m.jab};
+  LowerControlConstraints(m.loaded.constraints, sigma, &m.rows);
+  EvaluateEStateConstraints(m.loaded.constraints, sigma, &m.checks);
   for (double b : m.rows.b)
     if (std::isnan(b)) return false;
   for (double a : m.rows.a)
@@ -150,24 +150,24 @@ bool CoupledEvaluator::Evaluate(const RobotState& state) {
   return true;
 }
 
-const constraints::ControlRows<double>& CoupledEvaluator::rows() const { return impl_->rows; }
-const constraints::EStateValues<double>& CoupledEvaluator::checks() const { return impl_->checks; }
-double CoupledEvaluator::distance(int pair) const {
+const ControlRows<double>& RobotEvaluator::rows() const { return impl_->rows; }
+const EStateValues<double>& RobotEvaluator::checks() const { return impl_->checks; }
+double RobotEvaluator::distance(int pair) const {
   return impl_->distance[static_cast<size_t>(pair)];
 }
-std::span<const double> CoupledEvaluator::jab(int pair) const {
+std::span<const double> RobotEvaluator::jab(int pair) const {
   const size_t n = static_cast<size_t>(num_joints());
   return std::span<const double>(impl_->jab).subspan(static_cast<size_t>(pair) * n, n);
 }
-bool CoupledEvaluator::DistanceIsAnalytic(int pair) const {
+bool RobotEvaluator::DistanceIsAnalytic(int pair) const {
   const int s = impl_->scene_pair[static_cast<size_t>(pair)];
   return impl_->distances.pairs[static_cast<size_t>(s)].method == model::DistanceMethod::kAnalytic;
 }
-std::string CoupledEvaluator::PairLabel(int pair) const {
-  const constraints::EStateSchema& schema = impl_->loaded.schema;
-  const constraints::GeometricPair& p = schema.pairs[static_cast<size_t>(pair)];
+std::string RobotEvaluator::PairLabel(int pair) const {
+  const EStateSchema& schema = impl_->loaded.schema;
+  const GeometricPair& p = schema.pairs[static_cast<size_t>(pair)];
   return "(" + schema.link_names[static_cast<size_t>(p.link)] + ", " +
          schema.obstacle_names[static_cast<size_t>(p.obstacle)] + ")";
 }
 
-}  // namespace ccert::reachability
+}  // namespace ccert::constraints
