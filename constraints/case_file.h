@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -104,6 +105,39 @@ struct AsbSettings {
   model::SourceLocation where;
 };
 
+/// How the desired velocity of the task point is given in one task segment.
+enum class TaskSegmentKind {
+  kVelocity,  // a constant Cartesian velocity
+  kTarget,    // a setpoint: ẋ_des = gain · (target − x), its norm capped at max_speed
+};
+
+/// `task.segments[i]`: from the end of the previous segment (0 s for the first) until
+/// `until`, the desired Cartesian velocity ẋ_des of the task point (world frame).
+struct TaskSegment {
+  TaskSegmentKind kind = TaskSegmentKind::kVelocity;
+  double until = 0.0;                                          // [s], > the previous segment's
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // kVelocity [m/s]
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();            // kTarget [m]
+  double gain = 1.0;                                           // kTarget [1/s], > 0
+  double max_speed = std::numeric_limits<double>::infinity();  // kTarget [m/s], > 0
+  model::SourceLocation where;
+};
+
+/// `task:` (optional, read by `ccert simulate` only): the motion the reference controller is
+/// asked for (eq 2: minimise ‖ẋ_des − J_T u‖² + ε‖u‖² under the control constraints), a
+/// desired Cartesian velocity of one point rigidly attached to a link, piecewise in time.
+struct TaskSpec {
+  std::string link;                                 // the link the point is attached to
+  int link_index = -1;                              // into robot.links()
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // in the link's frame [m]
+  /// ε of the objective [m²/rad²], > 0 (controller::TaskObjective); 1e-6 when absent.
+  double regularisation = 1e-6;
+  std::vector<TaskSegment> segments;  // at least one, `until` increasing
+  model::SourceLocation where;
+  /// The end of the last segment [s]: how long `ccert simulate` runs unless told otherwise.
+  double duration() const { return segments.empty() ? 0.0 : segments.back().until; }
+};
+
 /// One certification problem, validated.
 struct Case {
   std::string name;
@@ -124,6 +158,7 @@ struct Case {
   ConstraintSet constraints;
   InitialSet initial;
   AsbSettings asb;
+  std::optional<TaskSpec> task;  // absent when the case has no `task:` section
   /// FNV-1a 64 (offset basis 0xcbf29ce484222325, prime 0x100000001b3) over the bytes of the
   /// case file, then, for every file it references in order (the URDF, the joint-limits
   /// file, the URDF's mesh
