@@ -55,7 +55,7 @@ std::optional<Case> CaseLoader::Load(const YAML::Node& root) {
   if (!CheckVersion(root_value)) return std::nullopt;
   const MapReader top(source_, Value{root, "", root.Mark()},
                       {"ccert", "name", "robot", "control", "limits", "environment", "params",
-                       "estate_constraints", "control_constraints", "initial", "asb"});
+                       "estate_constraints", "control_constraints", "initial", "asb", "task"});
   Case c;
   top.Required("ccert");
   if (auto name = top.Required("name")) {
@@ -83,8 +83,11 @@ std::optional<Case> CaseLoader::Load(const YAML::Node& root) {
   std::optional<Value> initial = top.Required("initial");
   std::optional<Value> estate = top.Required("estate_constraints");
   std::optional<Value> control_constraints = top.Required("control_constraints");
+  std::optional<Value> task = top.Optional("task");
   if (!robot_ok) return std::nullopt;
   FillGeometry(&c);
+  bool task_ok = true;
+  if (task) task_ok = ReadTask(*task, &c);
   if (limits) limits_ok_ = ReadLimits(*limits, &c);
   if (initial) ReadInitial(*initial, &c);
   if (estate) ReadConstraints(*estate, /*control=*/false, c, &c.estate_constraints);
@@ -93,7 +96,7 @@ std::optional<Case> CaseLoader::Load(const YAML::Node& root) {
   }
   // The constraints compile against the schema as soon as it is complete, so that their
   // errors come with the others; entries that failed to read are left out.
-  if (!limits_ok_ || !environment_ok_ || !params_ok || !(c.control.dt > 0.0)) {
+  if (!limits_ok_ || !environment_ok_ || !params_ok || !task_ok || !(c.control.dt > 0.0)) {
     return std::nullopt;
   }
   model::LoadResult<ConstraintSet> compiled =

@@ -147,6 +147,10 @@ class CaseLoader {
   // violation, explained in numbers.
   void WarnInevitableViolation(const MapReader& initial, const Case& c) const;
   std::optional<AsbSettings> ReadAsb(const Value& value);
+  // `task:` and its parts (constraints/internal/case_task.cc); need the robot.
+  bool ReadTask(const Value& value, Case* out);
+  bool ReadTaskPoint(const Value& value, const Case& c, TaskSpec* out);
+  std::optional<TaskSegment> ReadTaskSegment(const Value& value, double previous_end);
   std::optional<DamperParameters> ReadDamper(const Value& value);
   void Hash(Case* out);
 

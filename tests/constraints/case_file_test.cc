@@ -947,5 +947,81 @@ TEST(CaseFileDiagnostics, ReportsTwoDocuments) {
 )diag");
 }
 
+// ---- task: (issue 14) ----
+
+constexpr char kTask[] = R"yaml(task:
+  point: {link: l2, xyz: [0.05, 0, 0]}
+  regularisation: 1e-5
+  segments:
+    - {until: 1.5, velocity: [0, 0.2, 0]}
+    - {until: 4, target: [0.3, 0.3, 0], gain: 2, max_speed: 0.4}
+)yaml";
+
+TEST(CaseFileTask, ReadsThePointTheRegularisationAndEverySegment) {
+  model::LoadResult<Case> result = LoadCaseString(std::string(kBase) + kTask, "case.yaml");
+  ASSERT_TRUE(result.ok()) << result.diagnostics.Format();
+  ASSERT_TRUE(result.value->task.has_value());
+  const TaskSpec& task = *result.value->task;
+  EXPECT_EQ(task.link, "l2");
+  EXPECT_EQ(task.link_index, result.value->robot.FindLink("l2"));
+  EXPECT_EQ(task.point, Eigen::Vector3d(0.05, 0, 0));
+  EXPECT_EQ(task.regularisation, 1e-5);
+  ASSERT_EQ(task.segments.size(), 2u);
+  EXPECT_EQ(task.segments[0].kind, TaskSegmentKind::kVelocity);
+  EXPECT_EQ(task.segments[0].until, 1.5);
+  EXPECT_EQ(task.segments[0].velocity, Eigen::Vector3d(0, 0.2, 0));
+  EXPECT_EQ(task.segments[1].kind, TaskSegmentKind::kTarget);
+  EXPECT_EQ(task.segments[1].target, Eigen::Vector3d(0.3, 0.3, 0));
+  EXPECT_EQ(task.segments[1].gain, 2.0);
+  EXPECT_EQ(task.segments[1].max_speed, 0.4);
+  EXPECT_EQ(task.duration(), 4.0);
+  EXPECT_EQ(task.where.line, 47);
+  EXPECT_FALSE(LoadCaseString(kBase, "case.yaml").value->task.has_value());
+}
+
+// The first line of the diagnostics of the base case with `task` appended.
+std::string FirstTaskError(const std::string& task) {
+  const std::string message = ErrorsOf(std::string(kBase) + task);
+  return message.substr(0, message.find('\n'));
+}
+
+TEST(CaseFileTask, EveryMistakeIsLocated) {
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l9}\n  segments: [{until: 1, velocity: "
+                           "[0, 0, 0]}]\n"),
+            "case.yaml:47:17: error: task.point.link: the robot has no link 'l9'; its links are "
+            "base, l1, l2");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: base}\n  segments: [{until: 1, "
+                           "velocity: [0, 0, 0]}]\n"),
+            "case.yaml:47:17: error: task.point.link: no active joint moves link "
+            "'base', so the controller cannot move the task point");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segments:\n    - {until: 2, velocity: "
+                           "[0, 0, 0]}\n    - {until: 2, velocity: [0, 0, 0]}\n"),
+            "case.yaml:50:15: error: task.segments[1].until must be after the previous "
+            "segment's end (2 s), got 2 [s]");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segments:\n    - {until: 2}\n"),
+            "case.yaml:49:7: error: task.segments[0]: a segment needs velocity: [vx, vy, vz] "
+            "(m/s, world frame) or target: [x, y, z] (m, world frame)");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segments:\n    - {until: 2, velocity: "
+                           "[0, 0, 0], target: [1, 0, 0]}\n"),
+            "case.yaml:49:47: error: task.segments[0].target: a segment has either a velocity "
+            "or a target, not both");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segments:\n    - {until: 2, velocity: "
+                           "[0, 0, 0], gain: 3}\n"),
+            "case.yaml:49:45: error: task.segments[0].gain applies to a segment with a target, "
+            "not to one with a velocity");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segments:\n    - {until: 2, target: "
+                           "[0, 0, 0], max_speed: 0}\n"),
+            "case.yaml:49:48: error: task.segments[0].max_speed must be > 0, got 0");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  regularisation: 0\n  segments: "
+                           "[{until: 1, velocity: [0, 0, 0]}]\n"),
+            "case.yaml:48:19: error: task.regularisation must be > 0 [m²/rad²] (it makes the QP "
+            "strictly convex), got 0");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segments: []\n"),
+            "case.yaml:48:13: error: task.segments must list at least one segment");
+  EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segment: []\n"),
+            "case.yaml:48:3: error: unknown key 'segment' in task; expected one of: point, "
+            "regularisation, segments");
+}
+
 }  // namespace
 }  // namespace ccert::constraints
