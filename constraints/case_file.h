@@ -159,11 +159,12 @@ struct Case {
   InitialSet initial;
   AsbSettings asb;
   std::optional<TaskSpec> task;  // absent when the case has no `task:` section
-  /// FNV-1a 64 (offset basis 0xcbf29ce484222325, prime 0x100000001b3) over the bytes of the
-  /// case file, then, for every file it references in order (the URDF, the joint-limits
-  /// file, the URDF's mesh
-  /// files in link order, the obstacle mesh files in order), the file's size as 8
-  /// little-endian bytes followed by its bytes. Independent of where the files are.
+  /// FNV-1a 64 (offset basis 0xcbf29ce484222325, prime 0x100000001b3) over the normalised
+  /// case file (its YAML data without comments, layout or style, and without `task:`: see
+  /// cases/README.md), then, for every file it references in order (the URDF, the
+  /// joint-limits file, the URDF's mesh files in link order, the obstacle mesh files in
+  /// order), the file's size as 8 little-endian bytes followed by its bytes. Independent of
+  /// where the files are.
   std::uint64_t content_hash = 0;
   std::vector<std::string> referenced_files;  // the files hashed after the case file
   /// `limits.from` (a MoveIt / ros2_control joint_limits.yaml) as opened; empty when absent.

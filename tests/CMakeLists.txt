@@ -21,7 +21,8 @@ function(ccert_add_folder_tests folder)
 endfunction()
 
 ccert_add_folder_tests(model fcl)  # geometry_test cross-checks closed forms against FCL
-ccert_add_folder_tests(constraints)
+find_package(yaml-cpp REQUIRED)
+ccert_add_folder_tests(constraints yaml-cpp)  # case_file_test checks the normalised YAML text
 # Interval tests check against exact rationals (GMP); scalar tests evaluate with ceres::Jet.
 find_package(Ceres REQUIRED)
 ccert_add_folder_tests(reachability gmpxx gmp Ceres::ceres fcl)  # fcl: CCD cross-check of obstacle_validity_test

@@ -105,7 +105,7 @@ std::optional<Case> CaseLoader::Load(const YAML::Node& root) {
   if (!compiled.ok()) return std::nullopt;
   if (HasErrors()) return std::nullopt;
   c.constraints = std::move(*compiled.value);
-  Hash(&c);
+  Hash(root, &c);
   return c;
 }
 
@@ -208,8 +208,9 @@ void CaseLoader::FillGeometry(Case* out) {
       schema.pairs.push_back({l, o});
 }
 
-void CaseLoader::Hash(Case* out) {
-  std::uint64_t hash = Fnv1a64(source_.text());
+void CaseLoader::Hash(const YAML::Node& root, Case* out) {
+  // The task is for `ccert simulate`; no analysis reads it, so a certificate survives its edits.
+  std::uint64_t hash = Fnv1a64(NormalisedText(root, {"task"}));
   std::vector<std::string> files;
   if (!out->robot_source.urdf_path.empty()) files.push_back(out->robot_source.urdf_path);
   if (!out->joint_limits_file.empty()) files.push_back(out->joint_limits_file);

@@ -152,7 +152,7 @@ class CaseLoader {
   bool ReadTaskPoint(const Value& value, const Case& c, TaskSpec* out);
   std::optional<TaskSegment> ReadTaskSegment(const Value& value, double previous_end);
   std::optional<DamperParameters> ReadDamper(const Value& value);
-  void Hash(Case* out);
+  void Hash(const YAML::Node& root, Case* out);
 
   const YamlSource& source_;
   std::filesystem::path base_dir_;

@@ -1,5 +1,6 @@
 #include "constraints/internal/yaml_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -109,6 +110,62 @@ void YamlSource::Warning(const YAML::Mark& mark, const std::string& message) con
 
 void YamlSource::Warning(const model::SourceLocation& where, const std::string& message) const {
   diagnostics_->Warning(where, message, model::LineOfText(text_, where.line));
+}
+
+namespace {
+
+void AppendNormalised(const YAML::Node& node, std::string* out) {
+  const auto sized = [out](char kind, const std::string& text) {
+    *out += kind + std::to_string(text.size()) + ":" + text;
+  };
+  switch (node.Type()) {
+    case YAML::NodeType::Map:
+      *out += "M" + std::to_string(node.size());
+      for (const auto& entry : node) {
+        AppendNormalised(entry.first, out);
+        AppendNormalised(entry.second, out);
+      }
+      return;
+    case YAML::NodeType::Sequence:
+      *out += "S" + std::to_string(node.size());
+      for (const YAML::Node& item : node) AppendNormalised(item, out);
+      return;
+    case YAML::NodeType::Scalar:
+      if (node.Tag() == "?") {
+        sized('P', node.Scalar());
+      } else if (node.Tag() == "!") {
+        sized('Q', node.Scalar());
+      } else {
+        sized('T', node.Tag());
+        sized(':', node.Scalar());
+      }
+      return;
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      *out += "N";
+      return;
+  }
+}
+
+}  // namespace
+
+std::string NormalisedText(const YAML::Node& root, std::initializer_list<std::string_view> skip) {
+  if (!root.IsMap()) {
+    std::string out;
+    AppendNormalised(root, &out);
+    return out;
+  }
+  std::string body;
+  size_t kept = 0;
+  for (const auto& entry : root) {
+    const bool skipped = entry.first.IsScalar() &&
+                         std::find(skip.begin(), skip.end(), entry.first.Scalar()) != skip.end();
+    if (skipped) continue;
+    ++kept;
+    AppendNormalised(entry.first, &body);
+    AppendNormalised(entry.second, &body);
+  }
+  return "M" + std::to_string(kept) + body;
 }
 
 std::string DescribeNode(const YAML::Node& node) {

@@ -60,6 +60,15 @@ struct Value {
   bool IsNull() const { return !node.IsDefined() || node.IsNull(); }
 };
 
+// The normalised text of a document (the content hash's input): the data model only, so
+// comments, indentation, line breaks, flow or block style and the quoting style of a string
+// do not change it, while every key, value, order and whether a scalar was plain (a number,
+// true, …) or quoted (a string) does. A mapping is "M<n>" and its n key–value pairs in
+// document order, a sequence "S<n>" and its items, a null "N", a plain scalar "P<len>:text",
+// a quoted one "Q<len>:text", a scalar with an explicit tag "T<len>:tag<len>:text". Top-level
+// keys in `skip` are left out.
+std::string NormalisedText(const YAML::Node& root, std::initializer_list<std::string_view> skip);
+
 // What a node is, for messages: "a mapping", "a sequence", "nothing", "'text'".
 std::string DescribeNode(const YAML::Node& node);
 

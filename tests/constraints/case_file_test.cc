@@ -12,6 +12,10 @@
 #include <utility>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
+#include "constraints/internal/yaml_reader.h"
+
 namespace ccert::constraints {
 namespace {
 
@@ -182,7 +186,8 @@ TEST(CaseFile, LoadsTheBaseCaseIntoEveryField) {
   EXPECT_EQ(c.initial.qdd_max, Eigen::VectorXd::Zero(2));
   EXPECT_EQ(c.asb.kind, AsbKind::kNone);
   EXPECT_FALSE(c.asb.damper.has_value());
-  EXPECT_EQ(c.content_hash, Fnv1a64(kBase));  // no referenced file
+  // No referenced file: the hash of the normalised case alone.
+  EXPECT_EQ(c.content_hash, Fnv1a64(internal::NormalisedText(YAML::Load(kBase), {"task"})));
   EXPECT_TRUE(c.referenced_files.empty());
 }
 
@@ -202,10 +207,46 @@ TEST(ContentHash, CoversTheUrdfAfterTheCaseFile) {
   const std::string urdf = ReadFile(kSource + "/cases/robots/arm_6dof.urdf");
   std::string size(8, '\0');
   for (int i = 0; i < 8; ++i) size[i] = static_cast<char>((urdf.size() >> (8 * i)) & 0xff);
-  const std::uint64_t expected = Fnv1a64(urdf, Fnv1a64(size, Fnv1a64(ReadFile(path))));
+  const std::string normalised = internal::NormalisedText(YAML::LoadFile(path), {"task"});
+  const std::uint64_t expected = Fnv1a64(urdf, Fnv1a64(size, Fnv1a64(normalised)));
   EXPECT_EQ(result.value->content_hash, expected);
   ASSERT_EQ(result.value->referenced_files.size(), 1u);
   EXPECT_EQ(result.value->referenced_files[0], kSource + "/cases/robots/arm_6dof.urdf");
+}
+
+TEST(ContentHash, NormalisesTheYamlDataInDocumentOrder) {
+  const auto text = [](const char* yaml) {
+    return internal::NormalisedText(YAML::Load(yaml), {"task"});
+  };
+  EXPECT_EQ(text("a: 1\nb: [x, 'y']\nc:\ntask: {p: 1}\n"), "M3P1:aP1:1P1:bS2P1:xQ1:yP1:cN");
+  EXPECT_EQ(text("a: !!str 1\n"), "M1P1:aT21:tag:yaml.org,2002:str:1:1");
+  EXPECT_EQ(text("- {k: v}\n"), "S1M1P1:kP1:v");
+}
+
+// Issue 16: a comment or a reformatting must not invalidate a certificate.
+TEST(ContentHash, IgnoresCommentsLayoutAndQuotingStyleButNotData) {
+  const auto hash = [](const std::string& text) {
+    model::LoadResult<Case> r = LoadCaseString(text, "case.yaml");
+    EXPECT_TRUE(r.ok()) << r.diagnostics.Format();
+    return r.ok() ? r.value->content_hash : 0;
+  };
+  const std::uint64_t base = hash(kBase);
+  EXPECT_EQ(hash(Mutate({{"name: base", "# the base case\nname: base   # a comment"},
+                         {"control:\n  level: velocity\n  dt: 0.01\n  execution: exact",
+                          "control: {level: velocity,\n          dt: 0.01, execution: exact}"}})),
+            base);
+  // Single or double quotes are one style; a quoted scalar is not a plain one.
+  EXPECT_EQ(hash(Mutate({{"name: base", "name: \"base\""}})),
+            hash(Mutate({{"name: base", "name: 'base'"}})));
+  EXPECT_NE(hash(Mutate({{"name: base", "name: 'base'"}})), base);
+  EXPECT_EQ(hash(std::string(kBase) + "task:\n  point: {link: l2}\n  segments: [{until: 1, "
+                                      "velocity: [0, 0, 0]}]\n"),
+            base);
+  EXPECT_NE(hash(Mutate({{"dt: 0.01", "dt: 0.010"}})), base);  // the text of a number
+  EXPECT_NE(hash(Mutate({{"velocity: 1.5", "velocity: 1.25"}})), base);
+  EXPECT_NE(
+      hash(Mutate({{"  - builtin: F_P\n  - builtin: F_O", "  - builtin: F_O\n  - builtin: F_P"}})),
+      base);  // the order of items
 }
 
 TEST(CaseFile, ReadsLimitsFromTheUrdf) {
