@@ -18,6 +18,7 @@ option(CCERT_BUILD_TESTS "Build the tests" ON)
 option(CCERT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CCERT_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 
+include(GNUInstallDirs)
 include(cmake/ccert_options.cmake)
 
 # Every include starts at the repository root: #include "model/robot_model.h".
@@ -29,6 +30,7 @@ add_subdirectory(analyzer)
 add_subdirectory(reports)
 # The command line composes every library: the `ccert` executable.
 add_subdirectory(cli)
+include(cmake/ccert_install.cmake)
 
 if(CCERT_BUILD_TESTS)
   enable_testing()

@@ -1,7 +1,6 @@
 # Warnings and sanitizers through one interface target that every ccert target links.
 add_library(ccert_options INTERFACE)
 add_library(ccert::options ALIAS ccert_options)
-target_include_directories(ccert_options INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_options(ccert_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
                        -Woverloaded-virtual -Wnull-dereference)
@@ -27,8 +26,13 @@ function(ccert_add_library folder)
   endif()
   add_library(ccert_${folder} ${ARG_SOURCES})
   add_library(ccert::${folder} ALIAS ccert_${folder})
-  target_link_libraries(ccert_${folder} PUBLIC ccert::options ${ARG_PUBLIC_DEPS}
+  # Every include starts at the repository root (#include "model/robot_model.h"); installed,
+  # at include/ccert. The warnings and sanitizer flags reach ccert's own targets only.
+  target_include_directories(ccert_${folder} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ccert>)
+  target_link_libraries(ccert_${folder} PUBLIC $<BUILD_INTERFACE:ccert_options> ${ARG_PUBLIC_DEPS}
                         PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(ccert_${folder} PROPERTIES EXPORT_NAME ${folder})
   # Coverage feedback for the fuzzers from every library they reach; the tests and the
   # `ccert` binary link the same instrumented libraries (ASan's runtime provides the hooks).
   if(CCERT_BUILD_FUZZERS)

@@ -19,7 +19,11 @@ if(TARGET NLopt::nlopt_cxx)
 else()
   set(ccert_nlopt NLopt::nlopt)
 endif()
+set(ccert_nlopt ${ccert_nlopt} PARENT_SCOPE)  # for the installed package's config
+# The exact LP's objects go into the library itself (not a link dependency, so that the
+# installed package has no target of its own for them); CGAL is header-only here and needs
+# GMP and MPFR at link time.
 ccert_add_library(reachability
-  SOURCES ${reachability_sources}
+  SOURCES ${reachability_sources} $<TARGET_OBJECTS:ccert_reachability_exact_lp>
   PUBLIC_DEPS ccert::constraints
-  PRIVATE_DEPS ccert_reachability_exact_lp gmpxx gmp ${ccert_nlopt})
+  PRIVATE_DEPS gmpxx gmp mpfr ${ccert_nlopt})

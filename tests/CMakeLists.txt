@@ -60,6 +60,13 @@ target_link_libraries(layering_test PRIVATE ccert::options GTest::gtest_main)
 target_compile_definitions(layering_test PRIVATE CCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME layering COMMAND layering_test)
 
+# The installed package (issue 16): cmake --install into a temporary prefix, then a consumer
+# project outside the tree builds with find_package(ccert) and certifies a bundled case.
+# The Debian package is tested by .ci/run (it installs into the system).
+add_test(NAME package.install_and_consume
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/package-test.sh ${PROJECT_BINARY_DIR} --install)
+set_tests_properties(package.install_and_consume PROPERTIES LABELS package)
+
 if(CCERT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
