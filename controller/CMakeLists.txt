@@ -6,4 +6,4 @@ file(GLOB controller_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cc)
 ccert_add_library(controller
   SOURCES ${controller_sources}
-  PUBLIC_DEPS Eigen3::Eigen)
+  PUBLIC_DEPS Eigen3::Eigen ccert::constraints ccert::model)
