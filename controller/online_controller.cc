@@ -328,7 +328,8 @@ StepStatus OnlineController::Impl::Step(double t, const constraints::RobotState&
   // Rows, with Algorithm 2's damper switching.
   const constraints::ControlRows<double>& rows = evaluator.rows();
   std::fill(row_off.begin(), row_off.end(), 0);
-  if (mixable && !damper_rows.empty()) {
+  if (mixable && !damper_rows.empty() &&
+      options.damper_switching != DamperSwitching::kWhenInfeasible) {
     for (int j = 0; j < n; ++j) {
       const size_t k = static_cast<size_t>(j);
       decel[k] =
@@ -367,6 +368,16 @@ StepStatus OnlineController::Impl::Step(double t, const constraints::RobotState&
     b[r] = rows.b[rr];
   }
   info.qp = qp.Solve(hessian, gradient, a, b, x);
+  if (mixable && options.damper_switching == DamperSwitching::kWhenInfeasible &&
+      info.qp == QpStatus::kInfeasible) {
+    for (int r : damper_rows) {
+      if (rows.active[static_cast<size_t>(r)] == constraints::Truth::kFalse) continue;
+      a.row(r).setZero();
+      b[r] = kInf;
+      info.damper_off = true;
+    }
+    if (info.damper_off) info.qp = qp.Solve(hessian, gradient, a, b, x);
+  }
   const bool optimal = info.qp == QpStatus::kOptimal;
 
   if (!asb) {

@@ -49,6 +49,10 @@ enum class DamperSwitching {
   kAllRows,
   /// Only the F_C rows that q̇_dec violates are left out (a less conservative variant).
   kPerRow,
+  /// The exact form of the test the paper approximates ("is the set with F_C compatible?"):
+  /// the QP is solved with every F_C row, and solved again without them only when it is
+  /// infeasible. q̇_dec is not consulted.
+  kWhenInfeasible,
 };
 
 struct ControllerOptions {
