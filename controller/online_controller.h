@@ -96,8 +96,11 @@ struct StepInfo {
 /// length), so between two path points a, b joint j travels L_j(a, b) = |q_b − q_a| (plus the
 /// reversal), and every point of link ℓ moves by at most Δ_ℓ(a, b) = Σ_j R_j(ℓ)·L_j(a, b)
 /// (LeverArms; |ṗ| ≤ Σ_j R_j|q̇_j|). For any point s between a and b, Δ(a, s) + Δ(s, b) =
-/// Δ(a, b), and the distance to a fixed obstacle can only shrink by the displacement of the
-/// link's points, so d(s) ≥ max(d_a − Δ(a, s), d_b − Δ(s, b)) ≥ (d_a + d_b − Δ(a, b))/2.
+/// Δ(a, b), and the separation distance to a fixed obstacle can only shrink by the
+/// displacement of the link's points, so d(s) ≥ max(d_a − Δ(a, s), d_b − Δ(s, b)) ≥
+/// (d_a + d_b − Δ(a, b))/2 (for separated ends; a penetration in between makes the
+/// separation 0, so a bound ≥ e_c ≥ 0 excludes it; tests/controller/braking_test.cc checks it
+/// against dense sampling).
 /// The check evaluates the distances at P_0 (from the rows' evaluation) and at the static end
 /// state, accepts a segment when d_a, d_b ≥ e_c and (d_a + d_b − Δ)/2 ≥ e_c for every pair,
 /// and otherwise bisects it at a braking index, up to max_distance_queries evaluations (then
