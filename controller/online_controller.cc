@@ -228,18 +228,23 @@ struct OnlineController::Impl {
       const int ia = sample_index[static_cast<size_t>(sa)];
       const int ib = sample_index[static_cast<size_t>(sb)];
       bool ok = true;
-      for (int k = 0; k < pairs && ok; ++k) {
+      double segment_sweep = 0.0;
+      for (int k = 0; k < pairs; ++k) {
         if (!pair_checked[static_cast<size_t>(k)]) continue;
         const double da = sample_distance[static_cast<size_t>(sa * pairs + k)];
         const double db = sample_distance[static_cast<size_t>(sb * pairs + k)];
-        ok = (da + db - Sweep(s, p, prefix, k, ia, ib)) / 2.0 >= clearance;
+        const double sweep = Sweep(s, p, prefix, k, ia, ib);
+        segment_sweep = std::max(segment_sweep, sweep);
+        ok = ok && (da + db - sweep) / 2.0 >= clearance;
       }
       if (ok) continue;
       if (ib - ia <= 1 || queries >= options.max_distance_queries ||
           slots >= static_cast<int>(sample_index.size()))
         return false;
       const int mid = ia + (ib - ia) / 2;
-      if (!SampleDistances(s, p, prefix, mid, slots, cull)) return false;
+      // Pairs culled at the midpoint are farther than e_c + the sweep of either half (a proved
+      // lower bound), so both halves pass for them: only the near pairs are computed.
+      if (!SampleDistances(s, p, prefix, mid, slots, clearance + segment_sweep)) return false;
       stack.emplace_back(slots, sb);
       stack.emplace_back(sa, slots);
       ++slots;

@@ -60,7 +60,7 @@ struct ControllerOptions {
   DamperSwitching damper_switching = DamperSwitching::kAllRows;
   /// Distance evaluations (of every pair at one configuration) one ASB check may spend on
   /// refining the swept bound before it gives up and reports the trajectory unsafe.
-  int max_distance_queries = 24;
+  int max_distance_queries = 12;
   /// Tolerance on the joint limits of the e-states checked along an ASB trajectory
   /// [rad, rad/s, rad/s²]: the QP's u satisfies F_V, F_A only up to its feasibility tolerance.
   double joint_tolerance = 1e-9;
