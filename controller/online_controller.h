@@ -79,8 +79,11 @@ struct StepInfo {
 };
 
 /// The controller of one case and task. Construction validates and allocates; Step never
-/// allocates in ccert code (FCL may allocate inside a distance query of a pair that FCL
-/// computes, i.e. DistanceMethod::kFcl pairs; analytic pairs do not) and never throws.
+/// throws and never allocates in ccert code: with analytic distances only (case 08) it makes
+/// no allocation at all, but FCL allocates inside the distance queries of kFcl pairs (case 07,
+/// whose wheel is a cylinder: ~35 operator new calls per step, measured by
+/// tests/controller/online_controller_test.cc), which ccert cannot avoid without replacing
+/// FCL's GJK for those shape pairs.
 ///
 /// ASB-safe e-state (the "instant-safe" test of Algorithms 1 and 2, step 3). A state of an ASB
 /// trajectory is ASB-safe when every e-state check the case declares holds, where f_O is
