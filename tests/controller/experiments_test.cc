@@ -144,6 +144,26 @@ TEST(Experiment2, Algorithm1NeverComesCloserThanTheEnvelope) {
   EXPECT_GT(r.summary.chattering, 3.0 * reference.summary.chattering);
 }
 
+// The linear-ramp execution model (the velocity ramps from q̇(k) to u over the period): when
+// the case says so, the controller predicts the ramp's positions and the envelope holds on the
+// true motion too. A controller that predicts exact execution while the robot ramps is only
+// reported (its guarantee is for the model it assumes).
+TEST(Experiment2, LinearRampCaseKeepsTheEnvelopeOnTheRampedMotion) {
+  const Case ramp =
+      LoadEditedCase("07_experiment_2.yaml", {{"execution: exact", "execution: linear_ramp"}});
+  const SimulationResult r = Simulate(ramp, Experiment2Task());
+  Print("experiment 2, linear_ramp case and robot", r);
+  EXPECT_EQ(r.execution, constraints::ExecutionModel::kLinearRamp);
+  EXPECT_GE(r.summary.min_distance, ramp.envelopes.cartesian);
+  EXPECT_GT(r.summary.asb_steps, 0);
+
+  const Case exact = LoadEditedCase("07_experiment_2.yaml");
+  SimulationOptions mismatch;
+  mismatch.execution = constraints::ExecutionModel::kLinearRamp;
+  const SimulationResult m = Simulate(exact, Experiment2Task(), mismatch);
+  Print("experiment 2, exact-model controller on a ramping robot", m);
+}
+
 // Experiment 3 (Sect. 5.4, Fig. 13): a setpoint under the plane z = 0.25 m with Algorithm 2
 // and the damper (d_i = 0.15 m, d_s = 0.07 m, e_c = 0.05 m). The arm first folds in (high
 // above the plane), then is sent outward and under the plane, so that it must slide along it,
