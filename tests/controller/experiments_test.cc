@@ -164,17 +164,17 @@ TEST(Experiment2, LinearRampCaseKeepsTheEnvelopeOnTheRampedMotion) {
   Print("experiment 2, exact-model controller on a ramping robot", m);
 }
 
-// Experiment 3 (Sect. 5.4, Fig. 13): a setpoint under the plane z = 0.25 m with Algorithm 2
-// and the damper (d_i = 0.15 m, d_s = 0.07 m, e_c = 0.05 m). The arm first folds in (high
-// above the plane), then is sent outward and under the plane, so that it must slide along it,
-// then away. Task (case 08):
+// Experiment 3 (Sect. 5.4, Fig. 13): the arm pressed onto the plane z = 0.25 m while it is
+// asked to slide along it, with Algorithm 2 and the damper (d_i = 0.15 m, d_s = 0.07 m,
+// e_c = 0.05 m), against Algorithm 1 on the same task. Task (case 08):
 //   task: {link: tool, point: [0, 0, 0], segments: [
-//     {until: 2.5, target: [0, 0.6, 0.45], gain: 1.0, max_speed: 0.1},   # fold in, high
-//     {until: 7.0, target: [0, 1.3, -0.2], gain: 1.0, max_speed: 0.1},   # under the plane
-//     {until: 9.0, target: [0, 0.8, 0.7], gain: 1.0, max_speed: 0.1}]}   # away from it
+//     {until: 2.5, target: [0, 0.6, 0.45], gain: 1.0, max_speed: 0.1},  # fold in, high
+//     {until: 5.0, velocity: [0, 0, -0.05]},                           # down onto the plane
+//     {until: 9.0, velocity: [0, 0.05, -0.01]},                        # slide out, pressing
+//     {until: 10.0, velocity: [0, 0, 0.1]}]}                           # away from it
 TaskSpec Experiment3Task() {
-  return ToolTask({Target(2.5, {0.0, 0.6, 0.45}, 1.0, 0.1), Target(7.0, {0.0, 1.3, -0.2}, 1.0, 0.1),
-                   Target(9.0, {0.0, 0.8, 0.7}, 1.0, 0.1)});
+  return ToolTask({Target(2.5, {0.0, 0.6, 0.45}, 1.0, 0.1), Velocity(5.0, {0.0, 0.0, -0.05}),
+                   Velocity(9.0, {0.0, 0.05, -0.01}), Velocity(10.0, {0.0, 0.0, 0.1})});
 }
 
 // Range of the tool's y while some pair is within the damper's influence distance [m].
@@ -196,9 +196,15 @@ Case Experiment3WithAlgorithm1() {
                          {"  damper: {a: 0.1, d_s: 0.07, d_i: 0.15}   # [m/s], [m], [m]\n", ""}});
 }
 
-TEST(Experiment3, Algorithm2WithTheDamperSlidesAlongThePlaneOutsideTheEnvelope) {
+TEST(Experiment3, Algorithm2WithTheDamperSlidesAlongThePlaneWithLessChatteringThanAlgorithm1) {
+  const Case alg1 = Experiment3WithAlgorithm1();
+  const SimulationResult r1 = Simulate(alg1, Experiment3Task());
+  Print("experiment 3, Algorithm 1", r1);
   const Case c = LoadEditedCase("08_experiment_3.yaml");
   const double e_c = c.envelopes.cartesian, d_i = c.asb.damper->d_i;
+  std::printf("[experiment 3, Algorithm 1] tool y range while within d_i: %.4f m\n",
+              SlideInsideInfluence(r1, d_i));
+  EXPECT_GE(r1.summary.min_distance, e_c);
   for (DamperSwitching switching : {DamperSwitching::kAllRows, DamperSwitching::kWhenInfeasible}) {
     SimulationOptions options;
     options.controller.damper_switching = switching;
@@ -208,21 +214,16 @@ TEST(Experiment3, Algorithm2WithTheDamperSlidesAlongThePlaneOutsideTheEnvelope) 
               : "experiment 3, Algorithm 2 (F_C off if infeasible)",
           r);
     const double slide = SlideInsideInfluence(r, d_i);
-    std::printf("[experiment 3] tool y range while within d_i: %.4f m\n", slide);
+    std::printf(
+        "[experiment 3] tool y range while within d_i: %.4f m; chattering %.3f of "
+        "Algorithm 1's\n",
+        slide, r.summary.chattering / r1.summary.chattering);
     EXPECT_GE(r.summary.min_distance, e_c);
     EXPECT_LT(r.summary.min_distance, d_i);  // the arm does reach the plane's influence zone
     EXPECT_EQ(r.summary.brake_steps, 0);
-    EXPECT_GT(slide, 0.05);
+    EXPECT_GT(slide, 0.1);
+    EXPECT_LT(r.summary.chattering, 0.5 * r1.summary.chattering);
   }
-  // The same task under Algorithm 1 (no damper): also safe; the chattering of both is printed
-  // for the report (the paper's "smoother with Algorithm 2" is not asserted: see the report of
-  // the branch — with joint-wise braking q̇_dec on this arm the damper test fails while the
-  // arm slides, and Algorithm 1 stops against the plane instead of sliding).
-  const SimulationResult r1 = Simulate(Experiment3WithAlgorithm1(), Experiment3Task());
-  Print("experiment 3, Algorithm 1", r1);
-  std::printf("[experiment 3, Algorithm 1] tool y range while within d_i: %.4f m\n",
-              SlideInsideInfluence(r1, d_i));
-  EXPECT_GE(r1.summary.min_distance, e_c);
 }
 
 }  // namespace
