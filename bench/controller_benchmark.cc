@@ -149,6 +149,23 @@ void BM_ControllerStepTenObstaclesBoxesAndSpheres(benchmark::State& bench) {
 }
 BENCHMARK(BM_ControllerStepTenObstaclesBoxesAndSpheres)->Unit(benchmark::kMicrosecond);
 
+// The rows alone (constraints::RobotEvaluator at q = 0: kinematics, every pair's distance and
+// J_AB, lowering): the part of a step the controller shares with the analyzer.
+void RowsOnly(benchmark::State& bench, const constraints::Case& c) {
+  model::LoadResult<constraints::RobotEvaluator> evaluator = constraints::RobotEvaluator::Create(c);
+  if (!evaluator.ok()) throw std::runtime_error(evaluator.diagnostics.Format());
+  const size_t n = static_cast<size_t>(c.schema.num_joints());
+  const constraints::RobotState state{std::vector<double>(n, 0.1), std::vector<double>(n, 0.2),
+                                      std::vector<double>(n, 0.0)};
+  for (auto _ : bench) benchmark::DoNotOptimize(evaluator.value->Evaluate(state));
+}
+void BM_RowsOnlyTenObstacles(benchmark::State& bench) { RowsOnly(bench, Load(kTenObstacles)); }
+BENCHMARK(BM_RowsOnlyTenObstacles)->Unit(benchmark::kMicrosecond);
+void BM_RowsOnlyCase07(benchmark::State& bench) {
+  RowsOnly(bench, Load(ReadCase("07_experiment_2.yaml")));
+}
+BENCHMARK(BM_RowsOnlyCase07)->Unit(benchmark::kMicrosecond);
+
 void BM_ControllerStepCase07(benchmark::State& bench) {
   RunClosedLoop(bench, Load(ReadCase("07_experiment_2.yaml")), Task());
 }
