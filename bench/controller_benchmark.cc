@@ -171,6 +171,17 @@ void BM_ControllerStepCase07(benchmark::State& bench) {
 }
 BENCHMARK(BM_ControllerStepCase07)->Unit(benchmark::kMicrosecond);
 
+// Case 07 with a task that only swings the arm sideways (joint 1), away from the wheel and
+// frame: the ASB check is mostly decided without refinement.
+void BM_ControllerStepCase07Sideways(benchmark::State& bench) {
+  constraints::TaskSpec task;
+  task.link = "tool";
+  task.segments = {Segment(1.5, {0.15, 0.0, 0.0}), Segment(4.5, {-0.15, 0.0, 0.0}),
+                   Segment(6.0, {0.15, 0.0, 0.0})};
+  RunClosedLoop(bench, Load(ReadCase("07_experiment_2.yaml")), task);
+}
+BENCHMARK(BM_ControllerStepCase07Sideways)->Unit(benchmark::kMicrosecond);
+
 void BM_ControllerStepCase08Algorithm2(benchmark::State& bench) {
   constraints::TaskSpec task;
   task.link = "tool";

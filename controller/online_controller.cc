@@ -211,10 +211,17 @@ struct OnlineController::Impl {
       if (pair_checked[static_cast<size_t>(k)] && !(d >= clearance)) return false;
     }
     if (last == 0) return true;  // static: nothing moves
+    // d(s) ≥ d_0 − Δ(0, s) ≥ d_0 − Δ(0, last): a pair that clears e_c by the whole sweep from
+    // the current state alone needs no sample; when every pair does, none is taken.
     double cull = 0.0;
-    for (int k = 0; k < pairs; ++k)
-      if (pair_checked[static_cast<size_t>(k)])
-        cull = std::max(cull, Sweep(s, p, prefix, k, 0, last));
+    bool all_clear = true;
+    for (int k = 0; k < pairs; ++k) {
+      if (!pair_checked[static_cast<size_t>(k)]) continue;
+      const double sweep = Sweep(s, p, prefix, k, 0, last);
+      cull = std::max(cull, sweep);
+      all_clear = all_clear && sample_distance[static_cast<size_t>(k)] - sweep >= clearance;
+    }
+    if (all_clear) return true;
     cull += clearance;
     int slots = 1;
     if (queries >= options.max_distance_queries) return false;

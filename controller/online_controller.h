@@ -104,14 +104,15 @@ struct StepInfo {
 /// (d_a + d_b − Δ(a, b))/2 (for separated ends; a penetration in between makes the
 /// separation 0, so a bound ≥ e_c ≥ 0 excludes it; tests/controller/braking_test.cc checks it
 /// against dense sampling).
-/// The check evaluates the distances at P_0 (from the rows' evaluation) and at the static end
-/// state, accepts a segment when d_a, d_b ≥ e_c and (d_a + d_b − Δ)/2 ≥ e_c for every pair,
-/// and otherwise bisects it at a braking index, up to max_distance_queries evaluations (then
-/// the trajectory counts as unsafe: conservative). Pairs whose lower bound exceeds e_c + Δ of
-/// the whole path are culled (their bound is a proved lower bound). Sound given the distances:
-/// exact for analytic pairs, NOT guaranteed for kFcl pairs (FCL can overestimate, see
-/// model/geometry.h), and Δ is inflated by 1e-9 relative + 1e-12 m against the rounding of
-/// the closed-form positions.
+/// The check takes the distances at P_0 (from the rows' evaluation) and accepts the whole
+/// trajectory at once when d_0 − Δ(P_0, end) ≥ e_c for every pair; otherwise it evaluates the
+/// distances at the static end state, accepts a segment when d_a, d_b ≥ e_c and (d_a + d_b − Δ)/2 ≥
+/// e_c for every pair, and otherwise bisects it at a braking index, up to max_distance_queries
+/// evaluations (then the trajectory counts as unsafe: conservative). Pairs whose lower bound
+/// exceeds e_c + Δ of the whole path are culled (their bound is a proved lower bound). Sound given
+/// the distances: exact for analytic pairs, NOT guaranteed for kFcl pairs (FCL can overestimate,
+/// see model/geometry.h), and Δ is inflated by 1e-9 relative + 1e-12 m against the rounding of the
+/// closed-form positions.
 ///
 /// First step. Step relies on a checked ASB from the current state. With no such trajectory
 /// (the first step, or a state that is not the one the last step predicted), it checks the
