@@ -90,7 +90,10 @@ struct StepInfo {
 /// strengthened to distance ≥ e_c (environment.envelopes.cartesian; the paper's Sect. 5.1.2:
 /// the controller treats e_c as the obstacle's surface): f_P q_min ≤ q ≤ q_max, f_V
 /// |q̇| ≤ q̇_M, f_A q̈_m ≤ q̈ ≤ q̈_M (up to ControllerOptions::joint_tolerance), f_O for every
-/// schema pair, over the continuous motion (not only at the sampled instants). Cases with
+/// schema pair, over the continuous motion (not only at the sampled instants; the joint
+/// checks are at the instants, which bounds the continuous motion too since every joint is
+/// monotone along the trajectory — except inside the first period under linear_ramp when u
+/// reverses q̇, where the excursion is not checked against f_P). Cases with
 /// other e-state checks (user expressions) and an ASB are rejected at construction.
 ///
 /// The obstacle check of a trajectory (path P_0 = current state, P_1 = after u, P_2… the
