@@ -31,3 +31,10 @@ control_constraints:
 initial:
   q: [0.0, 0.0, 0.6]                # extended arm; joint 5 near its limit [rad]
 asb: none
+# The motion of `ccert simulate` (issue 14): the tool point folds up faster than the arm can
+# follow, into the joint limits, then comes back. The checks above do not read it.
+task:
+  point: {link: tool, xyz: [0, 0, 0]}
+  segments:
+    - {until: 2.5, velocity: [0, -1.0, 0.6]}   # brutal fold-up [m/s]
+    - {until: 5.0, velocity: [0, 0.3, -0.2]}   # back toward the start, slower

@@ -43,3 +43,12 @@ initial:
 asb:
   kind: max_deceleration
   prediction_factor: 0.9
+# The motion of `ccert simulate` (issue 14): down onto the frame, sideways, up into the wheel,
+# along it, each pressing on an obstacle so that ASB1 has to stop the arm at e_c.
+task:
+  point: {link: tool, xyz: [0, 0, 0]}
+  segments:
+    - {until: 1.0, velocity: [0, 0, -0.25]}    # down toward the frame [m/s]
+    - {until: 3.0, velocity: [0.15, 0, 0]}     # sideways
+    - {until: 4.5, velocity: [0, 0, 0.3]}      # up into the wheel
+    - {until: 6.0, velocity: [0, 0.1, 0]}      # toward the wheel

@@ -45,3 +45,12 @@ asb:
   prediction_factor: 1.0
   alpha: 0.9
   damper: {a: 0.1, d_s: 0.07, d_i: 0.15}   # [m/s], [m], [m]
+# The motion of `ccert simulate` (issue 14): to a setpoint above the plane, then pressed onto
+# it while asked to slide along it, then away.
+task:
+  point: {link: tool, xyz: [0, 0, 0]}
+  segments:
+    - {until: 2.5, target: [0, 0.6, 0.45], gain: 1.0, max_speed: 0.1}  # fold in, high [m]
+    - {until: 5.0, velocity: [0, 0, -0.05]}                           # down onto the plane [m/s]
+    - {until: 9.0, velocity: [0, 0.05, -0.01]}                        # slide out, pressing
+    - {until: 10.0, velocity: [0, 0, 0.1]}                            # away from it

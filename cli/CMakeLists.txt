@@ -6,7 +6,7 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 ccert_add_library(cli
   SOURCES ${cli_sources}
-  PUBLIC_DEPS ccert::reports ccert::analyzer)
+  PUBLIC_DEPS ccert::reports ccert::analyzer ccert::controller)
 
 add_executable(ccert main.cc)
 target_link_libraries(ccert PRIVATE ccert::cli CLI11::CLI11)

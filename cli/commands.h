@@ -1,4 +1,5 @@
-// The subcommands of `ccert`, one file each: cli/check.cc, cli/lint.cc, cli/verify_cert.cc.
+// The subcommands of `ccert`, one file each: cli/check.cc, cli/lint.cc, cli/simulate.cc,
+// cli/verify_cert.cc.
 // cli/main.cc parses the command line (CLI11, only there: it costs ~7 s per including file)
 // into these option structs. cli/ is the one folder that wires analyzer/ and reports/
 // together. Exit codes (DESIGN.md §6): 0 certified / valid, 1 a finding, 2 bad input or usage,
@@ -13,6 +14,7 @@
 
 #include "analyzer/analysis.h"
 #include "analyzer/verdict.h"
+#include "constraints/case_file.h"
 #include "model/diagnostics.h"
 #include "reports/report_writer.h"
 
@@ -90,6 +92,25 @@ bool GithubAnnotationsOn(const std::string& choice);
 /// One GitHub annotation per diagnostic (error, warning, notice for a note), at most
 /// model::kMaxDiagnosticsShown of them.
 std::string DiagnosticAnnotations(const model::Diagnostics& diagnostics);
+
+/// `ccert simulate CASE [--out DIR] [--duration S] [--execution MODEL]`.
+struct SimulateCommand {
+  std::string case_path;
+  std::string out_dir;             // empty: nothing is written
+  std::optional<double> duration;  // [s]; unset: the task's
+  /// How the simulated robot executes the controls; unset: the case's control.execution.
+  std::optional<constraints::ExecutionModel> execution;
+  std::vector<std::string> package_path;
+  bool quiet = false;  // no progress lines
+};
+
+/// Loads the case (bad input, no task, a box initial set: diagnostics on `err`, exit 2), runs
+/// the reference controller in closed loop (controller/simulator.h) with progress on `err`,
+/// prints what the run showed on `out` and writes DIR/simulation.csv, simulation.html and the
+/// SVG figures (each file replaced whole). One run is evidence, not a proof: returns 0 when
+/// this run kept every position limit and e_c, 1 when it did not, 4 when a file cannot be
+/// written.
+int RunSimulate(const SimulateCommand& command, std::ostream& out, std::ostream& err);
 
 /// `ccert verify-cert CASE CERTIFICATE` (analyzer/verify_cert.h): 0 valid and covering the
 /// case, 1 invalid, 2 bad input, 3 valid but partial.

@@ -114,6 +114,30 @@ int Run(int argc, char** argv) {
       ->type_size(1)
       ->allow_extra_args(false);
 
+  ccert::cli::SimulateCommand simulate_options;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate",
+      "Run the reference online controller in closed loop on the case's task: time series "
+      "(CSV), figures (SVG) and an HTML page (exit 1 when the run passed a limit or e_c)");
+  simulate->add_option("CASE", simulate_options.case_path, "case file with a task: section")
+      ->required();
+  simulate->add_option("--out", simulate_options.out_dir,
+                       "directory for simulation.csv, simulation.html and the figures");
+  simulate
+      ->add_option("--duration", simulate_options.duration,
+                   "simulated time [s] (default: the task's last `until`)")
+      ->check(CLI::PositiveNumber);
+  std::string simulate_execution;
+  simulate
+      ->add_option("--execution", simulate_execution,
+                   "how the simulated robot executes the controls (default: the case's "
+                   "control.execution; the controller always predicts with the case's)")
+      ->check(CLI::IsMember({"exact", "zoh_velocity", "linear_ramp"}));
+  simulate->add_option("--package-path", simulate_options.package_path, package_path_help)
+      ->type_size(1)
+      ->allow_extra_args(false);
+  simulate->add_flag("-q,--quiet", simulate_options.quiet, "no progress lines");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -127,6 +151,14 @@ int Run(int argc, char** argv) {
   if (verify->parsed()) {
     return ccert::cli::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr,
                                      verify_package_path);
+  }
+  if (simulate->parsed()) {
+    for (auto model : {ccert::constraints::ExecutionModel::kExact,
+                       ccert::constraints::ExecutionModel::kZohVelocity,
+                       ccert::constraints::ExecutionModel::kLinearRamp})
+      if (simulate_execution == ccert::constraints::ExecutionModelName(model))
+        simulate_options.execution = model;
+    return ccert::cli::RunSimulate(simulate_options, std::cout, std::cerr);
   }
   if (check->parsed()) {
     std::string error;

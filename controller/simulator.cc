@@ -118,6 +118,7 @@ SimulationResult Simulate(const constraints::Case& loaded, const constraints::Ta
       state.qdd[j] = qdd;
     }
     result.samples.push_back(std::move(s));
+    if (options.progress) options.progress(k + 1, steps);
   }
   for (double o : summary.overshoot) summary.max_overshoot = std::max(summary.max_overshoot, o);
   return result;

@@ -5,6 +5,7 @@
 // model/ through the controller only; no third-party type but Eigen appears here.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -27,6 +28,9 @@ struct SimulationOptions {
   /// every period (≥ 1). Sampled: evidence, not a proof (the ASB check is the proof).
   int substeps = 4;
   ControllerOptions controller;
+  /// Called after every step with (steps done, steps in all); may be empty. For progress
+  /// lines on long runs; the callee must be quick.
+  std::function<void(int, int)> progress;
 };
 
 /// One control step k of the run (a CSV row). Vectors have one entry per active joint

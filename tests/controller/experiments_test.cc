@@ -68,6 +68,28 @@ TaskSpec ToolTask(std::vector<TaskSegment> segments) {
   return task;
 }
 
+// The bundled case's `task:` section (what `ccert simulate` runs) is the task of the test.
+void ExpectCaseTask(const std::string& file, const TaskSpec& expected) {
+  const Case c = LoadEditedCase(file);
+  ASSERT_TRUE(c.task.has_value()) << file;
+  EXPECT_EQ(c.task->link, expected.link);
+  EXPECT_EQ(c.task->point, expected.point);
+  ASSERT_EQ(c.task->segments.size(), expected.segments.size()) << file;
+  for (size_t i = 0; i < expected.segments.size(); ++i) {
+    const TaskSegment& a = c.task->segments[i];
+    const TaskSegment& b = expected.segments[i];
+    EXPECT_EQ(a.kind, b.kind) << file << " segment " << i;
+    EXPECT_EQ(a.until, b.until) << file << " segment " << i;
+    EXPECT_EQ(a.kind == TaskSegmentKind::kVelocity ? a.velocity : a.target,
+              b.kind == TaskSegmentKind::kVelocity ? b.velocity : b.target)
+        << file << " segment " << i;
+    if (a.kind == TaskSegmentKind::kTarget) {
+      EXPECT_EQ(a.gain, b.gain);
+      EXPECT_EQ(a.max_speed, b.max_speed);
+    }
+  }
+}
+
 void Print(const char* name, const SimulationResult& r) {
   const SimulationSummary& s = r.summary;
   std::printf(
@@ -86,7 +108,10 @@ void Print(const char* name, const SimulationResult& r) {
 //     {until: 2.5, velocity: [0, -1.0, 0.6]},   # brutal fold-up, faster than the arm can
 //     {until: 5.0, velocity: [0, 0.3, -0.2]}]}  # back toward the start, slower
 TaskSpec Experiment1Task() {
-  return ToolTask({Velocity(2.5, {0.0, -1.0, 0.6}), Velocity(5.0, {0.0, 0.3, -0.2})});
+  const TaskSpec task =
+      ToolTask({Velocity(2.5, {0.0, -1.0, 0.6}), Velocity(5.0, {0.0, 0.3, -0.2})});
+  ExpectCaseTask("06_experiment_1.yaml", task);
+  return task;
 }
 
 TEST(Experiment1, FoldUpWithBrakingAwareLimitsNeverPassesAJointLimit) {
@@ -118,8 +143,10 @@ TEST(Experiment1, NaiveLimitsOvershootOrMakeTheQpInfeasible) {
 //     {until: 4.5, velocity: [0, 0, 0.3]},      # up into the wheel
 //     {until: 6.0, velocity: [0.15, 0, 0.1]}]}  # along the wheel, still pressing on it
 TaskSpec Experiment2Task() {
-  return ToolTask({Velocity(1.0, {0.0, 0.0, -0.25}), Velocity(3.0, {0.15, 0.0, 0.0}),
-                   Velocity(4.5, {0.0, 0.0, 0.3}), Velocity(6.0, {0.0, 0.1, 0.0})});
+  const TaskSpec task = ToolTask({Velocity(1.0, {0.0, 0.0, -0.25}), Velocity(3.0, {0.15, 0.0, 0.0}),
+                                  Velocity(4.5, {0.0, 0.0, 0.3}), Velocity(6.0, {0.0, 0.1, 0.0})});
+  ExpectCaseTask("07_experiment_2.yaml", task);
+  return task;
 }
 
 TEST(Experiment2, Algorithm1NeverComesCloserThanTheEnvelope) {
@@ -173,8 +200,11 @@ TEST(Experiment2, LinearRampCaseKeepsTheEnvelopeOnTheRampedMotion) {
 //     {until: 9.0, velocity: [0, 0.05, -0.01]},                        # slide out, pressing
 //     {until: 10.0, velocity: [0, 0, 0.1]}]}                           # away from it
 TaskSpec Experiment3Task() {
-  return ToolTask({Target(2.5, {0.0, 0.6, 0.45}, 1.0, 0.1), Velocity(5.0, {0.0, 0.0, -0.05}),
-                   Velocity(9.0, {0.0, 0.05, -0.01}), Velocity(10.0, {0.0, 0.0, 0.1})});
+  const TaskSpec task =
+      ToolTask({Target(2.5, {0.0, 0.6, 0.45}, 1.0, 0.1), Velocity(5.0, {0.0, 0.0, -0.05}),
+                Velocity(9.0, {0.0, 0.05, -0.01}), Velocity(10.0, {0.0, 0.0, 0.1})});
+  ExpectCaseTask("08_experiment_3.yaml", task);
+  return task;
 }
 
 // Range of the tool's y while some pair is within the damper's influence distance [m].

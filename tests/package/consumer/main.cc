@@ -23,8 +23,7 @@ int main(int argc, char** argv) {
   const std::string markdown =
       ccert::reports::RenderMarkdownReport(ccert::reports::FormatJsonReport(result.report));
   std::printf("ccert %s: %s: %s\n%s\n", ccert::analyzer::CcertVersion(),
-              result.report.case_name.c_str(),
-              ccert::analyzer::VerdictName(result.report.verdict),
+              result.report.case_name.c_str(), ccert::analyzer::VerdictName(result.report.verdict),
               markdown.substr(0, markdown.find('\n')).c_str());
   return result.report.verdict == ccert::analyzer::Verdict::kCertified ? 0 : 1;
 }
