@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "analyzer/analysis.h"
+#include "analyzer/asb.h"
 #include "analyzer/coupled_compatibility.h"
 #include "analyzer/joint_compatibility.h"
 #include "analyzer/validity.h"
@@ -16,6 +17,7 @@ const std::vector<std::unique_ptr<Analysis>>& AllAnalyses() {
     list->push_back(MakeJointCompatibilityAnalysis());
     list->push_back(MakeCoupledCompatibilityAnalysis());
     list->push_back(MakeValidityAnalysis());
+    list->push_back(MakeAsbAnalysis());
     return list;
   }();
   return *all;

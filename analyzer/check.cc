@@ -18,7 +18,7 @@ namespace ccert::analyzer {
 namespace {
 
 // The analyses of DESIGN.md §3 that do not exist yet, as they apply to `loaded`: the report's
-// not_checked. `asb_verified`: some analysis verified the configured ASB (none does yet).
+// not_checked. `asb_verified`: the ASB analysis verified the configured ASB.
 std::vector<std::string> NotCheckedOf(const constraints::Case& loaded, bool asb_verified) {
   std::vector<std::string> not_checked;
   // The validity analysis covers the built-in joint limits and the obstacle rows; say what
@@ -41,7 +41,7 @@ std::vector<std::string> NotCheckedOf(const constraints::Case& loaded, bool asb_
   if (loaded.asb.kind != constraints::AsbKind::kNone && !asb_verified)
     not_checked.push_back(std::string("the configured ASB (") +
                           constraints::AsbKindName(loaded.asb.kind) +
-                          "): not verified (DESIGN.md §3.5): no verdict rests on it");
+                          "): not verified (see the asb analysis): no verdict rests on it");
   return not_checked;
 }
 

@@ -35,13 +35,17 @@ bool Any(const std::vector<AnalysisReport>& analyses, Verdict verdict) {
 // Validity analyses do not count: they are about every kind of row.
 bool AllJoints(const std::vector<AnalysisReport>& analyses) {
   return std::all_of(analyses.begin(), analyses.end(), [](const AnalysisReport& a) {
-    return a.kind == AnalysisKind::kJointCompatibility || a.kind == AnalysisKind::kValidity;
+    return a.kind == AnalysisKind::kJointCompatibility || a.kind == AnalysisKind::kValidity ||
+           (a.kind == AnalysisKind::kAsb && a.verdict != Verdict::kCertifiedWithAsb);
   });
 }
 
+// An ASB analysis is left out: an ASB it could not verify changes nothing (the verdict is
+// then what the compatibility analyses found); one it verified counts through asb_verified.
 bool AnyOfKind(const std::vector<AnalysisReport>& analyses, Verdict verdict, bool validity) {
   return std::any_of(analyses.begin(), analyses.end(), [&](const AnalysisReport& a) {
-    return a.verdict == verdict && (a.kind == AnalysisKind::kValidity) == validity;
+    return a.kind != AnalysisKind::kAsb && a.verdict == verdict &&
+           (a.kind == AnalysisKind::kValidity) == validity;
   });
 }
 
@@ -80,6 +84,8 @@ const char* AnalysisKindName(AnalysisKind kind) {
       return "coupled_compatibility";
     case AnalysisKind::kValidity:
       return "validity";
+    case AnalysisKind::kAsb:
+      return "asb";
   }
   return "joint_compatibility";
 }

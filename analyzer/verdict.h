@@ -37,8 +37,9 @@ enum class AnalysisKind {
   kJointCompatibility,    // decoupled joint constraints, DESIGN.md §3.2
   kCoupledCompatibility,  // rows over several joints or the geometry (F_O, F_C), §3.3
   kValidity,              // validity between samples (Def. 2), §3.4
+  kAsb,                   // the configured Alternative Safe Behaviour, §3.5
 };
-/// "joint_compatibility", "coupled_compatibility", "validity".
+/// "joint_compatibility", "coupled_compatibility", "validity", "asb".
 const char* AnalysisKindName(AnalysisKind kind);
 
 /// What is known to fix a finding: it decides `incompatible` (a reformulation exists) against

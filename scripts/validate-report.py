@@ -56,10 +56,19 @@ def invariant_errors(report):
     if verdict in CERTIFIED:
         if report["not_analysed"]:
             errors.append(("/verdict", f"{verdict} with constraint rows not analysed"))
-        allowed = {"certified"} if verdict == "certified" else CERTIFIED
-        for i, a in enumerate(report["analyses"]):
-            if a["verdict"] not in allowed:
-                errors.append(("/verdict", f"{verdict} but analyses/{i} is {a['verdict']}"))
+        if verdict == "certified":
+            for i, a in enumerate(report["analyses"]):
+                if a["verdict"] != "certified":
+                    errors.append(("/verdict", f"{verdict} but analyses/{i} is {a['verdict']}"))
+        else:
+            # The verified ASB covers what compatibility could not prove (a conflict, an
+            # unproved set); an invalid constraint it does not.
+            if not any(a.get("kind") == "asb" and a["verdict"] == "certified_with_asb"
+                       for a in report["analyses"]):
+                errors.append(("/verdict", f"{verdict} but no asb analysis verified the ASB"))
+            for i, a in enumerate(report["analyses"]):
+                if a["verdict"] == "invalid":
+                    errors.append(("/verdict", f"{verdict} but analyses/{i} is invalid"))
     return errors
 
 

@@ -58,8 +58,8 @@ TEST(CertificateFile, MalformedFramingIsALocatedError) {
                       "`ccert-certificate 2` (a certificate of "
                       "another format version: re-run ccert check)"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(head + "section asb\nend_section asb\n")
-                .find("cert.txt:3:9: error: unknown analysis `asb`; known: "
+  EXPECT_NE(ErrorOf(head + "section magic\nend_section magic\n")
+                .find("cert.txt:3:9: error: unknown analysis `magic`; known: "
                       "joint_compatibility"),
             std::string::npos);
   const std::string one = "section joint_compatibility\nend_section joint_compatibility\n";

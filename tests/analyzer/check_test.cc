@@ -158,8 +158,8 @@ TEST(Check, ACertifiedReportRestsOnTheValidityOfItsJointLimits) {
 // Under linear_ramp the braking bound lets the position pass its limit inside a period (the
 // ramp from q̇ to u overshoots q + u δt): with no envelope the case is invalid (exit 1) with the
 // envelope that suffices; with e_j = 0.01 rad it is kept, but the samples beyond the limit lie
-// outside the box the compatibility proof covers: inconclusive, not certified. A configured
-// ASB stays listed as not verified either way.
+// outside the box the compatibility proof covers: inconclusive, not certified. The configured
+// ASB is verified (asb analysis) but does not make an invalid envelope valid.
 TEST(Check, ARampWithoutEnvelopeIsInvalidAndTheEnvelopeThatSufficesIsRecommended) {
   std::string text = OneJointCase("F_P'", "  q: [0]\n");
   for (const auto& [from, to] :
@@ -171,7 +171,9 @@ TEST(Check, ARampWithoutEnvelopeIsInvalidAndTheEnvelopeThatSufficesIsRecommended
   const CheckReport r = Analyze(text);
   EXPECT_EQ(r.verdict, Verdict::kInvalid) << r.reason;
   EXPECT_EQ(ExitCodeOf(r.verdict), kExitFinding);
-  ASSERT_EQ(r.analyses.size(), 2u);
+  ASSERT_EQ(r.analyses.size(), 3u);
+  EXPECT_EQ(r.analyses[2].kind, AnalysisKind::kAsb);
+  EXPECT_EQ(r.analyses[2].verdict, Verdict::kCertifiedWithAsb) << r.analyses[2].reason;
   const AnalysisReport& v = r.analyses[1];
   EXPECT_EQ(v.verdict, Verdict::kInvalid);
   EXPECT_EQ(v.evidence, Evidence::kFalsified);
@@ -183,12 +185,10 @@ TEST(Check, ARampWithoutEnvelopeIsInvalidAndTheEnvelopeThatSufficesIsRecommended
   EXPECT_NE(v.recommendations[0].find("set environment.envelopes.joint to at least"),
             std::string::npos)
       << v.recommendations[0];
-  EXPECT_EQ(r.not_checked, (std::vector<std::string>{"the configured ASB (max_deceleration): "
-                                                     "not verified (DESIGN.md §3.5): no verdict "
-                                                     "rests on it"}));
+  EXPECT_TRUE(r.not_checked.empty());
   const CheckReport enveloped = Analyze(text + "environment:\n  envelopes: {joint: 0.01}\n");
   EXPECT_EQ(enveloped.verdict, Verdict::kInconclusive) << enveloped.reason;
-  ASSERT_EQ(enveloped.analyses.size(), 2u);
+  ASSERT_EQ(enveloped.analyses.size(), 3u);
   EXPECT_NE(enveloped.analyses[1].reason.find("outside the limits' box"), std::string::npos)
       << enveloped.analyses[1].reason;
 }
