@@ -1,8 +1,6 @@
 // `ccert verify-cert CASE CERTIFICATE`: loads both files and re-checks the certificate
 // (analyzer/verify_cert.h).
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -12,6 +10,7 @@
 #include "analyzer/verify_cert.h"
 #include "cli/commands.h"
 #include "constraints/case_file.h"
+#include "model/text_file.h"
 
 namespace ccert::cli {
 namespace {
@@ -19,36 +18,6 @@ namespace {
 // The largest certificate read [bytes]: far above any proof the box budgets let a search
 // keep (a few MB for the bundled cases), far below what would exhaust memory.
 constexpr std::uintmax_t kMaxCertificateBytes = std::uintmax_t{1} << 30;
-
-// The text of a regular file of at most kMaxCertificateBytes; otherwise nullopt with the
-// reason. A FIFO or a device (/dev/zero) is never opened, so it can neither block nor run on.
-std::optional<std::string> ReadCertificate(const std::string& path, std::string* why) {
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    *why = "cannot open the certificate file" + (ec ? ": " + ec.message() : std::string());
-    return std::nullopt;
-  }
-  if (!std::filesystem::is_regular_file(status)) {
-    *why = "not a regular file: a certificate is the certificate.txt of a report directory";
-    return std::nullopt;
-  }
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec || size > kMaxCertificateBytes) {
-    *why = ec ? "cannot read the certificate file: " + ec.message()
-              : "the file has " + std::to_string(size) + " bytes, more than the " +
-                    std::to_string(kMaxCertificateBytes) + " a certificate may have";
-    return std::nullopt;
-  }
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    *why = "cannot open the certificate file";
-    return std::nullopt;
-  }
-  std::ostringstream text;
-  text << f.rdbuf();
-  return text.str();
-}
 
 }  // namespace
 
@@ -62,9 +31,12 @@ int RunVerifyCert(const std::string& case_path, const std::string& certificate_p
     return analyzer::kExitBadInput;
   }
   std::string why;
-  const std::optional<std::string> text = ReadCertificate(certificate_path, &why);
+  // A FIFO or a device (/dev/zero) is never opened, so it can neither block nor run on.
+  const std::optional<std::string> text =
+      model::ReadTextFile(certificate_path, &why, kMaxCertificateBytes);
   if (!text) {
-    err << TerminalSafe(certificate_path) << ":1:1: error: " << why << "\n";
+    err << TerminalSafe(certificate_path)
+        << ":1:1: error: cannot read the certificate file: " << TerminalSafe(why) << "\n";
     return analyzer::kExitBadInput;
   }
   const model::LoadResult<analyzer::CertificateFile> parsed =

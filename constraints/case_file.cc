@@ -5,6 +5,7 @@
 #include "constraints/internal/case_loader.h"
 #include "constraints/internal/yaml_reader.h"
 #include "model/diagnostics.h"
+#include "model/text_file.h"
 
 namespace ccert::constraints {
 
@@ -91,12 +92,13 @@ model::LoadResult<Case> LoadCaseString(const std::string& text, const std::strin
 }
 
 model::LoadResult<Case> LoadCaseFile(const std::string& path, const CaseLoadOptions& options) {
-  std::optional<std::string> text = internal::ReadFileBytes(path);
+  std::string why;
+  std::optional<std::string> text = model::ReadTextFile(path, &why);
   if (!text) {
     model::LoadResult<Case> result;
     model::SourceLocation where;
     where.file = path;
-    result.diagnostics.Error(where, "cannot read case file (no such file, or not readable)");
+    result.diagnostics.Error(where, "cannot read case file: " + why);
     return result;
   }
   return LoadCaseString(*text, path, options);

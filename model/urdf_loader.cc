@@ -26,6 +26,7 @@
 #include "model/internal/robot_model_builder.h"
 #include "model/mesh_loader.h"
 #include "model/robot_model.h"
+#include "model/text_file.h"
 
 namespace ccert::model {
 namespace {
@@ -741,13 +742,7 @@ LoadResult<RobotModel> RobotModel::FromUrdfString(const std::string& xml,
 LoadResult<RobotModel> RobotModel::FromUrdfFile(const std::string& path,
                                                 const ActiveJointSelection& selection,
                                                 const PackageSearch* packages) {
-  std::ifstream in(path, std::ios::binary);
   std::error_code error;
-  if (!in || std::filesystem::is_directory(path, error)) {
-    LoadResult<RobotModel> result;
-    result.diagnostics.Error({path, 0, 0}, "cannot open URDF file");
-    return result;
-  }
   // Refuse an oversized file before reading it (FromUrdfString checks the text it is given).
   if (const auto size = std::filesystem::file_size(path, error);
       !error && size > static_cast<std::uintmax_t>(kMaxUrdfBytes)) {
@@ -755,9 +750,14 @@ LoadResult<RobotModel> RobotModel::FromUrdfFile(const std::string& path,
     result.diagnostics.Error({path, 1, 1}, TooLargeMessage(size));
     return result;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return FromUrdfString(text.str(), path, selection, packages);
+  std::string why;
+  const std::optional<std::string> text = ReadTextFile(path, &why);
+  if (!text) {
+    LoadResult<RobotModel> result;
+    result.diagnostics.Error({path, 0, 0}, "cannot open URDF file: " + why);
+    return result;
+  }
+  return FromUrdfString(*text, path, selection, packages);
 }
 
 }  // namespace ccert::model

@@ -338,7 +338,20 @@ TEST_F(Check, AMissingCaseFileExitsWithTwo) {
   command.case_path = "/nonexistent/case.yaml";
   command.progress = false;
   EXPECT_EQ(RunCheck(command, out_, err_), analyzer::kExitBadInput);
-  EXPECT_NE(err_.str().find("/nonexistent/case.yaml"), std::string::npos) << err_.str();
+  EXPECT_NE(err_.str().find("/nonexistent/case.yaml: error: cannot read case file: No such file "
+                            "or directory\n"),
+            std::string::npos)
+      << err_.str();
+}
+
+TEST_F(Check, ADirectoryGivenAsTheCaseFileSaysSoAndExitsWithTwo) {
+  CheckCommand command;
+  command.case_path = FreshDir("check_case_is_a_directory");
+  command.progress = false;
+  EXPECT_EQ(RunCheck(command, out_, err_), analyzer::kExitBadInput);
+  EXPECT_NE(err_.str().find(command.case_path + ": error: cannot read case file: is a directory\n"),
+            std::string::npos)
+      << err_.str();
 }
 
 }  // namespace

@@ -15,42 +15,14 @@
 #include <string>
 #include <vector>
 
+#include "tests/cli/run_ccert.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-// Runs `ccert ARGS` from the source directory, so that paths in messages are relative.
-RunResult RunCcert(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("ccert_lint_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  fs::create_directories(dir);
-  const fs::path out = dir / "out.txt";
-  const fs::path err = dir / "err.txt";
-  const std::string command = "cd '" CCERT_SOURCE_DIR "' && '" CCERT_BINARY_DIR "/bin/ccert' " +
-                              args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadFile(out);
-  result.err = ReadFile(err);
-  fs::remove_all(dir);
-  return result;
-}
+using ccert::cli::testing::ReadFile;
+using ccert::cli::testing::RunCcert;
+using ccert::cli::testing::RunResult;
 
 std::vector<std::string> BundledCases() {
   std::vector<std::string> cases;
@@ -222,8 +194,8 @@ TEST(Lint, ReportsAMissingCaseFileWithExitCode2) {
   const RunResult result = RunCcert("lint cases/no_such_case.yaml");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_EQ(result.err,
-            "cases/no_such_case.yaml: error: cannot read case file (no such file, or not "
-            "readable)\ncases/no_such_case.yaml: 1 error\n");
+            "cases/no_such_case.yaml: error: cannot read case file: No such file or "
+            "directory\ncases/no_such_case.yaml: 1 error\n");
 }
 
 TEST(Lint, TreatsBadUsageAsExitCode2) {

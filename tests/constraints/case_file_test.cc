@@ -350,7 +350,7 @@ TEST(CaseFileDiagnostics, ReportsACaseFileThatCannotBeRead) {
   model::LoadResult<Case> result = LoadCaseFile(path);
   EXPECT_FALSE(result.ok());
   EXPECT_EQ(result.diagnostics.Format(),
-            path + ": error: cannot read case file (no such file, or not readable)\n");
+            path + ": error: cannot read case file: No such file or directory\n");
 }
 
 TEST(CaseFileDiagnostics, PassesThroughTheUrdfLoaderDiagnostics) {

@@ -196,7 +196,8 @@ TEST(UrdfLoader, ReportsAMeshFileThatDoesNotLoad) {
 TEST(UrdfLoader, ReportsAMissingFile) {
   const LoadResult<RobotModel> result = RobotModel::FromUrdfFile("/nonexistent/robot.urdf");
   EXPECT_FALSE(result.ok());
-  EXPECT_EQ(result.diagnostics.Format(), "/nonexistent/robot.urdf: error: cannot open URDF file\n");
+  EXPECT_EQ(result.diagnostics.Format(),
+            "/nonexistent/robot.urdf: error: cannot open URDF file: No such file or directory\n");
 }
 
 TEST(UrdfLoader, ReportsMalformedXmlAtTinyXmlsPosition) {
