@@ -3,9 +3,12 @@
 // (DESIGN.md §6): 0 valid / certified, 1 a finding, 2 bad input or usage, 3 inconclusive,
 // 4 internal error. This is the one place that catches: an exception escaping a library is
 // an internal error.
+#include <algorithm>
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 // GCC 12 reports a false -Wnull-dereference inside std::string as inlined into CLI11's
@@ -16,12 +19,62 @@
 
 #include "analyzer/check.h"
 #include "cli/commands.h"
+#include "model/spelling.h"
 #include "reports/report_writer.h"
 
 namespace {
 
 constexpr int kUsageError = 2;
 constexpr int kInternalError = 4;
+
+// The long option names of `app` ("quiet", "report-dir"), without the dashes.
+std::vector<std::string> LongNames(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : app.get_options())
+    for (const std::string& name : option->get_lnames()) names.push_back(name);
+  return names;
+}
+
+// "Did you mean": a mistyped subcommand (`ccert chek`) or long option (`--quite`), found
+// before CLI11 parses (it would say only "The following arguments were not expected"). Prints
+// the error and returns true when the command line has one with a close name; otherwise
+// leaves it to CLI11's message.
+bool ReportMistypedName(const CLI::App& app, const std::vector<CLI::App*>& subcommands, int argc,
+                        char** argv, std::ostream& err) {
+  const CLI::App* current = &app;
+  std::string where = "ccert";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") return false;  // the rest are positionals
+    if (arg.rfind("--", 0) == 0) {
+      const std::string name = arg.substr(2, arg.find('=') - 2);
+      const std::vector<std::string> names = LongNames(*current);
+      if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+      const std::optional<std::string> closest = ccert::model::ClosestName(
+          name, std::vector<std::string_view>(names.begin(), names.end()));
+      if (!closest) return false;
+      err << where << ": error: unknown option '--" << ccert::cli::TerminalSafe(name)
+          << "'; did you mean '--" << *closest << "'?\nRun with --help for more information.\n";
+      return true;
+    }
+    if (current != &app || arg.rfind('-', 0) == 0) continue;
+    std::vector<std::string_view> names;
+    for (const CLI::App* sub : subcommands) {
+      if (sub->get_name() == arg) current = sub;
+      names.push_back(sub->get_name());
+    }
+    if (current != &app) {
+      where = "ccert " + arg;
+      continue;
+    }
+    const std::string suggestion = ccert::model::DidYouMean(arg, names);
+    if (suggestion.empty()) return false;
+    err << "ccert: error: unknown command '" << ccert::cli::TerminalSafe(arg) << "'; " << suggestion
+        << "\nRun with --help for more information.\n";
+    return true;
+  }
+  return false;
+}
 
 int Run(int argc, char** argv) {
   CLI::App app{
@@ -114,6 +167,7 @@ int Run(int argc, char** argv) {
       ->type_size(1)
       ->allow_extra_args(false);
 
+  if (ReportMistypedName(app, {lint, check, verify}, argc, argv, std::cerr)) return kUsageError;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

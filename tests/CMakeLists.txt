@@ -61,7 +61,9 @@ if(CCERT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# The lint test runs the built `ccert` binary.
-if(TARGET cli_lint_test AND TARGET ccert)
-  add_dependencies(cli_lint_test ccert)
-endif()
+# The lint and usage tests run the built `ccert` binary.
+foreach(target cli_lint_test cli_usage_test)
+  if(TARGET ${target} AND TARGET ccert)
+    add_dependencies(${target} ccert)
+  endif()
+endforeach()

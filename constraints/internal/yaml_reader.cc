@@ -4,6 +4,9 @@
 #include <cmath>
 #include <set>
 #include <system_error>
+#include <vector>
+
+#include "model/spelling.h"
 
 namespace ccert::constraints::internal {
 namespace {
@@ -152,7 +155,10 @@ MapReader::MapReader(const YamlSource& source, const Value& value,
     bool allowed = false;
     for (std::string_view k : allowed_keys) allowed = allowed || k == name;
     if (!allowed) {
+      const std::string suggestion =
+          model::DidYouMean(name, std::vector<std::string_view>(allowed_keys));
       source.Error(key.Mark(), "unknown key '" + name + "' in " + Display(source, value.path) +
+                                   (suggestion.empty() ? "" : " (" + suggestion + ")") +
                                    "; expected one of: " + Join(allowed_keys));
       continue;
     }

@@ -112,7 +112,7 @@ tests/constraints/data/bad_many_errors.yaml:19:13: error: environment.obstacles[
 tests/constraints/data/bad_many_errors.yaml:30:6: error: asb: missing required key 'alpha'
     asb: {kind: mixable}
          ^
-tests/constraints/data/bad_many_errors.yaml:14:3: error: unknown key 'jrek' in limits; expected one of: from, position, velocity, acceleration, jerk
+tests/constraints/data/bad_many_errors.yaml:14:3: error: unknown key 'jrek' in limits (did you mean 'jerk'?); expected one of: from, position, velocity, acceleration, jerk
       jrek: 10
       ^
 tests/constraints/data/bad_many_errors.yaml:11:19: error: limits.position: min must be < max [rad], got min 1 and max -1

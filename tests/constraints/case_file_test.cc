@@ -411,7 +411,7 @@ TEST(CaseFileDiagnostics, ReportsAYamlSyntaxErrorWithItsPosition) {
 TEST(CaseFileDiagnostics, ReportsAnUnknownKeyAndTheMissingOneItReplaces) {
   EXPECT_EQ(
       ErrorsOf(Mutate({{"  dt: 0.01\n", "  dtt: 0.01\n"}})),
-      R"diag(case.yaml:26:3: error: unknown key 'dtt' in control; expected one of: level, dt, execution
+      R"diag(case.yaml:26:3: error: unknown key 'dtt' in control (did you mean 'dt'?); expected one of: level, dt, execution
       dtt: 0.01
       ^
 case.yaml:25:3: error: control: missing required key 'dt'
