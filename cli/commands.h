@@ -77,8 +77,15 @@ bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts
 /// cannot be written).
 int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err);
 
-/// `ccert lint CASE`: loads and validates the case; valid: prints the normalised problem
-/// (analyzer/lint.h) and returns 0; otherwise every diagnostic on `err` and 2.
+/// `ccert lint CASE…`: loads and validates each case in turn; a valid one: its normalised
+/// problem (analyzer/lint.h) and "CASE: valid: …" on `out`; otherwise every diagnostic and
+/// "CASE: N errors" on `err`. With several cases, one summary line for all of them ("lint: 3
+/// case files: 2 valid, 1 with errors; 4 errors, 1 warning"), on `out` when every case is
+/// valid, else on `err`. Returns the worst exit code: 0 when every case is valid, else 2.
+int RunLint(const std::vector<std::string>& case_paths, std::ostream& out, std::ostream& err,
+            const std::vector<std::string>& package_path = {},
+            const std::string& annotations = "auto");
+/// RunLint of one case.
 int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err,
             const std::vector<std::string>& package_path = {},
             const std::string& annotations = "auto");

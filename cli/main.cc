@@ -83,10 +83,12 @@ int Run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("ccert ") + ccert::analyzer::CcertVersion());
   app.require_subcommand(1);
 
-  std::string lint_case;
+  std::vector<std::string> lint_cases;
   CLI::App* lint = app.add_subcommand(
-      "lint", "Load and validate a case file, then print the normalised problem");
-  lint->add_option("CASE", lint_case, "case file (YAML, ccert: 1)")->required();
+      "lint",
+      "Load and validate case files, then print each normalised problem (exit 2 when any has "
+      "an error)");
+  lint->add_option("CASE", lint_cases, "case files (YAML, ccert: 1), one or more")->required();
   // --package-path DIR, repeatable, one directory each time (so that it never takes CASE).
   const char* package_path_help =
       "directory searched first for package:// URIs of the robot and its meshes (repeatable; "
@@ -176,7 +178,7 @@ int Run(int argc, char** argv) {
     return code == 0 ? 0 : kUsageError;
   }
   if (lint->parsed())
-    return ccert::cli::RunLint(lint_case, std::cout, std::cerr, lint_package_path,
+    return ccert::cli::RunLint(lint_cases, std::cout, std::cerr, lint_package_path,
                                lint_annotations);
   if (verify->parsed()) {
     return ccert::cli::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr,

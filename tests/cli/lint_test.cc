@@ -198,10 +198,30 @@ TEST(Lint, ReportsAMissingCaseFileWithExitCode2) {
             "directory\ncases/no_such_case.yaml: 1 error\n");
 }
 
+// Issue 16: several files, each with its diagnostics or its problem, one summary line for all,
+// the worst exit code.
+TEST(Lint, LintsSeveralFilesWithOneSummaryLineAndTheWorstExitCode) {
+  const std::string a = "cases/03_case_study_2_reformulated.yaml";
+  const std::string b = "cases/10_panda_urdf_limits.yaml";
+  const std::string bad = "tests/constraints/data/bad_missing_urdf.yaml";
+  const RunResult valid = RunCcert("lint " + a + " " + b);
+  EXPECT_EQ(valid.exit_code, 0) << valid.err;
+  EXPECT_EQ(valid.out, RunCcert("lint " + a).out + RunCcert("lint " + b).out +
+                           "lint: 2 case files: 2 valid, 0 with errors; 0 errors, 0 warnings\n");
+  const RunResult mixed = RunCcert("lint " + a + " " + bad + " " + b + " cases/none.yaml");
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_EQ(mixed.out, RunCcert("lint " + a).out + RunCcert("lint " + b).out);
+  EXPECT_EQ(mixed.err, RunCcert("lint " + bad).err +
+                           "cases/none.yaml: error: cannot read case file: No such file or "
+                           "directory\ncases/none.yaml: 1 error\n"
+                           "lint: 4 case files: 2 valid, 2 with errors; 2 errors, 0 warnings\n");
+  // One file: no summary beyond its own closing line.
+  EXPECT_EQ(RunCcert("lint " + a).out.find("lint: "), std::string::npos);
+}
+
 TEST(Lint, TreatsBadUsageAsExitCode2) {
   EXPECT_EQ(RunCcert("").exit_code, 2);
   EXPECT_EQ(RunCcert("lint").exit_code, 2);
-  EXPECT_EQ(RunCcert("lint a.yaml b.yaml").exit_code, 2);
   EXPECT_EQ(RunCcert("lint --frobnicate cases/01_case_study_1.yaml").exit_code, 2);
   const RunResult missing = RunCcert("lint");
   EXPECT_EQ(missing.err, "CASE is required\nRun with --help for more information.\n");
