@@ -45,6 +45,16 @@ std::vector<std::string> NotCheckedOf(const constraints::Case& loaded, bool asb_
   return not_checked;
 }
 
+// "FILE:LINE" of the first of `labels` that names a row or check of the case, or empty.
+std::string WhereOfFirst(const constraints::Case& loaded, const std::vector<std::string>& labels) {
+  for (const std::string& label : labels)
+    for (const auto* rows : {&loaded.constraints.rows(), &loaded.constraints.checks()})
+      for (const constraints::RowInfo& r : *rows)
+        if (r.label == label && !r.where.file.empty() && r.where.line > 0)
+          return r.where.file + ":" + std::to_string(r.where.line);
+  return "";
+}
+
 }  // namespace
 
 bool CheckResult::has_certificate() const {
@@ -76,8 +86,18 @@ CheckResult AnalyzeCase(const constraints::Case& loaded, const AnalysisOptions& 
                                         std::chrono::duration<double>(options.time_budget_s)),
                                 serial};
   for (const auto& analysis : AllAnalyses()) {
+    const auto start = std::chrono::steady_clock::now();
     AnalysisOutcome outcome = analysis->Run(loaded, context);
-    for (AnalysisReport& a : outcome.reports) report.analyses.push_back(std::move(a));
+    // Reports the analysis did not time one by one share its wall time equally.
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto untimed = std::count_if(outcome.reports.begin(), outcome.reports.end(),
+                                       [](const AnalysisReport& a) { return !a.wall_time_s; });
+    for (AnalysisReport& a : outcome.reports) {
+      if (!a.wall_time_s) a.wall_time_s = elapsed / static_cast<double>(untimed);
+      if (a.where.empty()) a.where = WhereOfFirst(loaded, a.constraints);
+      report.analyses.push_back(std::move(a));
+    }
     if (!outcome.certificate.body.empty())
       result.certificate.sections.push_back(std::move(outcome.certificate));
   }
@@ -114,6 +134,9 @@ void StampRun(std::chrono::system_clock::time_point started, bool reproducible,
   report.ccert_version = result->certificate.ccert_version = CcertVersion();
   report.run_id = result->certificate.run_id = id;
   report.run_started_utc = result->certificate.run_started_utc = when;
+  // A reproducible report does not depend on how fast the machine was.
+  if (reproducible)
+    for (AnalysisReport& a : report.analyses) a.wall_time_s.reset();
 }
 
 namespace {

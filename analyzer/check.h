@@ -35,7 +35,8 @@ const char* CcertVersion();
 /// Stamps the report and its certificate with the run: CcertVersion(), `started` as
 /// "YYYY-MM-DDTHH:MM:SSZ", and a run identifier, 16 hex digits of a hash of the case hash,
 /// `started` (to the nanosecond) and, unless `reproducible`, the process id. A reproducible
-/// run (SOURCE_DATE_EPOCH, cli/check.cc) gets the same identifier for the same case and time.
+/// run (SOURCE_DATE_EPOCH, cli/check.cc) gets the same identifier for the same case and time,
+/// and its analyses lose their wall times (AnalysisReport::wall_time_s).
 void StampRun(std::chrono::system_clock::time_point started, bool reproducible,
               CheckResult* result);
 

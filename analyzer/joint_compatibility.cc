@@ -1,6 +1,7 @@
 #include "analyzer/joint_compatibility.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -412,7 +413,10 @@ AnalysisOutcome JointCompatibility::Run(const constraints::Case& loaded,
   // thread.
   std::vector<JointAnalysis> results(ex.joints.size());
   reachability::ParallelFor(ex.joints.size(), [&](size_t j) {
+    const auto start = std::chrono::steady_clock::now();
     results[j] = AnalyzeJoint(loaded, ex.joints[j], context, &proof_cache);
+    results[j].report.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   });
   AnalysisOutcome outcome;
   std::vector<reachability::JointCertificate> proofs;

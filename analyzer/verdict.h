@@ -179,6 +179,8 @@ struct AnalysisReport {
   Evidence evidence = Evidence::kSampled;
   Remedy remedy = Remedy::kNone;         // for a finding: is a reformulation known?
   std::vector<std::string> constraints;  // labels of the rows involved
+  /// Where the case file writes the first of `constraints` ("case.yaml:25"), or empty.
+  std::string where;
   std::vector<Metric> metrics;
   std::optional<WitnessReport> witness;
   std::vector<std::string> recommendations;
@@ -187,6 +189,10 @@ struct AnalysisReport {
   std::optional<JointInfo> joint;
   std::optional<PhasePlane> phase_plane;
   std::vector<ValidityEntry> validity;  // the validity analysis' entries
+  /// Wall-clock time this analysis took [s], measured by the check (for JUnit's `time`);
+  /// unset when not measured, and in a reproducible run (SOURCE_DATE_EPOCH), whose report
+  /// must not depend on the machine. Not a result: goldens and report.md leave it out.
+  std::optional<double> wall_time_s;
 };
 
 /// Everything `ccert check` found.

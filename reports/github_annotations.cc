@@ -40,48 +40,6 @@ std::string Escape(std::string_view text, bool property) {
   return out;
 }
 
-struct Location {
-  std::string file;
-  int line = 0, column = 0;
-};
-
-// "FILE:LINE" or "FILE:LINE:COL" (the report's `where` fields); the file alone otherwise.
-Location Parse(const std::string& where) {
-  Location at;
-  std::string rest = where;
-  int numbers[2] = {0, 0};
-  int count = 0;
-  while (count < 2) {
-    const size_t colon = rest.rfind(':');
-    if (colon == std::string::npos || colon + 1 == rest.size()) break;
-    const std::string tail = rest.substr(colon + 1);
-    if (tail.find_first_not_of("0123456789") != std::string::npos || tail.size() > 9) break;
-    numbers[count++] = std::stoi(tail);
-    rest.resize(colon);
-  }
-  at.file = rest;
-  if (count == 1) at.line = numbers[0];
-  if (count == 2) {
-    at.line = numbers[1];
-    at.column = numbers[0];
-  }
-  return at;
-}
-
-// Where an analysis' finding is: the first conflicting row with a location, else the case.
-Location LocationOf(const Json& analysis, const std::string& case_file) {
-  if (const Json* w = internal::Find(analysis, "witness"); w != nullptr && w->is_object()) {
-    if (internal::IsCoupled(analysis)) {
-      for (const internal::SubsetMember& m : internal::ConflictingSubset(*w))
-        if (!m.where.empty()) return Parse(m.where);
-    } else if (const Json* c = internal::Find(*w, "crossing")) {
-      for (const internal::CrossingBound& b : internal::CrossingBounds(*c))
-        if (!b.where.empty()) return Parse(b.where);
-    }
-  }
-  return {case_file, 0, 0};
-}
-
 const char* LevelOf(std::string_view verdict) {
   switch (internal::GroupOf(verdict)) {
     case internal::VerdictGroup::kCertified:
@@ -119,7 +77,7 @@ std::string RenderGithubAnnotations(std::string_view report_json) {
     std::string message = verdict + ": " + internal::String(a, "reason");
     for (const std::string& r : internal::Strings(a, "recommendations"))
       message += "\nrecommendation: " + r;
-    const Location at = LocationOf(a, case_file);
+    const internal::Location at = internal::LocationOf(a, case_file);
     out += GithubAnnotation(LevelOf(verdict), at.file, at.line, at.column,
                             "ccert: " + internal::String(a, "name", "analysis") + " " + verdict,
                             message);

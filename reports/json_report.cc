@@ -199,6 +199,7 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
     x["evidence"] = analyzer::EvidenceName(a.evidence);
     x["reason"] = a.reason;
     x["constraints"] = a.constraints;
+    if (!a.where.empty()) x["where"] = a.where;
     ordered_json metrics = ordered_json::object();
     for (const analyzer::Metric& m : a.metrics) metrics[m.key] = Number(m.value);
     x["metrics"] = metrics;
@@ -208,6 +209,7 @@ std::string FormatJsonReport(const analyzer::CheckReport& report) {
     if (a.joint) x["joint"] = Joint(*a.joint);
     if (a.phase_plane) x["phase_plane"] = Plane(*a.phase_plane);
     if (!a.validity.empty()) x["validity"] = Validity(a.validity);
+    if (a.wall_time_s) x["wall_time_s"] = Number(*a.wall_time_s);
     analyses.push_back(x);
   }
   j["analyses"] = analyses;

@@ -1,5 +1,6 @@
 #include "reports/junit_report.h"
 
+#include <cstdio>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -131,15 +132,35 @@ std::string Message(const Json& a, const std::string& verdict) {
 
 struct Counts {
   int tests = 0, failures = 0, errors = 0, skipped = 0;
+  double time_s = 0.0;  // the sum of the testcases' times
 };
 
-// The <testcase> of analysis `a`, the `Counts::tests`-th (from 1) of the suite.
-std::string Testcase(const Json& a, const std::string& case_name, Counts* counts) {
+// Seconds as JUnit writes them: fixed, three decimals ("0.042"); 0 for a missing, negative or
+// non-finite time.
+std::string Seconds(std::optional<double> s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", s && *s > 0 && *s < 1e12 ? *s : 0.0);
+  return text;
+}
+
+// ` file="F" line="L"` of a place in the case file (no line when unknown).
+std::string FileLine(const internal::Location& at) {
+  if (at.file.empty()) return "";
+  return " file=\"" + Xml(at.file) + "\"" +
+         (at.line > 0 ? " line=\"" + std::to_string(at.line) + "\"" : std::string());
+}
+
+// The <testcase> of analysis `a`, the `Counts::tests`-th (from 1) of the suite: at the line of
+// its first conflicting row (a finding) or of its first constraint, timed by wall_time_s.
+std::string Testcase(const Json& a, const std::string& case_name, const std::string& case_file,
+                     Counts* counts) {
   ++counts->tests;
   const std::string verdict = String(a, "verdict", "unknown");
   const std::string name = String(a, "name", "analysis " + std::to_string(counts->tests));
-  std::string s =
-      "    <testcase classname=\"" + Xml(case_name) + "\" name=\"" + Xml(name) + "\" time=\"0\"";
+  const std::optional<double> time = Number(a, "wall_time_s");
+  counts->time_s += time && *time > 0 && *time < 1e12 ? *time : 0.0;
+  std::string s = "    <testcase classname=\"" + Xml(case_name) + "\" name=\"" + Xml(name) + "\"" +
+                  FileLine(internal::LocationOf(a, case_file)) + " time=\"" + Seconds(time) + "\"";
   const internal::VerdictGroup group = internal::GroupOf(verdict);
   if (group == internal::VerdictGroup::kCertified) {
     if (Strings(a, "warnings").empty()) return s + "/>\n";
@@ -157,13 +178,15 @@ std::string Testcase(const Json& a, const std::string& case_name, Counts* counts
 
 // The error testcase "not_analysed" listing the rows no analysis covered.
 std::string NotAnalysedTestcase(const std::vector<std::string>& not_analysed,
-                                const std::string& case_name, Counts* counts) {
+                                const std::string& case_name, const std::string& case_file,
+                                Counts* counts) {
   ++counts->tests;
   ++counts->errors;
   std::string body = "these constraint rows were not analysed:\n";
   for (const std::string& n : not_analysed) body += "  " + n + "\n";
-  return "    <testcase classname=\"" + Xml(case_name) +
-         "\" name=\"not_analysed\" time=\"0\">\n      <error type=\"not_analysed\" message=\"" +
+  return "    <testcase classname=\"" + Xml(case_name) + "\" name=\"not_analysed\"" +
+         FileLine({case_file, 0, 0}) +
+         " time=\"0.000\">\n      <error type=\"not_analysed\" message=\"" +
          Xml(std::to_string(not_analysed.size()) +
              " constraint rows were not analysed, so the case cannot be certified") +
          "\">" + Xml(body, false) + "</error>\n    </testcase>\n";
@@ -173,13 +196,14 @@ std::string NotAnalysedTestcase(const std::vector<std::string>& not_analysed,
 // not_checked): visible in a test-report view as skipped, never a failure, so a certified case
 // still passes. Named "not_checked: " and the entry up to its first ": ".
 std::string NotCheckedTestcase(const std::string& entry, const std::string& case_name,
-                               Counts* counts) {
+                               const std::string& case_file, Counts* counts) {
   ++counts->tests;
   ++counts->skipped;
   const std::string subject = entry.substr(0, entry.find(": "));
   return "    <testcase classname=\"" + Xml(case_name) + "\" name=\"" +
-         Xml("not_checked: " + subject) + "\" time=\"0\">\n      <skipped message=\"" +
-         Xml("not checked: " + entry) + "\"/>\n    </testcase>\n";
+         Xml("not_checked: " + subject) + "\"" + FileLine({case_file, 0, 0}) +
+         " time=\"0.000\">\n      <skipped message=\"" + Xml("not checked: " + entry) +
+         "\"/>\n    </testcase>\n";
 }
 
 }  // namespace
@@ -187,14 +211,16 @@ std::string NotCheckedTestcase(const std::string& entry, const std::string& case
 std::string RenderJunitReport(std::string_view report_json) {
   const Json report = internal::ParseReport(report_json);
   const std::string case_name = String(report, "case", "unnamed");
+  const std::string case_file = String(report, "case_file");
   Counts counts;
   std::string cases;
-  for (const Json& a : Array(report, "analyses")) cases += Testcase(a, case_name, &counts);
+  for (const Json& a : Array(report, "analyses"))
+    cases += Testcase(a, case_name, case_file, &counts);
   if (const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
       !not_analysed.empty())
-    cases += NotAnalysedTestcase(not_analysed, case_name, &counts);
+    cases += NotAnalysedTestcase(not_analysed, case_name, case_file, &counts);
   for (const std::string& n : Strings(report, "not_checked"))
-    cases += NotCheckedTestcase(n, case_name, &counts);
+    cases += NotCheckedTestcase(n, case_name, case_file, &counts);
 
   std::ostringstream o;
   const std::string totals = " tests=\"" + std::to_string(counts.tests) + "\" failures=\"" +
@@ -203,7 +229,8 @@ std::string RenderJunitReport(std::string_view report_json) {
                              std::to_string(counts.skipped) + "\"";
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<testsuites name=\"ccert\"" << totals << ">\n"
-    << "  <testsuite name=\"" << Xml(case_name) << "\"" << totals << " time=\"0\">\n"
+    << "  <testsuite name=\"" << Xml(case_name) << "\"" << totals << " time=\""
+    << Seconds(counts.time_s) << "\">\n"
     << "    <properties>\n";
   for (const char* key : {"verdict", "reason", "case_file", "case_hash", "certificate",
                           "ccert_version", "run_id", "run_started_utc"})

@@ -8,7 +8,10 @@
 namespace ccert::reports {
 
 /// JUnit XML for the report.json text `report_json`: one <testsuite> named after the case,
-/// one <testcase> per analysis (classname = case name, name = analysis name):
+/// one <testcase> per analysis (classname = case name, name = analysis name, file = the case
+/// file, line = the line of its first conflicting row for a finding, else of its first
+/// constraint (the analysis' `where`), time = its wall_time_s with three decimals, 0.000 when
+/// the report has none, e.g. with SOURCE_DATE_EPOCH; the suite's time is their sum):
 ///   certified, certified_with_asb      pass;
 ///   incompatible, asb_required, invalid <failure type=VERDICT message=REASON>;
 ///   inconclusive (or any other verdict) <error type=VERDICT message=REASON>: not proved is not

@@ -175,4 +175,43 @@ size_t CoupledSteps(const Json& witness) {
   return states == 0 ? 0 : states - 1;
 }
 
+Location ParseWhere(const std::string& where) {
+  Location at;
+  std::string rest = where;
+  int numbers[2] = {0, 0};
+  int count = 0;
+  while (count < 2) {
+    const size_t colon = rest.rfind(':');
+    if (colon == std::string::npos || colon + 1 == rest.size()) break;
+    const std::string tail = rest.substr(colon + 1);
+    if (tail.find_first_not_of("0123456789") != std::string::npos || tail.size() > 9) break;
+    numbers[count++] = std::stoi(tail);
+    rest.resize(colon);
+  }
+  at.file = rest;
+  if (count == 1) at.line = numbers[0];
+  if (count == 2) {
+    at.line = numbers[1];
+    at.column = numbers[0];
+  }
+  return at;
+}
+
+Location LocationOf(const Json& analysis, const std::string& case_file) {
+  if (const Json* w = Find(analysis, "witness"); w != nullptr && w->is_object()) {
+    if (IsCoupled(analysis)) {
+      for (const SubsetMember& m : ConflictingSubset(*w))
+        if (!m.where.empty()) return ParseWhere(m.where);
+    } else if (const Json* c = Find(*w, "crossing")) {
+      for (const CrossingBound& b : CrossingBounds(*c))
+        if (!b.where.empty()) return ParseWhere(b.where);
+    }
+  }
+  if (const std::string where = String(analysis, "where"); !where.empty()) {
+    Location at = ParseWhere(where);
+    if (at.line > 0) return at;
+  }
+  return {case_file, 0, 0};
+}
+
 }  // namespace ccert::reports::internal

@@ -108,4 +108,16 @@ std::string JointControlsKey(std::string_view joint);
 /// array, or one less than its states when it has none.
 size_t CoupledSteps(const Json& witness);
 
+/// A place in the case file: line and column 0 when unknown.
+struct Location {
+  std::string file;
+  int line = 0, column = 0;
+};
+/// "FILE:LINE" or "FILE:LINE:COL" (the report's `where` fields); the file alone otherwise.
+Location ParseWhere(const std::string& where);
+/// Where an analysis is in the case file: for a finding, the first conflicting row with a
+/// location (GitHub annotations, JUnit); else its own `where` (its first constraint); else
+/// `case_file` without a line.
+Location LocationOf(const Json& analysis, const std::string& case_file);
+
 }  // namespace ccert::reports::internal

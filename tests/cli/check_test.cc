@@ -193,6 +193,12 @@ TEST_F(Check, EveryFileNamesTheRunAndSourceDateEpochMakesItReproducible) {
   EXPECT_NE(ReadText(a + "/report.json")
                 .find("\"ccert_version\": \"" + std::string(analyzer::CcertVersion())),
             std::string::npos);
+  // Each analysis' wall time, in report.json and as JUnit's time; the testcase at its line.
+  EXPECT_NE(ReadText(a + "/report.json").find("\"wall_time_s\": "), std::string::npos);
+  const std::string junit = ReadText(a + "/junit.xml");
+  EXPECT_NE(junit.find("name=\"joint_compatibility(j0)\" file=\""), std::string::npos) << junit;
+  EXPECT_NE(junit.find("/case.yaml\" line=\""), std::string::npos) << junit;
+  EXPECT_EQ(junit.find("time=\"0\""), std::string::npos) << junit;
 
   const ScopedEnv epoch("SOURCE_DATE_EPOCH", "1797000000");
   const std::string c = FreshDir("check_command_run_c"), d = FreshDir("check_command_run_d");
@@ -203,6 +209,9 @@ TEST_F(Check, EveryFileNamesTheRunAndSourceDateEpochMakesItReproducible) {
       << ReadText(c + "/report.json");
   for (const std::string& file : Files(c))
     EXPECT_EQ(ReadText(c + "/" + file), ReadText(d + "/" + file)) << file;
+  // Reproducible: no wall times (they depend on the machine).
+  EXPECT_EQ(ReadText(c + "/report.json").find("wall_time_s"), std::string::npos);
+  EXPECT_NE(ReadText(c + "/junit.xml").find(" time=\"0.000\""), std::string::npos);
 
   const ScopedEnv bad("SOURCE_DATE_EPOCH", "yesterday");
   err_.str("");

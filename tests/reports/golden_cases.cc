@@ -127,11 +127,15 @@ void ExpectConsistentDirectory(const fs::path& dir, const std::string& json,
         << file << " does not name run " << run;
 }
 
-// The report without what changes from run to run (run_id, run_started_utc): the part a golden
-// file holds. ccert_version stays: a new version is a reviewed change of every golden.
+// The report without what changes from run to run (run_id, run_started_utc, each analysis'
+// wall_time_s): the part a golden file holds. ccert_version stays: a new version is a reviewed
+// change of every golden.
 ordered_json WithoutRun(ordered_json report) {
   report.erase("run_id");
   report.erase("run_started_utc");
+  if (report.contains("analyses") && report["analyses"].is_array())
+    for (ordered_json& a : report["analyses"])
+      if (a.is_object()) a.erase("wall_time_s");
   return report;
 }
 

@@ -45,8 +45,10 @@ TEST(JunitReport, FailsFindingsAndPassesProofs) {
                            "errors=\"0\" skipped=\"1\""),
             std::string::npos)
       << falsified;
+  // At the first conflicting row's line; no time measured in the sample.
   EXPECT_NE(falsified.find("<testcase classname=\"one_joint\" name=\"joint_compatibility(j0)\" "
-                           "time=\"0\">\n      <failure type=\"incompatible\" message=\""
+                           "file=\"cases/one_joint.yaml\" line=\"16\" time=\"0.000\">\n"
+                           "      <failure type=\"incompatible\" message=\""
                            "incompatible: after 2 admissible steps"),
             std::string::npos)
       << falsified;
@@ -64,6 +66,40 @@ TEST(JunitReport, FailsFindingsAndPassesProofs) {
   EXPECT_NE(proved.find("<property name=\"certificate\" value=\"certificate.txt\"/>"),
             std::string::npos);
   EXPECT_EQ(falsified.find("certificate"), std::string::npos);
+}
+
+// Issue 16: every testcase names the case file and the line of its first constraint (a proof)
+// or of its first conflicting row (a finding), and the time the analysis took; the suite's
+// time is their sum.
+TEST(JunitReport, TestcasesHaveFileLineAndTheirWallTime) {
+  analyzer::CheckReport proved = Proved();
+  ASSERT_EQ(proved.analyses.size(), 1u);
+  proved.analyses[0].where = "cases/one_joint_ok.yaml:21";
+  proved.analyses[0].wall_time_s = 1.2346;
+  proved.analyses.push_back(proved.analyses[0]);
+  proved.analyses[1].name = "second";
+  proved.analyses[1].where = "";
+  proved.analyses[1].wall_time_s = 0.5;
+  const std::string xml = RenderJunitReport(FormatJsonReport(proved));
+  EXPECT_NE(xml.find("name=\"joint_compatibility(j0)\" file=\"cases/one_joint_ok.yaml\" "
+                     "line=\"21\" time=\"1.235\""),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("name=\"second\" file=\"cases/one_joint_ok.yaml\" time=\"0.500\""),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("skipped=\"1\" time=\"1.735\">"), std::string::npos) << xml;
+  // A finding is at its first conflicting row even when its first constraint is elsewhere.
+  analyzer::CheckReport falsified = Falsified();
+  falsified.analyses[0].where = "cases/one_joint.yaml:3";
+  falsified.analyses[0].wall_time_s = 0.0626;
+  const std::string failing = RenderJunitReport(FormatJsonReport(falsified));
+  EXPECT_NE(failing.find("file=\"cases/one_joint.yaml\" line=\"16\" time=\"0.063\""),
+            std::string::npos)
+      << failing;
+  std::string line;
+  ASSERT_EQ(ParseWithPython(failing, "testcase", "line", &line), 0) << line;
+  EXPECT_EQ(line, "16");
 }
 
 TEST(JunitReport, ACoupledFailureNamesThePairTheStepsAndTheConflictingSubset) {
@@ -98,10 +134,12 @@ TEST(JunitReport, InconclusiveAndUnanalysedRowsAreErrors) {
   const std::string xml = RenderJunitReport(FormatJsonReport(Incomplete()));
   EXPECT_NE(xml.find("tests=\"4\" failures=\"0\" errors=\"2\" skipped=\"1\""), std::string::npos)
       << xml;
-  EXPECT_NE(xml.find("name=\"joint_compatibility(j1)\" time=\"0\">\n      <error "
+  EXPECT_NE(xml.find("name=\"joint_compatibility(j1)\" file=\"cases/one_joint_ok.yaml\" "
+                     "time=\"0.000\">\n      <error "
                      "type=\"inconclusive\""),
             std::string::npos);
-  EXPECT_NE(xml.find("name=\"not_analysed\" time=\"0\">\n      <error type=\"not_analysed\" "
+  EXPECT_NE(xml.find("name=\"not_analysed\" file=\"cases/one_joint_ok.yaml\" time=\"0.000\">\n"
+                     "      <error type=\"not_analysed\" "
                      "message=\"1 constraint rows were not analysed"),
             std::string::npos);
   // Not proved is an error, never skipped: the one skipped testcase is the not_checked entry.
@@ -121,7 +159,8 @@ TEST(JunitReport, ListsWhatWasNotCheckedAsSkippedWithoutFailingACertifiedCase) {
             std::string::npos)
       << xml;
   EXPECT_NE(xml.find("    <testcase classname=\"one_joint_ok\" name=\"not_checked: validity "
-                     "between samples (Def. 2, DESIGN.md §3.4)\" time=\"0\">\n      <skipped "
+                     "between samples (Def. 2, DESIGN.md §3.4)\" file=\"cases/one_joint_ok.yaml\" "
+                     "time=\"0.000\">\n      <skipped "
                      "message=\"not checked: validity between samples (Def. 2, DESIGN.md §3.4): "
                      "not analysed — no analysis yet bounds f inside a control period under the "
                      "case&apos;s execution model (exact), nor the first-order error of F_O/F_C, "
@@ -129,7 +168,8 @@ TEST(JunitReport, ListsWhatWasNotCheckedAsSkippedWithoutFailingACertifiedCase) {
             std::string::npos)
       << xml;
   EXPECT_NE(xml.find("name=\"not_checked: the configured ASB (max_deceleration)\" "
-                     "time=\"0\">\n      <skipped message=\"not checked: the configured ASB "
+                     "file=\"cases/one_joint_ok.yaml\" time=\"0.000\">\n      <skipped "
+                     "message=\"not checked: the configured ASB "
                      "(max_deceleration): not verified (DESIGN.md §3.5): no verdict rests on "
                      "it\"/>"),
             std::string::npos)
