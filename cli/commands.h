@@ -1,4 +1,5 @@
-// The subcommands of `ccert`, one file each: cli/check.cc, cli/lint.cc, cli/verify_cert.cc.
+// The subcommands of `ccert`, one file each: cli/check.cc, cli/lint.cc, cli/verify_cert.cc,
+// cli/init.cc.
 // cli/main.cc parses the command line (CLI11, only there: it costs ~7 s per including file)
 // into these option structs. cli/ is the one folder that wires analyzer/ and reports/
 // together. Exit codes (DESIGN.md §6): 0 certified / valid, 1 a finding, 2 bad input or usage,
@@ -97,6 +98,23 @@ bool GithubAnnotationsOn(const std::string& choice);
 /// One GitHub annotation per diagnostic (error, warning, notice for a note), at most
 /// model::kMaxDiagnosticsShown of them.
 std::string DiagnosticAnnotations(const model::Diagnostics& diagnostics);
+
+/// `ccert init URDF [--joint-limits FILE] [--tip LINK] [--out FILE]`.
+struct InitCommand {
+  std::string urdf;          // the robot's URDF file
+  std::string joint_limits;  // a MoveIt / ros2_control joint_limits.yaml, or empty
+  std::string tip;           // the tip link: the active joints are those from the root to it
+  std::string out;           // the case file to write; empty: stdout
+  std::vector<std::string> package_path;  // --package-path, as for lint and check
+};
+
+/// Writes a commented starting case for the robot (cli/init.cc): limits from the URDF and the
+/// joint-limits file (placeholders marked CHECK where neither gives one, e.g. acceleration
+/// from a URDF alone), dt = 1 ms, the recommended constraint set {F_P', F_V, F_A} (and F_J
+/// when every joint has a jerk limit), the initial state mid-range. The text is loaded back
+/// before it is written, so it lints. Bad input (URDF, tip, joint-limits file): the located
+/// diagnostics on `err` and 2.
+int RunInit(const InitCommand& command, std::ostream& out, std::ostream& err);
 
 /// `ccert verify-cert CASE CERTIFICATE` (analyzer/verify_cert.h): 0 valid and covering the
 /// case, 1 invalid, 2 bad input, 3 valid but partial.

@@ -169,7 +169,25 @@ int Run(int argc, char** argv) {
       ->type_size(1)
       ->allow_extra_args(false);
 
-  if (ReportMistypedName(app, {lint, check, verify}, argc, argv, std::cerr)) return kUsageError;
+  ccert::cli::InitCommand init_options;
+  CLI::App* init = app.add_subcommand(
+      "init",
+      "Write a commented starting case for a robot: its limits from the URDF (and a "
+      "joint_limits.yaml), the recommended constraint set; on stdout unless --out");
+  init->add_option("URDF", init_options.urdf, "the robot's URDF file")->required();
+  init->add_option("--joint-limits", init_options.joint_limits,
+                   "MoveIt / ros2_control joint_limits.yaml: its limits (acceleration, jerk) "
+                   "refine the URDF's; the case reads it with limits.from");
+  init->add_option("--tip", init_options.tip,
+                   "tip link: the active joints are the movable joints from the root to it "
+                   "(needed when the robot branches)");
+  init->add_option("--out", init_options.out, "the case file to write (default: stdout)");
+  init->add_option("--package-path", init_options.package_path, package_path_help)
+      ->type_size(1)
+      ->allow_extra_args(false);
+
+  if (ReportMistypedName(app, {lint, check, verify, init}, argc, argv, std::cerr))
+    return kUsageError;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -184,6 +202,7 @@ int Run(int argc, char** argv) {
     return ccert::cli::RunVerifyCert(verify_case, verify_certificate, std::cout, std::cerr,
                                      verify_package_path);
   }
+  if (init->parsed()) return ccert::cli::RunInit(init_options, std::cout, std::cerr);
   if (check->parsed()) {
     std::string error;
     if (!ccert::cli::ParseReportFormats(formats, &check_options.formats, &error) ||

@@ -61,8 +61,8 @@ if(CCERT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# The lint and usage tests run the built `ccert` binary.
-foreach(target cli_lint_test cli_usage_test)
+# The lint, usage and init tests run the built `ccert` binary.
+foreach(target cli_lint_test cli_usage_test cli_init_test)
   if(TARGET ${target} AND TARGET ccert)
     add_dependencies(${target} ccert)
   endif()
