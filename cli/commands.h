@@ -1,5 +1,5 @@
 // The subcommands of `ccert`, one file each: cli/check.cc, cli/lint.cc, cli/verify_cert.cc,
-// cli/init.cc.
+// cli/init.cc, cli/help_text.cc (completion, man).
 // cli/main.cc parses the command line (CLI11, only there: it costs ~7 s per including file)
 // into these option structs. cli/ is the one folder that wires analyzer/ and reports/
 // together. Exit codes (DESIGN.md §6): 0 certified / valid, 1 a finding, 2 bad input or usage,
@@ -115,6 +115,36 @@ struct InitCommand {
 /// before it is written, so it lints. Bad input (URDF, tip, joint-limits file): the located
 /// diagnostics on `err` and 2.
 int RunInit(const InitCommand& command, std::ostream& out, std::ostream& err);
+
+/// One option of a command, as completion and the man page show it.
+struct OptionSpec {
+  std::vector<std::string> names;  // "-q", "--quiet"
+  std::string help;
+  bool takes_value = false;
+  std::vector<std::string> choices;      // the values it accepts, when a fixed list
+  bool file = false, directory = false;  // its value is a file or a directory path
+};
+struct PositionalSpec {
+  std::string name, help;
+};
+/// The command line's description (filled from the CLI11 app in cli/main.cc): the app's own
+/// options and one CommandSpec per visible subcommand.
+struct CommandSpec {
+  std::string name, help, version;
+  std::vector<std::string> positionals;
+  std::vector<PositionalSpec> positional_help;
+  std::vector<std::string> positional_choices;  // e.g. `completion`'s shells
+  std::vector<OptionSpec> options;
+  std::vector<CommandSpec> subcommands;
+};
+
+/// `ccert completion bash`: a bash completion script for `app` (subcommands, their options,
+/// option values from `choices`, file names for positionals). Deterministic.
+std::string BashCompletion(const CommandSpec& app);
+
+/// `ccert man`: the man page (roff, man(7)) of `app`: synopsis, every subcommand with its
+/// arguments and options, exit status, environment. Deterministic (no date).
+std::string ManPage(const CommandSpec& app);
 
 /// `ccert verify-cert CASE CERTIFICATE` (analyzer/verify_cert.h): 0 valid and covering the
 /// case, 1 invalid, 2 bad input, 3 valid but partial.

@@ -76,6 +76,53 @@ bool ReportMistypedName(const CLI::App& app, const std::vector<CLI::App*>& subco
   return false;
 }
 
+// The options of `app` as completion and the man page show them; the choices of the options
+// that have a fixed list, and which take file or directory paths, by long name.
+std::vector<ccert::cli::OptionSpec> OptionsOf(const CLI::App& app) {
+  std::vector<ccert::cli::OptionSpec> options;
+  for (const CLI::Option* o : app.get_options()) {
+    if (!o->nonpositional()) continue;
+    ccert::cli::OptionSpec spec;
+    for (const std::string& n : o->get_snames()) spec.names.push_back("-" + n);
+    for (const std::string& n : o->get_lnames()) spec.names.push_back("--" + n);
+    spec.help = o->get_description();
+    spec.takes_value = o->get_items_expected_min() > 0;  // flags expect 0 items
+    const std::vector<std::string>& l = o->get_lnames();
+    const auto named = [&](const char* name) {
+      return std::find(l.begin(), l.end(), name) != l.end();
+    };
+    if (named("annotations")) spec.choices = {"auto", "github", "none"};
+    if (named("format")) spec.choices = {"json", "md", "html", "junit", "json,md,html,junit"};
+    spec.directory = named("report-dir") || named("package-path");
+    spec.file = named("joint-limits") || named("out");
+    options.push_back(spec);
+  }
+  return options;
+}
+
+ccert::cli::CommandSpec SpecOf(const CLI::App& app, const std::vector<CLI::App*>& subcommands) {
+  ccert::cli::CommandSpec spec;
+  spec.name = "ccert";
+  spec.help = app.get_description();
+  spec.version = std::string("ccert ") + ccert::analyzer::CcertVersion();
+  spec.options = OptionsOf(app);
+  for (const CLI::App* sub : subcommands) {
+    if (sub->get_group().empty()) continue;  // hidden
+    ccert::cli::CommandSpec c;
+    c.name = sub->get_name();
+    c.help = sub->get_description();
+    for (const CLI::Option* o : sub->get_options()) {
+      if (o->nonpositional()) continue;
+      c.positionals.push_back(o->get_name());
+      c.positional_help.push_back({o->get_name(), o->get_description()});
+    }
+    if (c.name == "completion") c.positional_choices = {"bash"};
+    c.options = OptionsOf(*sub);
+    spec.subcommands.push_back(std::move(c));
+  }
+  return spec;
+}
+
 int Run(int argc, char** argv) {
   CLI::App app{
       "ccert: certifies offline that a reactive controller's constraint set is safe "
@@ -186,8 +233,20 @@ int Run(int argc, char** argv) {
       ->type_size(1)
       ->allow_extra_args(false);
 
-  if (ReportMistypedName(app, {lint, check, verify, init}, argc, argv, std::cerr))
-    return kUsageError;
+  std::string shell;
+  CLI::App* completion =
+      app.add_subcommand("completion",
+                         "Print a shell completion script: ccert completion bash > "
+                         "/etc/bash_completion.d/ccert, or source <(ccert completion bash)");
+  completion->add_option("SHELL", shell, "the shell (bash)")
+      ->required()
+      ->check(CLI::IsMember({"bash"}));
+  // Hidden (no group): the man page, for packagers (ccert man > ccert.1).
+  CLI::App* man = app.add_subcommand("man", "Print the man page (roff) built from this help");
+  man->group("");
+
+  const std::vector<CLI::App*> subcommands = {check, lint, verify, init, completion, man};
+  if (ReportMistypedName(app, subcommands, argc, argv, std::cerr)) return kUsageError;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -203,6 +262,14 @@ int Run(int argc, char** argv) {
                                      verify_package_path);
   }
   if (init->parsed()) return ccert::cli::RunInit(init_options, std::cout, std::cerr);
+  if (completion->parsed()) {
+    std::cout << ccert::cli::BashCompletion(SpecOf(app, subcommands));
+    return 0;
+  }
+  if (man->parsed()) {
+    std::cout << ccert::cli::ManPage(SpecOf(app, subcommands));
+    return 0;
+  }
   if (check->parsed()) {
     std::string error;
     if (!ccert::cli::ParseReportFormats(formats, &check_options.formats, &error) ||

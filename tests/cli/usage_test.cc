@@ -1,8 +1,16 @@
 // The command line itself, through the built binary: "did you mean" for a mistyped
-// subcommand, long option or case-file key (exit 2, located for the key).
+// subcommand, long option or case-file key (exit 2, located for the key); the bash completion
+// script (run by bash) and the man page, both generated from the command line.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/cli/run_ccert.h"
 
@@ -57,6 +65,88 @@ TEST(Usage, AMistypedCaseFileKeySuggestsTheClosestAllowedKeyAtItsLine) {
                             "position, velocity, acceleration, jerk\n"),
             std::string::npos)
       << result.err;
+}
+
+// The subcommands `ccert --help` lists, in order.
+std::vector<std::string> HelpSubcommands() {
+  const std::string help = RunCcert("--help").out;
+  std::vector<std::string> names;
+  const size_t start = help.find("Subcommands:\n");
+  EXPECT_NE(start, std::string::npos) << help;
+  std::istringstream lines(help.substr(start + 13));
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string name;
+    if (words >> name) names.push_back(name);
+  }
+  return names;
+}
+
+// Runs the completion function of `script` in bash on the command line `words` (the last is the
+// word being completed) and returns COMPREPLY, one per line.
+std::string Complete(const std::string& script, const std::string& words) {
+  const std::string dir = ::testing::TempDir();
+  const std::string path = dir + "/ccert_completion_" + std::to_string(::getpid()) + ".bash";
+  std::ofstream(path) << script;
+  const std::string command = "bash -c 'source \"" + path + "\"; COMP_WORDS=(" + words +
+                              "); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _ccert; printf \"%s\\n\" "
+                              "\"${COMPREPLY[@]}\"'";
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return "popen failed";
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+  pclose(pipe);
+  return out;
+}
+
+TEST(Completion, TheBashScriptCompletesEverySubcommandAndItsOptions) {
+  const RunResult result = RunCcert("completion bash");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string& script = result.out;
+  const std::vector<std::string> subcommands = HelpSubcommands();
+  ASSERT_EQ(subcommands,
+            (std::vector<std::string>{"lint", "check", "verify-cert", "init", "completion"}));
+  for (const std::string& s : subcommands)
+    EXPECT_NE(script.find("    " + s + ")\n"), std::string::npos) << s << "\n" << script;
+  // Run by bash: subcommands, options of the subcommand typed, the values of an option.
+  EXPECT_EQ(Complete(script, "ccert ch"), "check\n");
+  EXPECT_EQ(Complete(script, "ccert \"\""),
+            "check\nlint\nverify-cert\ninit\ncompletion\n-h\n"
+            "--help\n--version\n");
+  EXPECT_EQ(Complete(script, "ccert check --qu"), "--quiet\n");
+  EXPECT_EQ(Complete(script, "ccert check --report"), "--report-dir\n");
+  EXPECT_EQ(Complete(script, "ccert lint --qu"), "\n");  // not an option of lint
+  EXPECT_EQ(Complete(script, "ccert check --annotations g"), "github\n");
+  EXPECT_EQ(Complete(script, "ccert init cases/robots/arm_6dof.urdf --joint"), "--joint-limits\n");
+  EXPECT_EQ(Complete(script, "ccert completion b"), "bash\n");
+  EXPECT_EQ(RunCcert("completion zsh").exit_code, 2);
+}
+
+TEST(ManPage, ListsEverySubcommandWithItsOptionsAndTheExitStatus) {
+  const RunResult result = RunCcert("man");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string& page = result.out;
+  EXPECT_EQ(page.rfind(".\\\" The ccert man page", 0), 0u) << page.substr(0, 200);
+  EXPECT_NE(page.find(".TH CCERT 1 \"\" \"ccert "), std::string::npos);
+  for (const std::string& s : HelpSubcommands()) {
+    std::string roff;  // hyphens are escaped in roff
+    for (const char c : s) roff += c == '-' ? std::string("\\-") : std::string(1, c);
+    EXPECT_NE(page.find(".SS \"ccert " + roff + "\"\n"), std::string::npos) << s;
+  }
+  for (const char* option :
+       {"\\fB\\-\\-report\\-dir\\fR \\fIVALUE\\fR", "\\fB\\-q\\fR, \\fB\\-\\-quiet\\fR",
+        "\\fB\\-\\-joint\\-limits\\fR", "\\fB\\-\\-fail\\-on\\fR", ".SH EXIT STATUS\n"})
+    EXPECT_NE(page.find(option), std::string::npos) << option;
+  // The man subcommand itself is hidden from --help and the page.
+  EXPECT_EQ(RunCcert("--help").out.find(" man "), std::string::npos);
+  EXPECT_EQ(page.find(".SS \"ccert man\""), std::string::npos);
+  // It renders (groff, when installed, reports no warning).
+  if (std::system("command -v groff >/dev/null 2>&1") == 0) {
+    const RunResult rendered = RunCcert("man | groff -man -Tutf8 -ww -z");
+    EXPECT_EQ(rendered.exit_code, 0);
+    EXPECT_EQ(rendered.err, "");
+  }
 }
 
 }  // namespace
