@@ -227,6 +227,26 @@ TEST(Lint, TreatsBadUsageAsExitCode2) {
   EXPECT_EQ(missing.err, "CASE is required\nRun with --help for more information.\n");
 }
 
+// Issue 16: cases/README.md's table says for each bundled case the verdict `ccert check`
+// prints; the golden reports (which the golden tests compare with ccert's) must agree with it.
+TEST(Docs, TheCasesReadmeGivesEachCaseTheVerdictOfItsGoldenReport) {
+  const std::string readme = ReadFile(fs::path(CCERT_SOURCE_DIR) / "cases" / "README.md");
+  for (const std::string& c : BundledCases()) {
+    const std::string stem = fs::path(c).stem().string();
+    const size_t row = readme.find("\n| `" + stem + ".yaml` |");
+    ASSERT_NE(row, std::string::npos) << stem << " has no row in cases/README.md";
+    const std::string line = readme.substr(row + 1, readme.find('\n', row + 1) - row - 1);
+    const std::string last = line.substr(line.rfind("| `", line.size() - 2) + 3);
+    const std::string said = last.substr(0, last.find('`'));
+    const std::string golden =
+        ReadFile(fs::path(CCERT_SOURCE_DIR) / "tests" / "reports" / "golden" / (stem + ".json"));
+    const size_t at = golden.find("\"verdict\": \"");
+    ASSERT_NE(at, std::string::npos) << stem;
+    const std::string verdict = golden.substr(at + 12, golden.find('"', at + 12) - at - 12);
+    EXPECT_EQ(said, verdict) << stem << ": cases/README.md says " << said;
+  }
+}
+
 TEST(Lint, PrintsHelpWithExitCode0) {
   const RunResult result = RunCcert("--help");
   EXPECT_EQ(result.exit_code, 0);
