@@ -245,7 +245,8 @@ int Run(int argc, char** argv) {
   CLI::App* man = app.add_subcommand("man", "Print the man page (roff) built from this help");
   man->group("");
 
-  const std::vector<CLI::App*> subcommands = {check, lint, verify, init, completion, man};
+  // In the order of --help.
+  const std::vector<CLI::App*> subcommands = {lint, check, verify, init, completion, man};
   if (ReportMistypedName(app, subcommands, argc, argv, std::cerr)) return kUsageError;
   try {
     app.parse(argc, argv);

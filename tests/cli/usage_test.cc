@@ -112,7 +112,7 @@ TEST(Completion, TheBashScriptCompletesEverySubcommandAndItsOptions) {
   // Run by bash: subcommands, options of the subcommand typed, the values of an option.
   EXPECT_EQ(Complete(script, "ccert ch"), "check\n");
   EXPECT_EQ(Complete(script, "ccert \"\""),
-            "check\nlint\nverify-cert\ninit\ncompletion\n-h\n"
+            "lint\ncheck\nverify-cert\ninit\ncompletion\n-h\n"
             "--help\n--version\n");
   EXPECT_EQ(Complete(script, "ccert check --qu"), "--quiet\n");
   EXPECT_EQ(Complete(script, "ccert check --report"), "--report-dir\n");
