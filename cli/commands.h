@@ -1,5 +1,5 @@
-// The subcommands of `ccert`, one file each: cli/check.cc, cli/lint.cc, cli/simulate.cc,
-// cli/verify_cert.cc.
+// The subcommands of `ccert`, one file each: cli/check.cc, cli/lint.cc, cli/verify_cert.cc,
+// cli/simulate.cc, cli/init.cc, cli/help_text.cc (completion, man).
 // cli/main.cc parses the command line (CLI11, only there: it costs ~7 s per including file)
 // into these option structs. cli/ is the one folder that wires analyzer/ and reports/
 // together. Exit codes (DESIGN.md §6): 0 certified / valid, 1 a finding, 2 bad input or usage,
@@ -79,8 +79,15 @@ bool ParseFailOn(std::string_view list, std::vector<analyzer::Verdict>* verdicts
 /// cannot be written).
 int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err);
 
-/// `ccert lint CASE`: loads and validates the case; valid: prints the normalised problem
-/// (analyzer/lint.h) and returns 0; otherwise every diagnostic on `err` and 2.
+/// `ccert lint CASE…`: loads and validates each case in turn; a valid one: its normalised
+/// problem (analyzer/lint.h) and "CASE: valid: …" on `out`; otherwise every diagnostic and
+/// "CASE: N errors" on `err`. With several cases, one summary line for all of them ("lint: 3
+/// case files: 2 valid, 1 with errors; 4 errors, 1 warning"), on `out` when every case is
+/// valid, else on `err`. Returns the worst exit code: 0 when every case is valid, else 2.
+int RunLint(const std::vector<std::string>& case_paths, std::ostream& out, std::ostream& err,
+            const std::vector<std::string>& package_path = {},
+            const std::string& annotations = "auto");
+/// RunLint of one case.
 int RunLint(const std::string& case_path, std::ostream& out, std::ostream& err,
             const std::vector<std::string>& package_path = {},
             const std::string& annotations = "auto");
@@ -111,6 +118,53 @@ struct SimulateCommand {
 /// this run kept every position limit and e_c, 1 when it did not, 4 when a file cannot be
 /// written.
 int RunSimulate(const SimulateCommand& command, std::ostream& out, std::ostream& err);
+
+/// `ccert init URDF [--joint-limits FILE] [--tip LINK] [--out FILE]`.
+struct InitCommand {
+  std::string urdf;          // the robot's URDF file
+  std::string joint_limits;  // a MoveIt / ros2_control joint_limits.yaml, or empty
+  std::string tip;           // the tip link: the active joints are those from the root to it
+  std::string out;           // the case file to write; empty: stdout
+  std::vector<std::string> package_path;  // --package-path, as for lint and check
+};
+
+/// Writes a commented starting case for the robot (cli/init.cc): limits from the URDF and the
+/// joint-limits file (placeholders marked CHECK where neither gives one, e.g. acceleration
+/// from a URDF alone), dt = 1 ms, the recommended constraint set {F_P', F_V, F_A} (and F_J
+/// when every joint has a jerk limit), the initial state mid-range. The text is loaded back
+/// before it is written, so it lints. Bad input (URDF, tip, joint-limits file): the located
+/// diagnostics on `err` and 2.
+int RunInit(const InitCommand& command, std::ostream& out, std::ostream& err);
+
+/// One option of a command, as completion and the man page show it.
+struct OptionSpec {
+  std::vector<std::string> names;  // "-q", "--quiet"
+  std::string help;
+  bool takes_value = false;
+  std::vector<std::string> choices;      // the values it accepts, when a fixed list
+  bool file = false, directory = false;  // its value is a file or a directory path
+};
+struct PositionalSpec {
+  std::string name, help;
+};
+/// The command line's description (filled from the CLI11 app in cli/main.cc): the app's own
+/// options and one CommandSpec per visible subcommand.
+struct CommandSpec {
+  std::string name, help, version;
+  std::vector<std::string> positionals;
+  std::vector<PositionalSpec> positional_help;
+  std::vector<std::string> positional_choices;  // e.g. `completion`'s shells
+  std::vector<OptionSpec> options;
+  std::vector<CommandSpec> subcommands;
+};
+
+/// `ccert completion bash`: a bash completion script for `app` (subcommands, their options,
+/// option values from `choices`, file names for positionals). Deterministic.
+std::string BashCompletion(const CommandSpec& app);
+
+/// `ccert man`: the man page (roff, man(7)) of `app`: synopsis, every subcommand with its
+/// arguments and options, exit status, environment. Deterministic (no date).
+std::string ManPage(const CommandSpec& app);
 
 /// `ccert verify-cert CASE CERTIFICATE` (analyzer/verify_cert.h): 0 valid and covering the
 /// case, 1 invalid, 2 bad input, 3 valid but partial.

@@ -15,42 +15,14 @@
 #include <string>
 #include <vector>
 
+#include "tests/cli/run_ccert.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-// Runs `ccert ARGS` from the source directory, so that paths in messages are relative.
-RunResult RunCcert(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("ccert_lint_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  fs::create_directories(dir);
-  const fs::path out = dir / "out.txt";
-  const fs::path err = dir / "err.txt";
-  const std::string command = "cd '" CCERT_SOURCE_DIR "' && '" CCERT_BINARY_DIR "/bin/ccert' " +
-                              args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadFile(out);
-  result.err = ReadFile(err);
-  fs::remove_all(dir);
-  return result;
-}
+using ccert::cli::testing::ReadFile;
+using ccert::cli::testing::RunCcert;
+using ccert::cli::testing::RunResult;
 
 std::vector<std::string> BundledCases() {
   std::vector<std::string> cases;
@@ -140,7 +112,7 @@ tests/constraints/data/bad_many_errors.yaml:19:13: error: environment.obstacles[
 tests/constraints/data/bad_many_errors.yaml:30:6: error: asb: missing required key 'alpha'
     asb: {kind: mixable}
          ^
-tests/constraints/data/bad_many_errors.yaml:14:3: error: unknown key 'jrek' in limits; expected one of: from, position, velocity, acceleration, jerk
+tests/constraints/data/bad_many_errors.yaml:14:3: error: unknown key 'jrek' in limits (did you mean 'jerk'?); expected one of: from, position, velocity, acceleration, jerk
       jrek: 10
       ^
 tests/constraints/data/bad_many_errors.yaml:11:19: error: limits.position: min must be < max [rad], got min 1 and max -1
@@ -222,17 +194,57 @@ TEST(Lint, ReportsAMissingCaseFileWithExitCode2) {
   const RunResult result = RunCcert("lint cases/no_such_case.yaml");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_EQ(result.err,
-            "cases/no_such_case.yaml: error: cannot read case file (no such file, or not "
-            "readable)\ncases/no_such_case.yaml: 1 error\n");
+            "cases/no_such_case.yaml: error: cannot read case file: No such file or "
+            "directory\ncases/no_such_case.yaml: 1 error\n");
+}
+
+// Issue 16: several files, each with its diagnostics or its problem, one summary line for all,
+// the worst exit code.
+TEST(Lint, LintsSeveralFilesWithOneSummaryLineAndTheWorstExitCode) {
+  const std::string a = "cases/03_case_study_2_reformulated.yaml";
+  const std::string b = "cases/10_panda_urdf_limits.yaml";
+  const std::string bad = "tests/constraints/data/bad_missing_urdf.yaml";
+  const RunResult valid = RunCcert("lint " + a + " " + b);
+  EXPECT_EQ(valid.exit_code, 0) << valid.err;
+  EXPECT_EQ(valid.out, RunCcert("lint " + a).out + RunCcert("lint " + b).out +
+                           "lint: 2 case files: 2 valid, 0 with errors; 0 errors, 0 warnings\n");
+  const RunResult mixed = RunCcert("lint " + a + " " + bad + " " + b + " cases/none.yaml");
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_EQ(mixed.out, RunCcert("lint " + a).out + RunCcert("lint " + b).out);
+  EXPECT_EQ(mixed.err, RunCcert("lint " + bad).err +
+                           "cases/none.yaml: error: cannot read case file: No such file or "
+                           "directory\ncases/none.yaml: 1 error\n"
+                           "lint: 4 case files: 2 valid, 2 with errors; 2 errors, 0 warnings\n");
+  // One file: no summary beyond its own closing line.
+  EXPECT_EQ(RunCcert("lint " + a).out.find("lint: "), std::string::npos);
 }
 
 TEST(Lint, TreatsBadUsageAsExitCode2) {
   EXPECT_EQ(RunCcert("").exit_code, 2);
   EXPECT_EQ(RunCcert("lint").exit_code, 2);
-  EXPECT_EQ(RunCcert("lint a.yaml b.yaml").exit_code, 2);
   EXPECT_EQ(RunCcert("lint --frobnicate cases/01_case_study_1.yaml").exit_code, 2);
   const RunResult missing = RunCcert("lint");
   EXPECT_EQ(missing.err, "CASE is required\nRun with --help for more information.\n");
+}
+
+// Issue 16: cases/README.md's table says for each bundled case the verdict `ccert check`
+// prints; the golden reports (which the golden tests compare with ccert's) must agree with it.
+TEST(Docs, TheCasesReadmeGivesEachCaseTheVerdictOfItsGoldenReport) {
+  const std::string readme = ReadFile(fs::path(CCERT_SOURCE_DIR) / "cases" / "README.md");
+  for (const std::string& c : BundledCases()) {
+    const std::string stem = fs::path(c).stem().string();
+    const size_t row = readme.find("\n| `" + stem + ".yaml` |");
+    ASSERT_NE(row, std::string::npos) << stem << " has no row in cases/README.md";
+    const std::string line = readme.substr(row + 1, readme.find('\n', row + 1) - row - 1);
+    const std::string last = line.substr(line.rfind("| `", line.size() - 2) + 3);
+    const std::string said = last.substr(0, last.find('`'));
+    const std::string golden =
+        ReadFile(fs::path(CCERT_SOURCE_DIR) / "tests" / "reports" / "golden" / (stem + ".json"));
+    const size_t at = golden.find("\"verdict\": \"");
+    ASSERT_NE(at, std::string::npos) << stem;
+    const std::string verdict = golden.substr(at + 12, golden.find('"', at + 12) - at - 12);
+    EXPECT_EQ(said, verdict) << stem << ": cases/README.md says " << said;
+  }
 }
 
 TEST(Lint, PrintsHelpWithExitCode0) {

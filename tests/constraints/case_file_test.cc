@@ -391,7 +391,7 @@ TEST(CaseFileDiagnostics, ReportsACaseFileThatCannotBeRead) {
   model::LoadResult<Case> result = LoadCaseFile(path);
   EXPECT_FALSE(result.ok());
   EXPECT_EQ(result.diagnostics.Format(),
-            path + ": error: cannot read case file (no such file, or not readable)\n");
+            path + ": error: cannot read case file: No such file or directory\n");
 }
 
 TEST(CaseFileDiagnostics, PassesThroughTheUrdfLoaderDiagnostics) {
@@ -452,7 +452,7 @@ TEST(CaseFileDiagnostics, ReportsAYamlSyntaxErrorWithItsPosition) {
 TEST(CaseFileDiagnostics, ReportsAnUnknownKeyAndTheMissingOneItReplaces) {
   EXPECT_EQ(
       ErrorsOf(Mutate({{"  dt: 0.01\n", "  dtt: 0.01\n"}})),
-      R"diag(case.yaml:26:3: error: unknown key 'dtt' in control; expected one of: level, dt, execution
+      R"diag(case.yaml:26:3: error: unknown key 'dtt' in control (did you mean 'dt'?); expected one of: level, dt, execution
       dtt: 0.01
       ^
 case.yaml:25:3: error: control: missing required key 'dt'
@@ -1060,7 +1060,8 @@ TEST(CaseFileTask, EveryMistakeIsLocated) {
   EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segments: []\n"),
             "case.yaml:48:13: error: task.segments must list at least one segment");
   EXPECT_EQ(FirstTaskError("task:\n  point: {link: l2}\n  segment: []\n"),
-            "case.yaml:48:3: error: unknown key 'segment' in task; expected one of: point, "
+            "case.yaml:48:3: error: unknown key 'segment' in task (did you mean 'segments'?); "
+            "expected one of: point, "
             "regularisation, segments");
 }
 
