@@ -11,3 +11,10 @@ ccert_add_library(cli
 add_executable(ccert main.cc)
 target_link_libraries(ccert PRIVATE ccert::cli CLI11::CLI11)
 set_target_properties(ccert PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The man page and the bash completion from the command's own help, after each link (installed
+# by cmake/ccert_install.cmake).
+add_custom_command(TARGET ccert POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share
+                   COMMAND $<TARGET_FILE:ccert> man > ${PROJECT_BINARY_DIR}/share/ccert.1
+                   COMMAND $<TARGET_FILE:ccert> completion bash > ${PROJECT_BINARY_DIR}/share/ccert.bash
+                   COMMENT "ccert man, ccert completion bash")

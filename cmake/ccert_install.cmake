@@ -13,6 +13,12 @@ foreach(folder ${ccert_exported_folders})
           FILES_MATCHING PATTERN "*.h" PATTERN "internal" EXCLUDE)
 endforeach()
 install(TARGETS ccert RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+# The man page and the bash completion (generated after each link of ccert, cli/CMakeLists.txt).
+install(FILES ${PROJECT_BINARY_DIR}/share/ccert.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1
+        COMPONENT runtime)
+install(FILES ${PROJECT_BINARY_DIR}/share/ccert.bash
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME ccert
+        COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ccert/cases
         COMPONENT runtime)
 install(FILES ${PROJECT_SOURCE_DIR}/reports/report.schema.json ${PROJECT_SOURCE_DIR}/reports/README.md

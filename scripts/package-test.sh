@@ -32,6 +32,8 @@ if $install; then
   "$tmp/consumer/consumer" "$root/$case_file"
   "$tmp/prefix/bin/ccert" check "$tmp/prefix/share/ccert/$case_file" --report-dir "$tmp/report" -q
   test -s "$tmp/report/report.json"
+  grep -q '^\.TH CCERT 1' "$tmp/prefix/share/man/man1/ccert.1"
+  grep -q 'simulate' "$tmp/prefix/share/bash-completion/completions/ccert"
   echo "package-test: install into a prefix, find_package(ccert) and the installed ccert work"
 fi
 
@@ -44,6 +46,7 @@ if $deb; then
   export DEBIAN_FRONTEND=noninteractive
   $sudo apt-get install -y -qq --no-install-recommends "$package" >/dev/null
   /usr/bin/ccert --version
+  man -w ccert >/dev/null 2>&1 || test -s /usr/share/man/man1/ccert.1
   /usr/bin/ccert check "/usr/share/ccert/$case_file" --report-dir "$tmp/deb-report" -q
   test -s "$tmp/deb-report/report.json"
   $sudo apt-get remove -y -qq ccert >/dev/null
