@@ -14,6 +14,7 @@
 #include "analyzer/check.h"
 #include "cli/commands.h"
 #include "constraints/case_file.h"
+#include "reports/csv_traces.h"
 #include "reports/github_annotations.h"
 #include "reports/json_report.h"
 
@@ -31,15 +32,15 @@ std::vector<std::string_view> SplitCommas(std::string_view list) {
 }
 
 // Where the reports went: "reports in DIR: report.json, …", or that none were written.
-std::string ClosingLine(const analyzer::CheckReport& report, const CheckCommand& command) {
+// `traces`: the witness CSV files (joints with the same trace share one).
+std::string ClosingLine(const analyzer::CheckReport& report, const CheckCommand& command,
+                        size_t traces) {
   if (command.report_dir.empty())
     return "no report written (--report-dir DIR writes report.json, report.md, report.html, "
            "junit.xml)";
   std::string files;
   for (reports::ReportFormat f : command.formats)
     files += std::string(files.empty() ? "" : ", ") + reports::ReportFileName(f);
-  size_t traces = 0;
-  for (const analyzer::AnalysisReport& a : report.analyses) traces += a.witness ? 1 : 0;
   if (traces > 0)
     files += ", " + std::to_string(traces) + " witness trace" + (traces == 1 ? "" : "s") + " (CSV)";
   if (!report.certificate_file.empty()) files += ", " + report.certificate_file;
@@ -177,8 +178,9 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
   std::string summary = analyzer::FormatCheckSummary(report);
   if (quiet) summary = summary.substr(0, summary.find('\n') + 1);
   human << TerminalSafe(summary);
-  if (command.json) out << reports::FormatJsonReport(report);
-  if (annotate) out << reports::RenderGithubAnnotations(reports::FormatJsonReport(report));
+  const std::string json = reports::FormatJsonReport(report);
+  if (command.json) out << json;
+  if (annotate) out << reports::RenderGithubAnnotations(json);
   if (write) {
     const std::string certificate =
         report.certificate_file.empty() ? "" : analyzer::FormatCertificateFile(result.certificate);
@@ -188,7 +190,9 @@ int RunCheck(const CheckCommand& command, std::ostream& out, std::ostream& err) 
       return analyzer::kExitInternalError;
     }
   }
-  if (!quiet) human << TerminalSafe(ClosingLine(report, command)) << "\n";
+  if (!quiet)
+    human << TerminalSafe(ClosingLine(report, command, reports::RenderWitnessCsvs(json).size()))
+          << "\n";
   const bool fails = std::find(command.fail_on.begin(), command.fail_on.end(), report.verdict) !=
                      command.fail_on.end();
   return fails ? analyzer::ExitCodeOf(report.verdict) : analyzer::kExitCertified;

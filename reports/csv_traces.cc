@@ -110,9 +110,18 @@ std::vector<CsvTrace> RenderWitnessCsvs(std::string_view report_json) {
     stamp = "# ccert " + internal::String(report, "ccert_version") + ", run " + run + ", started " +
             internal::String(report, "run_started_utc") + ", case " +
             internal::String(report, "case_hash") + "\n";
-  for (const Json& a : Array(report, "analyses")) {
+  const Json& analyses = Array(report, "analyses");
+  for (size_t index = 0; index < analyses.size(); ++index) {
+    const Json& a = analyses[index];
     const Json* w = Find(a, "witness");
     if (w == nullptr || !w->is_object()) continue;
+    std::string text = stamp + Trace(a, *w);
+    const auto same = std::find_if(traces.begin(), traces.end(),
+                                   [&](const CsvTrace& t) { return t.text == text; });
+    if (same != traces.end()) {
+      same->analyses.push_back(index);
+      continue;
+    }
     std::string joint = internal::String(*w, "joint");
     if (const Json* j = Find(a, "joint"); joint.empty() && j != nullptr)
       joint = internal::String(*j, "name");
@@ -122,7 +131,7 @@ std::vector<CsvTrace> RenderWitnessCsvs(std::string_view report_json) {
     for (int n = 2; taken.count(name) != 0; ++n)
       name = base.substr(0, base.size() - 4) + "_" + std::to_string(n) + ".csv";
     taken.insert(name);
-    traces.push_back({name, stamp + Trace(a, *w)});
+    traces.push_back({name, std::move(text), {index}});
   }
   return traces;
 }

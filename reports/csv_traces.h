@@ -13,14 +13,19 @@ namespace ccert::reports {
 struct CsvTrace {
   std::string file_name;  // "witness_joint1.csv"
   std::string text;
+  /// The analyses (indices into report.json's "analyses") whose witness this file holds:
+  /// several when their traces are byte for byte the same (joints with the same limits and
+  /// constraints), which then share the file named after the first of them.
+  std::vector<size_t> analyses;
 };
 
 /// "witness_<joint>.csv" with every byte of `joint` outside [A-Za-z0-9._-] replaced by '_',
 /// so that a joint name can never leave the report directory.
 std::string WitnessCsvFileName(std::string_view joint);
 
-/// One trace per analysis with a witness, in report order; a name already taken (two joints
-/// that sanitise alike) gets "_2", "_3", … before ".csv". A coupled witness's file is named
+/// One trace per distinct witness trace, in report order: analyses whose traces are identical
+/// share one file (report.json keeps every witness); a name already taken (two joints that
+/// sanitise alike) gets "_2", "_3", … before ".csv". A coupled witness's file is named
 /// after its pair: "(body3, block)" gives "witness_body3_block.csv". The columns are those of
 /// the witness, whatever they are: step, t_s, the keys of its initial_state, one u_<rest>
 /// column per controls_<rest> array, then the other keys of its states. For a joint witness:

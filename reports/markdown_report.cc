@@ -386,12 +386,9 @@ void WriteHeadline(std::ostringstream& o, const Json& report) {
 // The file RenderWitnessCsvs names for each analysis' witness ("" for one without), in order.
 std::vector<std::string> CsvNames(std::string_view report_json, const Json& analyses) {
   std::vector<std::string> csv_names(analyses.size());
-  const std::vector<CsvTrace> traces = RenderWitnessCsvs(report_json);
-  size_t next = 0;
-  for (size_t i = 0; i < analyses.size() && next < traces.size(); ++i) {
-    const Json* w = Find(analyses[i], "witness");
-    if (w != nullptr && w->is_object()) csv_names[i] = traces[next++].file_name;
-  }
+  for (const CsvTrace& trace : RenderWitnessCsvs(report_json))
+    for (size_t i : trace.analyses)
+      if (i < csv_names.size()) csv_names[i] = trace.file_name;
   return csv_names;
 }
 

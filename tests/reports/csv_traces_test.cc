@@ -76,6 +76,22 @@ TEST(CsvTraces, TimeIsStepTimesTheJointPeriod) {
   EXPECT_EQ(rows[3][1], "0.02");
 }
 
+// Issue 16: joints with the same problem have byte-identical traces: one file, shared.
+TEST(CsvTraces, IdenticalTracesShareOneFileNamedAfterTheFirstAnalysis) {
+  analyzer::CheckReport r = Falsified();
+  r.analyses.push_back(r.analyses[0]);
+  r.analyses.push_back(r.analyses[0]);
+  r.analyses[1].witness->subject = "j1";
+  r.analyses[2].witness->subject = "j2";
+  r.analyses[2].witness->controls[0].values[0] += 0.25;  // j2's trace differs
+  const auto traces = RenderWitnessCsvs(FormatJsonReport(r));
+  ASSERT_EQ(traces.size(), 2u);
+  EXPECT_EQ(traces[0].file_name, "witness_j0.csv");
+  EXPECT_EQ(traces[0].analyses, (std::vector<size_t>{0, 1}));
+  EXPECT_EQ(traces[1].file_name, "witness_j2.csv");
+  EXPECT_EQ(traces[1].analyses, (std::vector<size_t>{2}));
+}
+
 TEST(CsvTraces, NoWitnessNoFile) {
   EXPECT_TRUE(RenderWitnessCsvs(FormatJsonReport(Proved())).empty());
 }
@@ -88,6 +104,9 @@ TEST(CsvTraces, FileNamesStayInsideTheDirectoryAndDoNotCollide) {
   r.analyses.push_back(r.analyses[0]);
   r.analyses[1].witness->subject = "j0";
   r.analyses[2].witness->subject = "j/0";  // sanitises to j_0, still unique
+  // Different traces (identical ones share a file, below).
+  r.analyses[1].witness->controls[0].values[0] += 0.25;
+  r.analyses[2].witness->controls[0].values[0] += 0.5;
   const auto traces = RenderWitnessCsvs(FormatJsonReport(r));
   ASSERT_EQ(traces.size(), 3u);
   EXPECT_EQ(traces[0].file_name, "witness_j0.csv");
