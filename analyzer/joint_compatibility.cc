@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -204,7 +205,79 @@ std::optional<size_t> IvsEntry(const JointInfo& info, const WitnessReport& w) {
 
 // ---- Outcomes ---------------------------------------------------------------------------
 
-std::string WitnessReason(const reachability::JointWitness& w, const WitnessReport& trace) {
+// The witness's motion in words, with times in seconds: consecutive steps of the same kind
+// (full acceleration, full braking, speeding up, slowing down, constant velocity) as one
+// phase, e.g. "speeds up at its full acceleration (2 rad/s²) for 0.75 s to 1.5 rad/s, then
+// holds 1.5 rad/s for 0.2 s, then brakes at its full rate for 0.068 s from t = 0.95 s".
+std::string MotionInWords(const reachability::JointWitness& w, double qdd_min, double qdd_max,
+                          double dt) {
+  enum Kind { kFullAccel, kFullBrake, kSpeedUp, kSlowDown, kHold };
+  const auto kind_of = [&](size_t k) {
+    const double v0 = w.states[k][1], v1 = w.controls[k];
+    const double a = (v1 - v0) / dt;
+    const double scale = std::max(std::fabs(qdd_min), std::fabs(qdd_max));
+    if (std::fabs(a) <= 1e-9 * scale) return kHold;
+    const bool speeding = std::fabs(v1) > std::fabs(v0);
+    const bool full = a > 0 ? a >= qdd_max * (1 - 1e-6) : a <= qdd_min * (1 - 1e-6);
+    if (speeding) return full ? kFullAccel : kSpeedUp;
+    return full ? kFullBrake : kSlowDown;
+  };
+  struct Phase {
+    Kind kind;
+    size_t begin, end;  // steps [begin, end)
+  };
+  std::vector<Phase> phases;
+  for (size_t k = 0; k < w.controls.size(); ++k) {
+    const Kind kind = kind_of(k);
+    if (!phases.empty() && phases.back().kind == kind) {
+      phases.back().end = k + 1;
+    } else {
+      phases.push_back({kind, k, k + 1});
+    }
+  }
+  // Times to 6 significant digits (k·δt would print 0.19000000000000003).
+  const auto seconds = [&](size_t steps) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g s", static_cast<double>(steps) * dt);
+    return std::string(text);
+  };
+  const auto Nine = [](double x) { return FormatNineDigits(x); };
+  std::string out;
+  constexpr size_t kShown = 6;
+  for (size_t i = 0; i < phases.size() && i < kShown; ++i) {
+    const Phase& p = phases[i];
+    const double v_end = w.controls[p.end - 1];
+    std::string text;
+    switch (p.kind) {
+      case kFullAccel:
+        text = "speeds up at its full acceleration";
+        break;
+      case kFullBrake:
+        text = "brakes at its full rate";
+        break;
+      case kSpeedUp:
+        text = "speeds up";
+        break;
+      case kSlowDown:
+        text = "slows down";
+        break;
+      case kHold:
+        text = "holds " + Nine(v_end) + " rad/s";
+        break;
+    }
+    text += " for " + seconds(p.end - p.begin);
+    if (p.begin > 0) text += " from t = " + seconds(p.begin);
+    if (p.kind != kHold) text += " to " + Nine(v_end) + " rad/s";
+    out += (i == 0 ? "" : ", then ") + text;
+  }
+  if (phases.size() > kShown) out += ", … (" + std::to_string(phases.size()) + " phases in all)";
+  const reachability::JointState& last = w.states.back();
+  return out + "; at t = " + seconds(w.controls.size()) + " it is at q = " + Nine(last[0]) +
+         " rad, q̇ = " + Nine(last[1]) + " rad/s";
+}
+
+std::string WitnessReason(const reachability::JointWitness& w, const WitnessReport& trace,
+                          const reachability::JointSystem& system, double dt) {
   const ConflictRow& lower = *trace.Conflict("lower_bound");
   const ConflictRow& upper = *trace.Conflict("upper_bound");
   std::string reason;
@@ -217,7 +290,8 @@ std::string WitnessReason(const reachability::JointWitness& w, const WitnessRepo
         " allows u <= " + FormatNineDigits(w.intervals.back().upper) + " rad/s)";
   } else {
     reason = "after " + std::to_string(w.controls.size()) + " admissible steps (" + w.strategy +
-             ") " + lower.constraint + (lower.where.empty() ? "" : " (" + lower.where + ")") +
+             "): the joint " + MotionInWords(w, system.limit_lower[2], system.limit_upper[2], dt) +
+             ", where " + lower.constraint + (lower.where.empty() ? "" : " (" + lower.where + ")") +
              " and " + upper.constraint + (upper.where.empty() ? "" : " (" + upper.where + ")") +
              " admit no common control: they cross by " + FormatNineDigits(w.crossing) + " rad/s";
   }
@@ -249,7 +323,7 @@ void ReportFalsified(const constraints::Case& loaded, const reachability::JointS
   rep.metrics.push_back({"witness_steps", static_cast<double>(w.controls.size())});
   rep.metrics.push_back({"crossing_rad_per_s", w.crossing});
   rep.metrics.push_back({"max_overshoot_rad", w.overshoot});
-  rep.reason = WitnessReason(w, *rep.witness);
+  rep.reason = WitnessReason(w, *rep.witness, system, loaded.control.dt);
   if (rep.phase_plane) rep.phase_plane->witness_ivs_entry = IvsEntry(*rep.joint, *rep.witness);
   const bool reformulable =
       (w.upper_row >= 0 && !ReformulationsOf(RowOf(set, w.upper_row).builtin).empty()) ||

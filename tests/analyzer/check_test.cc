@@ -127,6 +127,20 @@ TEST(Check, NaivePositionLimitIsIncompatibleWithAWitnessFromRest) {
   EXPECT_EQ(a.recommendations[0].rfind("replace F_P by F_P'", 0), 0u) << a.recommendations[0];
 }
 
+// Issue 16: the witness in words, with times in seconds. Case study 2's naive F_P at 500 Hz
+// (±2 rad/s², ±1.5 rad/s): full acceleration from rest reaches 1.5 rad/s after 1.5 / 2 =
+// 0.75 s; the run then holds, brakes and speeds up again until F_P and F_A cross at the limit.
+TEST(Check, TheWitnessIsToldAsAMotionInSeconds) {
+  const CheckReport r = Analyze(OneJointCase("F_P", "  q: [0]\n"));
+  ASSERT_FALSE(r.analyses.empty());
+  const std::string& reason = r.analyses[0].reason;
+  EXPECT_NE(reason.find("): the joint speeds up at its full acceleration for 0.75 s to 1.5 rad/s"),
+            std::string::npos)
+      << reason;
+  EXPECT_NE(reason.find(" rad/s, where F_A(j0, lower)"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("it is at q = "), std::string::npos) << reason;
+}
+
 TEST(Check, BrakingAwarePositionLimitIsCertifiedByProof) {
   const CheckReport r = Analyze(OneJointCase("F_P'", "  q: [0]\n"));
   EXPECT_EQ(r.verdict, Verdict::kCertified) << r.reason << " / " << r.analyses[0].reason;
