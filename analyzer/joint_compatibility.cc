@@ -143,8 +143,16 @@ void RecommendBrakingBounds(const constraints::Case& loaded,
     speed_text = ", and up to " + FormatNineDigits(lost) +
                  " rad/s of approach speed near the limit compared with the exact bound F_P*";
   }
+  // Where to edit: the F_P entry of the case file and its replacement text.
+  std::string edit;
+  for (int r : system.rows) {
+    const constraints::RowInfo& info = RowOf(loaded.constraints, r);
+    if (info.builtin != "F_P" || info.where.line <= 0) continue;
+    edit = " (edit " + Where(info) + ": `builtin: F_P` → `builtin: \"F_P'\"`)";
+    break;
+  }
   rep.recommendations.push_back(
-      std::string("replace F_P by F_P' (eq 26-29): ") +
+      std::string("replace F_P by F_P' (eq 26-29)") + edit + ": " +
       (!analyse ? "not re-analysed, " + context.BudgetExhausted()
        : proved ? "re-analysed, proved compatible by k-induction (k = " +
                       std::to_string(p1->induction.k) + ", smallest admissible-interval width " +
