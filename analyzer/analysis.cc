@@ -26,8 +26,8 @@ bool AnalysisOptions::IsValid(std::string* error) const {
     *error = "max_boxes must be >= 1, got " + std::to_string(max_boxes);
     return false;
   }
-  if (bmc_depth < 1) {
-    *error = "bmc_depth must be >= 1, got " + std::to_string(bmc_depth);
+  if (bmc_depth < 0) {
+    *error = "bmc_depth must be >= 0 (0: from the problem), got " + std::to_string(bmc_depth);
     return false;
   }
   return true;

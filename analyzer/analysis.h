@@ -23,7 +23,9 @@ struct AnalysisOptions {
   /// Boxes per proof obligation; exhausted ⇒ inconclusive. Unlike the time budget it gives
   /// the same verdict on every machine.
   long max_boxes = 4'000'000;
-  int bmc_depth = 4000;  // longest witness searched [steps]
+  /// Longest witness searched [steps]; 0: from each joint's problem (reachability::WitnessDepth:
+  /// crossing the range at the slowest speed and braking, doubled; at least 4000).
+  int bmc_depth = 0;
   /// Analyse known reformulations (F_P → F_P', F_P*) of a falsified constraint set.
   bool analyse_reformulations = true;
 

@@ -7,7 +7,9 @@
 namespace ccert::analyzer {
 namespace {
 
-constexpr const char* kMagic = "ccert-certificate 2";
+constexpr const char* kMagic = "ccert-certificate 3";
+// The format before compact proof trees: its sections are still read.
+constexpr const char* kMagicFormat2 = "ccert-certificate 2";
 
 std::optional<AnalysisKind> KindNamed(const std::string& name) {
   for (const auto& analysis : AllAnalyses())
@@ -85,7 +87,7 @@ model::LoadResult<CertificateFile> ParseCertificateFile(const std::string& text,
     }
     if (key.empty() || key[0] == '#') continue;
     if (!have_magic) {
-      if (line != kMagic)
+      if (line != kMagic && line != kMagicFormat2)
         return fail(1, std::string("expected `") + kMagic +
                            "` (a certificate of another format version: re-run ccert check)");
       have_magic = true;

@@ -1,12 +1,14 @@
 // The certificate file of `ccert check --report-dir DIR` (DIR/certificate.txt): the case
 // content hash and one section per analysis whose proofs it stores. The framing is read here;
 // each section's lines are read by its analysis alone (Analysis::Verify). Line-based text:
-//   ccert-certificate 2
+//   ccert-certificate 3
 //   case_hash 0123456789abcdef
 //   section joint_compatibility
 //   …lines of the joint analysis…
 //   end_section joint_compatibility
-// Lines starting with '#' are comments. Depends on analyzer/analysis.h and model/ only.
+// Lines starting with '#' are comments. Format 3 writes proof trees compactly (one byte per
+// node, reachability/certificate.cc); format 2 files (a node per line) are still read.
+// Depends on analyzer/analysis.h and model/ only.
 #pragma once
 
 #include <string>

@@ -632,7 +632,8 @@ JointAnalysis AnalyzeJoint(const constraints::Case& loaded, const reachability::
   // 1. Witness search first: a falsified set needs no proof attempt.
   if (context.progress) context.progress("joint " + system.joint_name + ": witness search");
   reachability::BmcOptions bo;
-  bo.max_depth = context.options.bmc_depth;
+  bo.max_depth = context.options.bmc_depth > 0 ? context.options.bmc_depth
+                                               : reachability::WitnessDepth(system);
   bo.deadline = context.deadline;
   const reachability::BmcResult bmc = reachability::SearchJointWitness(set, system, initial, bo);
   if (bmc.found) {

@@ -201,7 +201,9 @@ int Run(int argc, char** argv) {
       ->check(CLI::Range(1, ccert::analyzer::AnalysisOptions::kMaxK));
   check
       ->add_option("--bmc-depth", check_options.analysis.bmc_depth,
-                   "longest witness searched [steps]")
+                   "longest witness searched [steps]; default: from each joint's limits and "
+                   "period (crossing its range at the slowest speed, then braking; twice that, "
+                   "at least 4000)")
       ->check(CLI::Range(1, 1000000));
 
   std::string verify_case, verify_certificate;

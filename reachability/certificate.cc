@@ -152,35 +152,130 @@ std::optional<JointCertificate> CertificateOf(const JointSystem& system,
   return c;
 }
 
+namespace {
+
+// The compact text of a proof tree (format 3): nodes in preorder as tokens without blanks,
+// on lines "T tokens" of at most kTreeLineWidth characters. A token is
+//   a … z   a split at the midpoint of its box along dimension 0 … 25 (how the search cuts),
+//   P       a proved leaf (its margin is not stored: the re-check computes it),
+//   X       a pruned leaf,
+//   S<dim>,<point>;         a split at the given point (hex float),
+//   C<step>,<side>,<rows>;  binding-row cases, rows separated by commas.
+// Typically one byte per node, where the line format of format 2 ("S 1 0x1.8p-3", "P
+// 0x1.2p-17") took about twenty.
+constexpr size_t kTreeLineWidth = 96;
+
+void AppendToken(const ProofNode& n, std::string* token) {
+  switch (n.kind) {
+    case ProofNode::kSplit:
+      if (n.midpoint && n.dim >= 0 && n.dim < 26) {
+        *token += static_cast<char>('a' + n.dim);
+      } else {
+        *token += "S" + std::to_string(n.dim) + "," + Hex(n.at) + ";";
+      }
+      return;
+    case ProofNode::kCases:
+      *token += "C" + std::to_string(n.step) + "," + std::to_string(n.side);
+      for (int r : n.rows) *token += "," + std::to_string(r);
+      *token += ";";
+      return;
+    case ProofNode::kProved:
+      *token += "P";
+      return;
+    case ProofNode::kPruned:
+      *token += "X";
+      return;
+  }
+}
+
+void WriteTree(const std::vector<ProofNode>& tree, std::ostringstream& o) {
+  std::string line;
+  for (const ProofNode& n : tree) {
+    std::string token;
+    AppendToken(n, &token);
+    if (!line.empty() && line.size() + token.size() > kTreeLineWidth) {
+      o << "T " << line << "\n";
+      line.clear();
+    }
+    line += token;
+  }
+  if (!line.empty()) o << "T " << line << "\n";
+}
+
+// Comma-separated integers up to the closing ';' of `text` from `*at`; false when malformed.
+bool ReadIntList(std::string_view text, size_t* at, std::vector<int>* out) {
+  const size_t end = text.find(';', *at);
+  if (end == std::string_view::npos) return false;
+  std::string_view body = text.substr(*at, end - *at);
+  *at = end + 1;
+  while (true) {
+    const size_t comma = body.find(',');
+    int v = 0;
+    if (!ParseInt(std::string(body.substr(0, comma)), &v)) return false;
+    out->push_back(v);
+    if (comma == std::string_view::npos) return true;
+    body.remove_prefix(comma + 1);
+  }
+}
+
+// Reads the tokens of one "T" line into `tree`, at most `*nodes_left` of them; "" or why not,
+// with the column of the token (1-based, in the line) in `*column`.
+std::string ReadTreeTokens(std::string_view text, int first_column, long* nodes_left,
+                           std::vector<ProofNode>* tree, int* column) {
+  size_t at = 0;
+  while (at < text.size()) {
+    *column = first_column + static_cast<int>(at);
+    if (*nodes_left <= 0) return "more nodes than the obligation's count";
+    const char c = text[at++];
+    ProofNode n;
+    if (c >= 'a' && c <= 'z') {
+      n.kind = ProofNode::kSplit;
+      n.dim = c - 'a';
+      n.midpoint = true;
+    } else if (c == 'P') {
+      n.kind = ProofNode::kProved;
+    } else if (c == 'X') {
+      n.kind = ProofNode::kPruned;
+    } else if (c == 'S') {
+      n.kind = ProofNode::kSplit;
+      const size_t comma = text.find(',', at), end = text.find(';', at);
+      if (comma == std::string_view::npos || end == std::string_view::npos || comma > end ||
+          !ParseInt(std::string(text.substr(at, comma - at)), &n.dim) ||
+          !ParseDouble(std::string(text.substr(comma + 1, end - comma - 1)), &n.at) ||
+          !std::isfinite(n.at))
+        return "expected S<dimension>,<finite split point>;";
+      at = end + 1;
+    } else if (c == 'C') {
+      n.kind = ProofNode::kCases;
+      std::vector<int> fields;
+      if (!ReadIntList(text, &at, &fields) || fields.size() < 2)
+        return "expected C<step>,<side>,<rows…>;";
+      n.step = fields[0];
+      n.side = fields[1];
+      n.rows.assign(fields.begin() + 2, fields.end());
+    } else {
+      return std::string("unknown proof node `") + c + "` (a-z, P, X, S…;, C…;)";
+    }
+    tree->push_back(std::move(n));
+    --*nodes_left;
+  }
+  return "";
+}
+
+}  // namespace
+
 std::string FormatJointProofs(const std::vector<JointCertificate>& joints) {
   std::ostringstream o;
   o << "# Proof of the decoupled joint compatibility by k-induction. Obligation m < k: from\n"
        "# the initial set; m = k: the induction step over the e-state limits. Nodes in\n"
-       "# preorder: S dim at (split), C step side rows… (binding-row cases), P margin\n"
-       "# (proved), X (pruned).\n";
+       "# preorder on lines \"T …\": a-z split at the midpoint along dimension 0-25, P proved,\n"
+       "# X pruned, S<dim>,<point>; split at a point, C<step>,<side>,<rows>; binding-row cases.\n";
   for (const JointCertificate& j : joints) {
     o << "joint " << j.joint << " " << QuotedName(j.joint_name) << "\n";
     o << "k " << j.k << "\n";
     for (size_t m = 0; m < j.obligations.size(); ++m) {
       o << "obligation " << m << " " << j.obligations[m].size() << "\n";
-      for (const ProofNode& n : j.obligations[m]) {
-        switch (n.kind) {
-          case ProofNode::kSplit:
-            o << "S " << n.dim << " " << Hex(n.at) << "\n";
-            break;
-          case ProofNode::kCases:
-            o << "C " << n.step << " " << n.side;
-            for (int r : n.rows) o << " " << r;
-            o << "\n";
-            break;
-          case ProofNode::kProved:
-            o << "P " << Hex(n.margin) << "\n";
-            break;
-          case ProofNode::kPruned:
-            o << "X\n";
-            break;
-        }
-      }
+      WriteTree(j.obligations[m], o);
     }
     o << "end\n";
   }
@@ -207,7 +302,14 @@ model::LoadResult<std::vector<JointCertificate>> ParseJointProofs(const std::str
     const std::vector<Word> w = Split(line);
     if (w.empty() || w[0].text[0] == '#') continue;
     const std::string& key = w[0].text;
+    if (nodes_left > 0 && key == "T" && w.size() == 2) {
+      int column = w[1].column;
+      const std::string error = ReadTreeTokens(w[1].text, w[1].column, &nodes_left, tree, &column);
+      if (!error.empty()) return fail(column, error);
+      continue;
+    }
     if (nodes_left > 0) {
+      // Format 2's one node per line (still read).
       ProofNode n;
       if (key == "S" && w.size() == 3) {
         n.kind = ProofNode::kSplit;
@@ -230,8 +332,8 @@ model::LoadResult<std::vector<JointCertificate>> ParseJointProofs(const std::str
         n.kind = ProofNode::kPruned;
       } else {
         return fail(w[0].column,
-                    "expected a proof node (S dim at, C step side rows…, P margin, "
-                    "X) with its fields");
+                    "expected proof nodes (T tokens…) or a node line (S dim at, C step side "
+                    "rows…, P margin, X)");
       }
       tree->push_back(std::move(n));
       --nodes_left;

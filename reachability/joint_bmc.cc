@@ -180,6 +180,25 @@ int BrakingStepCap(const JointSystem& system, double qd) {
   return static_cast<int>(steps);
 }
 
+int WitnessDepth(const JointSystem& system) {
+  auto magnitude = [](double lo, double hi) { return std::min(std::fabs(lo), std::fabs(hi)); };
+  const double range = system.limit_upper[0] - system.limit_lower[0];
+  const double speed = magnitude(system.limit_lower[1], system.limit_upper[1]);
+  const double decel = magnitude(system.limit_lower[2], system.limit_upper[2]);
+  const auto usable = [](double x) { return std::isfinite(x) && x > 0.0; };
+  double steps = 0.0;
+  if (system.dt > 0.0 && usable(range)) {
+    if (usable(speed))
+      steps += range / (speed * system.dt);
+    else if (usable(decel))
+      steps += 2.0 * std::sqrt(range / decel) / system.dt;  // half the range up, half down
+  }
+  if (system.dt > 0.0 && usable(speed) && usable(decel)) steps += speed / (decel * system.dt);
+  const double depth = 2.0 * std::ceil(steps) + kBrakingSlackSteps;
+  if (!std::isfinite(depth) || depth > kMaxBrakingSteps) return kMaxBrakingSteps;
+  return std::max(kMinWitnessDepth, static_cast<int>(depth));
+}
+
 void ComputeBestEffort(const constraints::ConstraintSet& set, const JointSystem& system,
                        JointWitness* w) {
   w->overshoot = 0.0;

@@ -57,8 +57,17 @@ struct JointWitness {
 inline constexpr int kBrakingSlackSteps = 100;
 inline constexpr int kMaxBrakingSteps = 1'000'000;
 
+/// The depth of the witness search when none is given: long enough to cross the position
+/// range at the slowest speed limit and then to brake from it at the weakest acceleration
+/// limit (range/(q̇_M δt) + q̇_M/(|q̈| δt); from rest at full acceleration when there is no
+/// velocity limit), doubled, plus kBrakingSlackSteps; never below kMinWitnessDepth (the random
+/// and bang-bang runs need room) nor above kMaxBrakingSteps. DESIGN.md §3: the depth scales
+/// with the problem; at δt = 1e-4 s real witnesses are tens of thousands of steps long.
+inline constexpr int kMinWitnessDepth = 4000;
+int WitnessDepth(const JointSystem& system);
+
 struct BmcOptions {
-  int max_depth = 4000;
+  int max_depth = 4000;  // steps per run; WitnessDepth(system) when the caller has no other
   int random_runs = 16;
   std::uint64_t seed = 0x5eed;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();

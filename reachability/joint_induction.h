@@ -64,6 +64,9 @@ struct ProofNode {
   enum Kind { kSplit, kCases, kProved, kPruned } kind = kProved;
   int dim = -1;
   double at = 0.0;
+  /// A kSplit at the midpoint of its box (Interval::mid, as the search always cuts): a
+  /// certificate stores no point for it, and a replay cuts at its own box's midpoint.
+  bool midpoint = false;
   int step = -1;
   int side = 0;
   std::vector<int> rows;

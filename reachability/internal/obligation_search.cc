@@ -112,6 +112,7 @@ class ObligationSearch {
     node.kind = ProofNode::kSplit;
     node.dim = split;
     node.at = lo_half.x[static_cast<size_t>(split)].upper();
+    node.midpoint = true;  // Halves cuts at Interval::mid
     store_.Emit(std::move(node));
     store_.PushHalves(lo_half, hi_half);
   }

@@ -65,10 +65,11 @@ class TreeReplay {
   std::string FollowSplit(const Box& box, const ProofNode& node) {
     if (node.dim < 0 || node.dim >= engine_->n) return "split dimension out of range";
     const Interval& x = box.x[static_cast<size_t>(node.dim)];
-    if (!(x.lower() < node.at && node.at < x.upper())) return "split point outside its box";
+    const double at = node.midpoint ? x.mid() : node.at;
+    if (!(x.lower() < at && at < x.upper())) return "split point outside its box";
     Box lo_half = box, hi_half = box;
-    lo_half.x[static_cast<size_t>(node.dim)] = Interval(x.lower(), node.at);
-    hi_half.x[static_cast<size_t>(node.dim)] = Interval(node.at, x.upper());
+    lo_half.x[static_cast<size_t>(node.dim)] = Interval(x.lower(), at);
+    hi_half.x[static_cast<size_t>(node.dim)] = Interval(at, x.upper());
     store_.PushHalves(lo_half, hi_half);
     return "";
   }

@@ -89,9 +89,11 @@ TEST(VerifyCert, ReChecksTheCertificateOfAProvedCase) {
   std::string text = Read(cert);
   const size_t step = text.find("obligation 1 ");
   ASSERT_NE(step, std::string::npos);
-  const size_t leaf = text.find("\nP ", step);
-  ASSERT_NE(leaf, std::string::npos);
-  text.replace(leaf + 1, text.find('\n', leaf + 1) - leaf - 1, "X");
+  const size_t tree = text.find("\nT ", step);
+  ASSERT_NE(tree, std::string::npos);
+  const size_t leaf = text.find('P', tree + 3);
+  ASSERT_LT(leaf, text.find('\n', tree + 1));
+  text[leaf] = 'X';
   const auto tampered = dir / "tampered.txt";
   Write(tampered, text);
   std::ostringstream tout, terr;
@@ -101,7 +103,7 @@ TEST(VerifyCert, ReChecksTheCertificateOfAProvedCase) {
   // A malformed section: bad input with the file's line and column.
   const auto garbage = dir / "garbage.txt";
   const size_t hash = Read(cert).find("case_hash ");
-  Write(garbage, "ccert-certificate 2\n" + Read(cert).substr(hash, 27) +
+  Write(garbage, "ccert-certificate 3\n" + Read(cert).substr(hash, 27) +
                      "section joint_compatibility\njoint zero j0\nend_section "
                      "joint_compatibility\n");
   std::ostringstream gout, gerr;
@@ -114,7 +116,7 @@ TEST(VerifyCert, ReChecksTheCertificateOfAProvedCase) {
   Write(old, "ccert-certificate 1\ncase_hash 0\n");
   std::ostringstream vout1, verr1;
   EXPECT_EQ(Verify(case_path, old, vout1, verr1), kExitBadInput);
-  EXPECT_NE(verr1.str().find("old.txt:1:1: error: expected `ccert-certificate 2`"),
+  EXPECT_NE(verr1.str().find("old.txt:1:1: error: expected `ccert-certificate 3`"),
             std::string::npos)
       << verr1.str();
 }

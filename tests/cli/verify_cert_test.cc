@@ -73,7 +73,7 @@ TEST_F(VerifyCert, SaysWhyAMissingCaseFileCannotBeRead) {
 TEST_F(VerifyCert, ReadsARegularFile) {
   testing::WriteText(dir_ + "/cert.txt", "ccert-certificate 1\n");
   EXPECT_EQ(Verify(dir_ + "/cert.txt"), analyzer::kExitBadInput);  // the old format
-  EXPECT_NE(err_.str().find("cert.txt:1:1: error: expected `ccert-certificate 2`"),
+  EXPECT_NE(err_.str().find("cert.txt:1:1: error: expected `ccert-certificate 3`"),
             std::string::npos)
       << err_.str();
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "tests/reachability/joint_test_cases.h"
@@ -57,61 +58,115 @@ std::vector<JointCertificateCheck> Check(const Proof& p, const std::string& text
   return CheckCertificate(*parsed.value, p.set, p.schema, Rest);
 }
 
-// Replaces the `nth` line (0-based among lines starting with `prefix`) by `replacement`.
-std::string ReplaceLine(const std::string& text, const std::string& prefix, int nth,
-                        const std::string& replacement) {
+// The text of the proof trees: the "T …" lines' tokens, concatenated.
+std::string TreeText(const std::string& text) {
+  std::string tokens;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const size_t end = text.find('\n', pos);
+    if (text.compare(pos, 2, "T ") == 0) tokens += text.substr(pos + 2, end - pos - 2);
+    pos = end + 1;
+  }
+  return tokens;
+}
+
+// Replaces, in the T lines, the `nth` (0-based) occurrence of `token` by `replacement`.
+std::string ReplaceToken(const std::string& text, const std::string& token, int nth,
+                         const std::string& replacement) {
   size_t pos = 0;
   int seen = 0;
   while (pos < text.size()) {
     const size_t end = text.find('\n', pos);
-    if (text.compare(pos, prefix.size(), prefix) == 0 && seen++ == nth)
-      return text.substr(0, pos) + replacement + text.substr(end);
+    if (text.compare(pos, 2, "T ") == 0) {
+      for (size_t at = text.find(token, pos + 2); at != std::string::npos && at < end;
+           at = text.find(token, at + 1))
+        if (seen++ == nth) return text.substr(0, at) + replacement + text.substr(at + token.size());
+    }
     pos = end + 1;
   }
-  ADD_FAILURE() << "no line " << nth << " starting with " << prefix;
+  ADD_FAILURE() << "no token " << token << " number " << nth;
   return text;
 }
 
-TEST(Certificate, RoundTripsAndReChecks) {
+// Issue 16: about one byte per node (format 2 wrote a line of ~20 bytes per node).
+TEST(Certificate, ProofTreesTakeAboutOneBytePerNode) {
   const Proof& p = MakeProof();
   const std::string text = FormatJointProofs(p.certificate);
-  const auto parsed = ParseJointProofs(text, "cert.txt");
-  ASSERT_TRUE(parsed.ok()) << parsed.diagnostics.Format();
-  EXPECT_EQ(FormatJointProofs(*parsed.value), text);
-  const auto checks = CheckCertificate(*parsed.value, p.set, p.schema, Rest);
+  size_t nodes = 0;
+  for (const auto& obligation : p.certificate[0].obligations) nodes += obligation.size();
+  ASSERT_GT(nodes, 100u);
+  EXPECT_LT(static_cast<double>(text.size()), 1.2 * static_cast<double>(nodes) + 1000.0)
+      << text.size() << " bytes for " << nodes << " nodes";
+  // Every line stays readable in an editor and a diff.
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const size_t end = text.find('\n', pos);
+    EXPECT_LE(end - pos, 100u);
+    pos = end + 1;
+  }
+}
+
+// Format 2 (a node per line, margins stored) is still read: the same trees, and they check.
+TEST(Certificate, FormatTwoNodeLinesAreStillRead) {
+  const Proof& p = MakeProof();
+  std::string old = "joint 0 \"j0\"\nk " + std::to_string(p.certificate[0].k) + "\n";
+  const auto& obligations = p.certificate[0].obligations;
+  for (size_t m = 0; m < obligations.size(); ++m) {
+    old += "obligation " + std::to_string(m) + " " + std::to_string(obligations[m].size()) + "\n";
+    for (const ProofNode& n : obligations[m]) {
+      char at[64];
+      std::snprintf(at, sizeof at, "%a", n.kind == ProofNode::kSplit ? n.at : n.margin);
+      if (n.kind == ProofNode::kSplit) old += "S " + std::to_string(n.dim) + " " + at + "\n";
+      if (n.kind == ProofNode::kProved) old += std::string("P ") + at + "\n";
+      if (n.kind == ProofNode::kPruned) old += "X\n";
+      if (n.kind == ProofNode::kCases) {
+        old += "C " + std::to_string(n.step) + " " + std::to_string(n.side);
+        for (int r : n.rows) old += " " + std::to_string(r);
+        old += "\n";
+      }
+    }
+  }
+  old += "end\n";
+  const auto checks = Check(p, old);
   ASSERT_EQ(checks.size(), 1u);
   EXPECT_TRUE(checks[0].ok) << checks[0].error;
-  EXPECT_GT(checks[0].leaves, 0);
-  EXPECT_GT(checks[0].min_margin, 0.0);
 }
 
 TEST(Certificate, TamperedProofsAreRejected) {
   const Proof& p = MakeProof();
   const std::string text = FormatJointProofs(p.certificate);
-  ASSERT_NE(text.find("\nX\n"), std::string::npos);
-  ASSERT_NE(text.find("\nS "), std::string::npos);
-  ASSERT_NE(text.find("\nC "), std::string::npos);
+  const std::string tree = TreeText(text);
+  ASSERT_NE(tree.find('X'), std::string::npos);
+  ASSERT_NE(tree.find('a'), std::string::npos);
+  ASSERT_NE(tree.find('C'), std::string::npos);
   // A proved leaf claimed pruned: its hypotheses do hold somewhere.
   {
-    const auto c = Check(p, ReplaceLine(text, "P ", 1, "X"));
+    const auto c = Check(p, ReplaceToken(text, "P", 1, "X"));
     ASSERT_EQ(c.size(), 1u);
     EXPECT_FALSE(c[0].ok);
     EXPECT_NE(c[0].error.find("not pruned"), std::string::npos) << c[0].error;
   }
   // A split point moved outside its box.
   {
-    const auto c = Check(p, ReplaceLine(text, "S ", 0, "S 0 0x1p+40"));
+    const auto c = Check(p, ReplaceToken(text, "a", 0, "S0,0x1p+40;"));
     ASSERT_EQ(c.size(), 1u);
     EXPECT_FALSE(c[0].ok);
     EXPECT_NE(c[0].error.find("outside its box"), std::string::npos) << c[0].error;
   }
+  // A midpoint split along another dimension leaves the rest of the tree on the wrong boxes.
+  {
+    const size_t first = tree.find_first_of("abcdefghijklmnopqrstuvwxyz");
+    const std::string letter(1, tree[first]);
+    const auto c = Check(p, ReplaceToken(text, letter, 0, letter == "a" ? "b" : "a"));
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_FALSE(c[0].ok);
+  }
   // A case split that leaves a row out does not cover the box.
   {
-    std::string cases;
-    const size_t at = text.find("\nC ") + 1;
-    cases = text.substr(at, text.find('\n', at) - at);
-    const std::string fewer = cases.substr(0, cases.rfind(' '));
-    const auto c = Check(p, ReplaceLine(text, cases, 0, fewer));
+    const size_t at = tree.find('C');
+    const std::string cases = tree.substr(at, tree.find(';', at) + 1 - at);
+    const std::string fewer = cases.substr(0, cases.rfind(',')) + ";";
+    const auto c = Check(p, ReplaceToken(text, cases, 0, fewer));
     ASSERT_EQ(c.size(), 1u);
     EXPECT_FALSE(c[0].ok);
   }
@@ -188,10 +243,21 @@ TEST(Certificate, MalformedFilesGiveLineAndColumn) {
   // Truncated in the middle of a tree.
   EXPECT_NE(error_of(text.substr(0, text.rfind('\n', text.size() / 2) + 1)).find("truncated"),
             std::string::npos);
-  // A split point that is not a number, with its column.
-  const std::string bad = ReplaceLine(text, "S ", 0, "S 0 zero");
+  // A split point that is not a number, with its column. Four comment lines, then joint, k
+  // and obligation 0: the first T line is line 8, its tokens start in column 3.
+  const size_t first_tree = text.find("\nT ") + 3;
+  const std::string bad = text.substr(0, first_tree) + "S0,zero;" + text.substr(first_tree);
   const std::string message = error_of(bad);
-  EXPECT_NE(message.find(":5: error: expected a finite split point"), std::string::npos) << message;
+  EXPECT_NE(message.find("cert.txt:8:3: error: expected S<dimension>,<finite split point>;"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(error_of(text.substr(0, first_tree) + "Q" + text.substr(first_tree))
+                .find("cert.txt:8:3: error: unknown proof node `Q`"),
+            std::string::npos);
+  // A format-2 node line with a bad split point still says so at its column.
+  EXPECT_NE(error_of("joint 0 \"j0\"\nk 1\nobligation 0 1\nS 0 zero\n")
+                .find("cert.txt:4:5: error: expected a finite split point"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -56,6 +56,44 @@ TEST(BestEffortBraking, FromRestWithinTheLimitsTakesNoStepAndSaysSo) {
   EXPECT_EQ(w.overshoot_note, "");
 }
 
+// DESIGN.md §3: the depth scales with the problem. ±1 rad, ±1.5 rad/s, ±2 rad/s²: crossing
+// 2 rad at 1.5 rad/s and braking from it take 2/(1.5 δt) + 1.5/(2 δt) steps; doubled, plus
+// 100. At δt = 2 ms that is 2·⌈1041.7⌉ + 100 = 2184, below the floor of 4000; at δt = 1e-4 s
+// it is 2·⌈20833.3⌉ + 100 = 41768.
+TEST(JointWitnessSearch, DepthScalesWithRangeSpeedAndPeriod) {
+  const auto paper = OneJointSchema({});
+  const auto set = Compile(paper, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  EXPECT_EQ(WitnessDepth(ExtractJointSystems(set, paper).joints[0]), kMinWitnessDepth);
+  testing::JointLimits fast;
+  fast.dt = 1e-4;
+  const auto schema = OneJointSchema(fast);
+  const auto fast_set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  EXPECT_EQ(WitnessDepth(ExtractJointSystems(fast_set, schema).joints[0]), 41768);
+}
+
+// At 10 kHz the naive F_P's witness from rest is ~10400 steps long (0.75 s at full
+// acceleration to 1.5 rad/s, covering 0.5625 rad, then 0.4375 rad at 1.5 rad/s): a fixed
+// depth of 4000 steps never meets the empty set; the problem's depth does.
+TEST(JointWitnessSearch, AtTenKilohertzTheWitnessIsLongerThanAFixedDepth) {
+  testing::JointLimits limits;
+  limits.dt = 1e-4;
+  const auto schema = OneJointSchema(limits);
+  const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  const JointSystem& system = ex.joints[0];
+  BmcOptions fixed;
+  fixed.max_depth = 4000;
+  fixed.random_runs = 2;
+  EXPECT_FALSE(SearchJointWitness(set, system, Point(0, 0), fixed).found);
+  BmcOptions scaled = fixed;
+  scaled.max_depth = WitnessDepth(system);
+  const BmcResult r = SearchJointWitness(set, system, Point(0, 0), scaled);
+  ASSERT_TRUE(r.found) << r.description;
+  EXPECT_GT(r.witness.controls.size(), 10000u);
+  EXPECT_LT(r.witness.controls.size(), 10500u);
+  EXPECT_GE(r.witness.overshoot, 0.56);
+}
+
 TEST(JointWitnessSearch, NaivePositionLimitOvershootsByAboutFiftySixCentiradians) {
   const auto schema = OneJointSchema({});
   const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
