@@ -148,7 +148,7 @@ void RecommendBrakingBounds(const constraints::Case& loaded,
   for (int r : system.rows) {
     const constraints::RowInfo& info = RowOf(loaded.constraints, r);
     if (info.builtin != "F_P" || info.where.line <= 0) continue;
-    edit = " (edit " + Where(info) + ": `builtin: F_P` → `builtin: \"F_P'\"`)";
+    edit = " (edit " + Where(info) + ", the F_P entry, to `builtin: \"F_P'\"`)";
     break;
   }
   rep.recommendations.push_back(

@@ -13,4 +13,4 @@ cd "$root"
 "$build/bin/ccert" check cases/02_case_study_2_naive.yaml --report-dir "$report" --fail-on none
 echo
 echo "Reports in $report: open report.html in a browser (report.md, junit.xml, report.json,"
-echo "one witness_<joint>.csv per witness beside it)."
+echo "and a witness_<joint>.csv per distinct witness beside it)."

@@ -125,6 +125,12 @@ TEST(Check, NaivePositionLimitIsIncompatibleWithAWitnessFromRest) {
   EXPECT_EQ(reformulated->value, 1.0);
   ASSERT_FALSE(a.recommendations.empty());
   EXPECT_EQ(a.recommendations[0].rfind("replace F_P by F_P'", 0), 0u) << a.recommendations[0];
+  // Issue 16: the line to edit (line 19 of OneJointCase holds `- builtin: "F_P"`) and the
+  // replacement text, quoted because of the prime.
+  EXPECT_NE(
+      a.recommendations[0].find("(edit one_joint.yaml:19, the F_P entry, to `builtin: \"F_P'\"`)"),
+      std::string::npos)
+      << a.recommendations[0];
 }
 
 // Issue 16: the witness in words, with times in seconds. Case study 2's naive F_P at 500 Hz
