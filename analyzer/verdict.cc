@@ -109,11 +109,19 @@ Combined CombineVerdicts(const std::vector<AnalysisReport>& analyses, size_t not
   if (Any(analyses, Verdict::kInvalid))
     return {Verdict::kInvalid,
             "a control constraint does not keep its e-state constraint between samples"};
+  const bool validity_inconclusive = AnyOfKind(analyses, Verdict::kInconclusive, true);
   if (Any(analyses, Verdict::kIncompatible) || Any(analyses, Verdict::kAsbRequired)) {
     const std::string conflict = std::string(joints ? "a joint's constraints" : "the constraints") +
                                  " admit a reachable state with an empty admissible set";
-    if (asb_verified)
+    // The ASB covers the empty set, not a constraint that may not keep its limit between
+    // samples: with an undecided validity the case is not certified, as without a conflict.
+    if (asb_verified && !validity_inconclusive)
       return {Verdict::kCertifiedWithAsb, conflict + ", and the configured ASB is verified"};
+    if (asb_verified)
+      return {Verdict::kInconclusive,
+              conflict +
+                  "; the configured ASB is verified, but validity between samples (Def. "
+                  "2) could be neither proved nor falsified for some e-state constraint"};
     const bool reformulable =
         std::any_of(analyses.begin(), analyses.end(), [](const AnalysisReport& a) {
           return (a.verdict == Verdict::kIncompatible || a.verdict == Verdict::kAsbRequired) &&
@@ -122,7 +130,6 @@ Combined CombineVerdicts(const std::vector<AnalysisReport>& analyses, size_t not
     return {reformulable ? Verdict::kIncompatible : Verdict::kAsbRequired, conflict};
   }
   const bool compat_inconclusive = AnyOfKind(analyses, Verdict::kInconclusive, false);
-  const bool validity_inconclusive = AnyOfKind(analyses, Verdict::kInconclusive, true);
   if (compat_inconclusive || validity_inconclusive || not_analysed > 0) {
     if (asb_verified && !validity_inconclusive)
       return {Verdict::kCertifiedWithAsb,

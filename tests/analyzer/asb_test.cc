@@ -1,6 +1,7 @@
-// Tests of the ASB analysis (analyzer/asb.h): the experiments' ASBs are verified and make the
-// cases certified_with_asb; each property that fails is named and leaves the verdict to the
-// compatibility analyses; the certificate section is re-derived by verify-cert.
+// Tests of the ASB analysis (analyzer/asb.h): the experiments' ASBs are verified (the cases
+// stay inconclusive: their obstacle rows' validity is undecided); each property that fails is
+// named and leaves the verdict to the compatibility analyses; the certificate section is
+// re-derived by verify-cert.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -53,10 +54,26 @@ double MetricOf(const AnalysisReport& a, const std::string& key) {
   return 0.0;
 }
 
-TEST(AsbAnalysis, Experiment2sAlgorithm1IsVerifiedAndTheCaseCertifiedWithAsb) {
+// The ASB is verified, but the case is not certified: the obstacle rows' validity between
+// samples is undecided (FCL distances), and a verified ASB does not cover that.
+void ExpectAsbVerifiedButValidityUndecided(const CheckReport& report) {
+  EXPECT_EQ(report.verdict, Verdict::kInconclusive) << report.reason;
+  EXPECT_NE(report.reason.find("the configured ASB is verified, but validity between samples"),
+            std::string::npos)
+      << report.reason;
+  const AnalysisReport* asb = AsbReport(report);
+  ASSERT_NE(asb, nullptr);
+  EXPECT_EQ(asb->verdict, Verdict::kCertifiedWithAsb) << asb->reason;
+  bool undecided = false;
+  for (const AnalysisReport& a : report.analyses)
+    undecided |= a.name == "validity(obstacles)" && a.verdict == Verdict::kInconclusive;
+  EXPECT_TRUE(undecided);
+}
+
+TEST(AsbAnalysis, Experiment2sAlgorithm1IsVerified) {
   const constraints::Case c = Load("07_experiment_2.yaml");
   const CheckResult result = AnalyzeCase(c, Quick());
-  EXPECT_EQ(result.report.verdict, Verdict::kCertifiedWithAsb) << result.report.reason;
+  ExpectAsbVerifiedButValidityUndecided(result.report);
   const AnalysisReport* asb = AsbReport(result.report);
   ASSERT_NE(asb, nullptr);
   EXPECT_EQ(asb->name, "asb(max_deceleration)");
@@ -80,7 +97,7 @@ TEST(AsbAnalysis, Experiment2sAlgorithm1IsVerifiedAndTheCaseCertifiedWithAsb) {
 
 TEST(AsbAnalysis, Experiment3sAlgorithm2IsVerified) {
   const CheckResult result = AnalyzeCase(Load("08_experiment_3.yaml"), Quick());
-  EXPECT_EQ(result.report.verdict, Verdict::kCertifiedWithAsb) << result.report.reason;
+  ExpectAsbVerifiedButValidityUndecided(result.report);
   const AnalysisReport* asb = AsbReport(result.report);
   ASSERT_NE(asb, nullptr);
   EXPECT_EQ(asb->name, "asb(mixable)");

@@ -261,6 +261,19 @@ TEST(Check, TheSummaryPrintsTheSameResultOfConsecutiveJointsOnce) {
       << FormatCheckSummary(r);
 }
 
+// A joint conflict (naive F_P) covered by a verified ASB, with every validity proved (exact
+// execution): certified_with_asb, exit 0.
+TEST(Check, AVerifiedAsbCoversAJointConflictWhenEverythingElseIsProved) {
+  std::string text = OneJointCase("F_P", "  q: [0]\n");
+  text.replace(text.find("asb: none\n"), 10, "asb: max_deceleration\n");
+  const CheckReport r = Analyze(text);
+  EXPECT_EQ(r.verdict, Verdict::kCertifiedWithAsb) << r.reason;
+  EXPECT_EQ(ExitCodeOf(r.verdict), 0);
+  ASSERT_EQ(r.analyses.size(), 3u);
+  EXPECT_EQ(r.analyses[0].verdict, Verdict::kIncompatible);
+  EXPECT_EQ(r.analyses[1].verdict, Verdict::kCertified);  // validity under exact execution
+}
+
 TEST(Check, ExactBrakingBoundIsInconclusiveAsTightNeverIncompatible) {
   const CheckReport r = Analyze(OneJointCase("F_P*", "  q: [0]\n"));
   EXPECT_EQ(r.verdict, Verdict::kInconclusive);

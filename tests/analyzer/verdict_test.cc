@@ -17,6 +17,13 @@ AnalysisReport A(Verdict verdict, Remedy remedy = Remedy::kNone) {
   return a;
 }
 
+// A validity analysis (DESIGN.md §3.4) with `verdict`.
+AnalysisReport Validity(Verdict verdict) {
+  AnalysisReport a = A(verdict);
+  a.kind = AnalysisKind::kValidity;
+  return a;
+}
+
 struct Row {
   std::vector<AnalysisReport> analyses;
   size_t not_analysed;
@@ -53,6 +60,12 @@ TEST(CombineVerdicts, FollowsTheTableOfTheDesign) {
       {{A(kI), A(kCA)}, 2, kR},
       {{A(kU), A(kCA)}, 2, kU},
       {{A(kC), A(kCA)}, 0, kC},
+      {{A(kI), A(kCA), Validity(kC)}, 0, kCA},
+      // ... but not a constraint whose validity between samples is undecided (an obstacle
+      // row's, whose distances come from FCL): inconclusive, as without a conflict.
+      {{A(kI), A(kCA), Validity(kU)}, 0, kU},
+      {{A(kR), A(kCA), Validity(kU)}, 0, kU},
+      {{A(kU), A(kCA), Validity(kU)}, 0, kU},
       // an invalid constraint outranks everything.
       {{A(kCA), A(kI, kFix), A(kV)}, 0, kV},
       {{A(kC), A(kV)}, 7, kV},
