@@ -62,13 +62,17 @@ def invariant_errors(report):
                     errors.append(("/verdict", f"{verdict} but analyses/{i} is {a['verdict']}"))
         else:
             # The verified ASB covers what compatibility could not prove (a conflict, an
-            # unproved set); an invalid constraint it does not.
+            # unproved set); an invalid constraint, or one whose validity is undecided, it
+            # does not.
             if not any(a.get("kind") == "asb" and a["verdict"] == "certified_with_asb"
                        for a in report["analyses"]):
                 errors.append(("/verdict", f"{verdict} but no asb analysis verified the ASB"))
             for i, a in enumerate(report["analyses"]):
                 if a["verdict"] == "invalid":
                     errors.append(("/verdict", f"{verdict} but analyses/{i} is invalid"))
+                if a.get("kind") == "validity" and a["verdict"] == "inconclusive":
+                    errors.append(("/verdict",
+                                   f"{verdict} but analyses/{i}'s validity is inconclusive"))
     return errors
 
 
