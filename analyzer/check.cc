@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -12,6 +11,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "analyzer/result_groups.h"
 
 namespace ccert::analyzer {
 
@@ -141,42 +142,12 @@ void StampRun(std::chrono::system_clock::time_point started, bool reproducible,
 
 namespace {
 
-// The subject of a per-joint (or per-pair) analysis: the text between the parentheses of
-// "kind(subject)", or empty.
-std::string SubjectOf(const AnalysisReport& a) {
-  const size_t open = a.name.find('(');
-  if (open == std::string::npos || a.name.back() != ')') return "";
-  return a.name.substr(open + 1, a.name.size() - open - 2);
-}
-
-bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; }
-
-// `text` with every whole-word occurrence of `subject` replaced by a mark.
-std::string WithoutSubject(const std::string& text, const std::string& subject) {
-  if (subject.empty()) return text;
-  std::string out;
-  size_t from = 0;
-  for (size_t at = text.find(subject); at != std::string::npos; at = text.find(subject, at + 1)) {
-    const size_t end = at + subject.size();
-    if ((at > 0 && IsNameChar(text[at - 1])) || (end < text.size() && IsNameChar(text[end])))
-      continue;
-    out += text.substr(from, at - from) + "\x01";
-    from = end;
-    at = end - 1;
-  }
-  return out + text.substr(from);
-}
-
-// What an analysis says, with its own subject's name taken out: two joints with the same
-// problem and the same result have the same key.
-std::string ResultKey(const AnalysisReport& a) {
-  const std::string subject = SubjectOf(a);
-  if (subject.empty()) return "";
-  std::string key = std::string(AnalysisKindName(a.kind)) + "|" + VerdictName(a.verdict) + "|" +
-                    EvidenceName(a.evidence) + "|" + WithoutSubject(a.reason, subject);
-  for (const std::string& w : a.warnings) key += "|w:" + WithoutSubject(w, subject);
-  for (const std::string& r : a.recommendations) key += "|r:" + WithoutSubject(r, subject);
-  return key;
+// What the summary prints of an analysis, keyed by the rule every report groups by
+// (analyzer/result_groups.h).
+std::string ResultKeyOf(const AnalysisReport& a) {
+  const std::string subject = SubjectOf(a.name);
+  return ResultKey({AnalysisKindName(a.kind), VerdictName(a.verdict), EvidenceName(a.evidence),
+                    a.reason, &a.warnings, &a.recommendations, subject});
 }
 
 }  // namespace
@@ -186,31 +157,19 @@ std::string FormatCheckSummary(const CheckReport& report) {
   o << "case " << report.case_name << " (" << report.case_hash
     << "): " << VerdictName(report.verdict) << "\n  " << report.reason << "\n";
   const std::vector<AnalysisReport>& analyses = report.analyses;
-  for (size_t i = 0; i < analyses.size();) {
-    // Consecutive analyses with the same result are printed once.
-    const AnalysisReport& a = analyses[i];
-    const std::string key = ResultKey(a);
-    size_t end = i + 1;
-    while (!key.empty() && end < analyses.size() && ResultKey(analyses[end]) == key) ++end;
-    if (end - i == 1) {
-      o << "  " << a.name;
-    } else {
-      const std::string kind = a.name.substr(0, a.name.find('('));
-      o << "  " << kind << "(";
-      if (end - i <= 3) {
-        for (size_t k = i; k < end; ++k) o << (k == i ? "" : ", ") << SubjectOf(analyses[k]);
-      } else {
-        o << SubjectOf(a) << " … " << SubjectOf(analyses[end - 1]) << ": " << end - i
-          << (a.joint ? " joints" : "");
-      }
-      o << ")";
-    }
-    o << ": " << VerdictName(a.verdict) << " (" << EvidenceName(a.evidence) << ")";
-    if (end - i > 1) o << " — the same result for each; for " << SubjectOf(a) << ":";
+  std::vector<std::string> keys;
+  for (const AnalysisReport& a : analyses) keys.push_back(ResultKeyOf(a));
+  // Consecutive analyses with the same result are printed once.
+  for (const ResultGroup& g : GroupConsecutive(keys)) {
+    const AnalysisReport& a = analyses[g.first];
+    std::vector<std::string> names;
+    for (size_t k = g.first; k < g.end; ++k) names.push_back(analyses[k].name);
+    o << "  " << GroupLabel(names, a.joint.has_value()) << ": " << VerdictName(a.verdict) << " ("
+      << EvidenceName(a.evidence) << ")";
+    if (g.size() > 1) o << " — the same result for each; for " << SubjectOf(a.name) << ":";
     o << "\n    " << a.reason << "\n";
     for (const std::string& w : a.warnings) o << "    warning: " << w << "\n";
     for (const std::string& r : a.recommendations) o << "    recommendation: " << r << "\n";
-    i = end;
   }
   for (const std::string& n : report.not_analysed) o << "  not analysed: " << n << "\n";
   for (const std::string& n : report.not_checked) o << "  not checked: " << n << "\n";

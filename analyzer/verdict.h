@@ -1,7 +1,8 @@
 // Verdicts and evidence labels of ccert's analyses (DESIGN.md §3, §6), the plain report
 // structures the analyses fill and reports/ renders, and the one function that combines the
 // analyses' verdicts into the overall verdict. Standard library only: reports/ includes this
-// header and nothing else of analyzer/ (no Eigen, no constraint types).
+// header and analyzer/result_groups.h, nothing else of analyzer/ (no Eigen, no constraint
+// types).
 #pragma once
 
 #include <optional>

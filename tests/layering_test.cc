@@ -28,8 +28,9 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"cli", {"reports", "analyzer", "controller", "reachability", "constraints", "model"}},
 };
 
-// The one header of analyzer/ that reports/ may include: the report types.
-constexpr const char* kReportTypes = "analyzer/verdict.h";
+// The headers of analyzer/ that reports/ may include: the report types, and the rule by which
+// every human report groups joints with the same result (standard library only, both).
+const std::set<std::string> kReportTypes = {"analyzer/verdict.h", "analyzer/result_groups.h"};
 
 // Why `folder` may not include `target` (a path from the repository root), or empty.
 std::string Violation(const std::string& folder, const std::string& target) {
@@ -37,8 +38,9 @@ std::string Violation(const std::string& folder, const std::string& target) {
   if (top == folder || kAllowed.count(top) == 0) return "";
   if (kAllowed.at(folder).count(top) == 0)
     return "the map does not let " + folder + " include " + top;
-  if (folder == "reports" && top == "analyzer" && target != kReportTypes)
-    return "reports may include analyzer's report types only (" + std::string(kReportTypes) + ")";
+  if (folder == "reports" && top == "analyzer" && kReportTypes.count(target) == 0)
+    return "reports may include analyzer's report types only (analyzer/verdict.h, "
+           "analyzer/result_groups.h)";
   return "";
 }
 
@@ -89,6 +91,7 @@ TEST(Layering, TheMapAllowsTheArrowsOfTheDesignAndNoOther) {
   EXPECT_EQ(Violation("cli", "reports/report_writer.h"), "");
   EXPECT_EQ(Violation("analyzer", "controller/qp.h"), "");
   EXPECT_EQ(Violation("reports", "analyzer/verdict.h"), "");
+  EXPECT_EQ(Violation("reports", "analyzer/result_groups.h"), "");
   EXPECT_NE(Violation("reports", "analyzer/check.h"), "");
   EXPECT_NE(Violation("reports", "model/diagnostics.h").find("does not let reports"),
             std::string::npos);

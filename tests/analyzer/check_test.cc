@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "analyzer/result_groups.h"
 #include "constraints/case_file.h"
 #include "tests/analyzer/one_joint_case.h"
 
@@ -253,6 +254,37 @@ TEST(Check, TheSummaryPrintsTheSameResultOfConsecutiveJointsOnce) {
                                        "same result for each; for j1:\n"),
             std::string::npos)
       << FormatCheckSummary(r);
+}
+
+// The rule the summary shares with report.md and report.html (analyzer/result_groups.h).
+TEST(ResultGroups, TakeTheSubjectOutAsAWholeWordAndGroupOnlyRunsOfEqualKeys) {
+  EXPECT_EQ(SubjectOf("joint_compatibility(j3)"), "j3");
+  EXPECT_EQ(SubjectOf("coupled_compatibility"), "");
+  EXPECT_EQ(SubjectOf(""), "");
+  EXPECT_EQ(WithoutSubject("F_P(j1, upper), j10, xj1, j1", "j1"),
+            "F_P(\x01, upper), j10, xj1, \x01");
+  EXPECT_EQ(WithoutSubject("j1", ""), "j1");
+  const std::vector<std::string> none, recommendation = {"replace F_P(j1)"};
+  EXPECT_EQ(ResultKey({"joint_compatibility", "certified", "proved", "why", &none, &none, ""}), "");
+  const std::vector<std::string> rec2 = {"replace F_P(j2)"};
+  EXPECT_EQ(ResultKey({"k", "v", "e", "F_P(j1)", &none, &recommendation, "j1"}),
+            ResultKey({"k", "v", "e", "F_P(j2)", &none, &rec2, "j2"}));
+  EXPECT_NE(ResultKey({"k", "v", "e", "F_P(j1)", &none, &recommendation, "j1"}),
+            ResultKey({"k", "v", "sampled", "F_P(j2)", &none, &rec2, "j2"}));
+
+  const std::vector<ResultGroup> groups = GroupConsecutive({"a", "a", "", "", "b", "a"});
+  ASSERT_EQ(groups.size(), 5u);
+  EXPECT_EQ(groups[0].first, 0u);
+  EXPECT_EQ(groups[0].end, 2u);
+  EXPECT_EQ(groups[1].size(), 1u);  // an empty key is never grouped
+  EXPECT_EQ(groups[2].size(), 1u);
+  EXPECT_EQ(groups[4].first, 5u);
+
+  EXPECT_EQ(GroupLabel({"joint_compatibility(j1)"}, true), "joint_compatibility(j1)");
+  EXPECT_EQ(GroupLabel({"validity(j1)", "validity(j2)", "validity(j3)"}, false),
+            "validity(j1, j2, j3)");
+  EXPECT_EQ(GroupLabel({"v(a)", "v(b)", "v(c)", "v(d)"}, false), "v(a … d: 4)");
+  EXPECT_EQ(GroupLabel({"v(a)", "v(b)", "v(c)", "v(d)"}, true), "v(a … d: 4 joints)");
 }
 
 TEST(Check, ExactBrakingBoundIsInconclusiveAsTightNeverIncompatible) {
