@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "reports/csv_traces.h"
+#include "reports/internal/analysis_groups.h"
 #include "reports/internal/escape.h"
 #include "reports/internal/report_view.h"
 
@@ -119,7 +120,9 @@ void WriteConflict(std::ostringstream& o, const Json& crossing) {
     << items << "\n";
 }
 
-void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_name) {
+// `csv_note`: what follows the CSV's name (e.g. that a group of joints shares it), or "".
+void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_name,
+                  const std::string& csv_note) {
   const std::string joint = String(w, "joint");
   const size_t steps = Array(w, "controls_rad_per_s").size();
   o << "**Witness**";
@@ -160,7 +163,7 @@ void WriteWitness(std::ostringstream& o, const Json& w, const std::string& csv_n
       o << ".\n";
     }
   }
-  if (!csv_name.empty()) o << "- Every step: " << Code(csv_name) << ".\n";
+  if (!csv_name.empty()) o << "- Every step: " << Code(csv_name) << csv_note << ".\n";
   o << "\n";
 }
 
@@ -326,11 +329,26 @@ void WriteValidity(std::ostringstream& o, const Json& a) {
   o << "\n";
 }
 
-// `csv_name`: the file RenderWitnessCsvs names for this analysis's witness.
-void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_name) {
+// The name of a group's row and heading: its label, or the lone analysis' name.
+std::string GroupName(const internal::AnalysisGroup& g, const Json& analyses) {
+  return g.size() > 1 ? g.label : String(analyses[g.first], "name", "analysis");
+}
+
+// The analyses of `g` (its first one's details shown for all). `csv_names`: the file
+// RenderWitnessCsvs names for each analysis' witness.
+void WriteAnalysis(std::ostringstream& o, const Json& analyses, const internal::AnalysisGroup& g,
+                   const std::vector<std::string>& csv_names) {
+  const std::string& csv_name = csv_names[g.first];
+  bool shared = g.size() > 1;
+  for (size_t k = g.first; k < g.end; ++k) shared = shared && csv_names[k] == csv_name;
+  const std::string csv_note =
+      shared ? " (the same trace for all " + std::to_string(g.size()) + ")" : "";
+  const Json& a = analyses[g.first];
   const std::string verdict = String(a, "verdict", "unknown");
-  o << "### " << Mark(verdict) << " " << Code(String(a, "name", "analysis")) << ": "
-    << Text(verdict) << " (" << Text(String(a, "evidence", "unknown evidence")) << ")\n\n";
+  o << "### " << Mark(verdict) << " " << Code(GroupName(g, analyses)) << ": " << Text(verdict)
+    << " (" << Text(String(a, "evidence", "unknown evidence")) << ")";
+  if (g.size() > 1) o << " — the same result for each; details for " << Code(g.subject);
+  o << "\n\n";
   const std::string reason = String(a, "reason");
   if (!reason.empty()) o << Text(reason) << "\n\n";
   if (const Json* w = Find(a, "witness")) {
@@ -338,7 +356,7 @@ void WriteAnalysis(std::ostringstream& o, const Json& a, const std::string& csv_
       WriteCoupledWitness(o, *w, csv_name);
     } else {
       if (const Json* crossing = Find(*w, "crossing")) WriteConflict(o, *crossing);
-      WriteWitness(o, *w, csv_name);
+      WriteWitness(o, *w, csv_name, csv_note);
     }
   }
   if (const Json* joint = Find(a, "joint")) WriteJoint(o, *joint);
@@ -392,7 +410,8 @@ std::vector<std::string> CsvNames(std::string_view report_json, const Json& anal
   return csv_names;
 }
 
-void WriteAnalysesTable(std::ostringstream& o, const Json& analyses) {
+void WriteAnalysesTable(std::ostringstream& o, const Json& analyses,
+                        const std::vector<internal::AnalysisGroup>& groups) {
   o << "### Analyses\n\n";
   if (analyses.empty()) {
     o << "No analysis ran.\n\n";
@@ -400,12 +419,13 @@ void WriteAnalysesTable(std::ostringstream& o, const Json& analyses) {
   }
   o << "| analysis | constraint set | evidence | verdict | key metric |\n"
        "|---|---|---|---|---|\n";
-  for (const Json& a : analyses) {
+  for (const internal::AnalysisGroup& g : groups) {
+    const Json& a = analyses[g.first];
     const std::vector<std::string> constraints = Strings(a, "constraints");
     std::string set;
     for (size_t i = 0; i < constraints.size(); ++i) set += (i ? ", " : "") + Code(constraints[i]);
     const std::string v = String(a, "verdict", "unknown");
-    o << "| " << Code(String(a, "name", "analysis")) << " | " << (set.empty() ? "—" : set) << " | "
+    o << "| " << Code(GroupName(g, analyses)) << " | " << (set.empty() ? "—" : set) << " | "
       << Text(String(a, "evidence", "—")) << " | " << Mark(v) << " " << Text(v) << " | "
       << KeyMetric(a) << " |\n";
   }
@@ -413,15 +433,17 @@ void WriteAnalysesTable(std::ostringstream& o, const Json& analyses) {
 }
 
 // Findings first, then what is not decided, then notes on what passed.
+// A group of joints with the same result is one entry, named after its first joint.
 void WriteSections(std::ostringstream& o, const Json& analyses,
+                   const std::vector<internal::AnalysisGroup>& groups,
                    const std::vector<std::string>& csv_names) {
   const auto section = [&](const char* title, auto select) {
     bool any = false;
-    for (size_t i = 0; i < analyses.size(); ++i) {
-      if (!select(analyses[i])) continue;
+    for (const internal::AnalysisGroup& g : groups) {
+      if (!select(analyses[g.first])) continue;
       if (!any) o << "## " << title << "\n\n";
       any = true;
-      WriteAnalysis(o, analyses[i], csv_names[i]);
+      WriteAnalysis(o, analyses, g, csv_names);
     }
   };
   section("Findings", [](const Json& a) { return IsFindingVerdict(String(a, "verdict")); });
@@ -442,8 +464,9 @@ std::string RenderMarkdownReport(std::string_view report_json) {
   std::ostringstream o;
   WriteHeadline(o, report);
   const Json& analyses = Array(report, "analyses");
-  WriteAnalysesTable(o, analyses);
-  WriteSections(o, analyses, CsvNames(report_json, analyses));
+  const std::vector<internal::AnalysisGroup> groups = internal::GroupAnalyses(analyses);
+  WriteAnalysesTable(o, analyses, groups);
+  WriteSections(o, analyses, groups, CsvNames(report_json, analyses));
   const std::vector<std::string> not_analysed = Strings(report, "not_analysed");
   if (!not_analysed.empty()) {
     o << "## Not analysed\n\n"

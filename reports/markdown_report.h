@@ -1,7 +1,8 @@
 // DIR/report.md: the report for a pull-request comment, rendered from report.json (the
 // canonical report, reports/json_report.h): verdict first with what it does not cover (the
 // analyses not checked), a table of analyses, then every finding with its conflicting
-// constraints, witness, recommendations and warnings.
+// constraints, witness, recommendations and warnings; consecutive joints with the same result
+// once (reports/internal/analysis_groups.h).
 // Standard library only in this header.
 #pragma once
 

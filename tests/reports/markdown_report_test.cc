@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "analyzer/check.h"
 #include "reports/json_report.h"
 #include "tests/reports/report_samples.h"
 
@@ -143,6 +144,72 @@ TEST(MarkdownReport, ShowsACoupledWitnessByPairWithItsConflictingSubsetAndEveryJ
   for (const char* absent :
        {"admissible u [rad/s]", "| |", "sets the lower bound", "Crossing:", "on joint"})
     EXPECT_EQ(md.find(absent), std::string::npos) << absent << "\n---\n" << md;
+}
+
+TEST(MarkdownReport, SixJointsWithTheSameProblemAreOneRowAndOneSection) {
+  const std::string md = RenderMarkdownReport(FormatJsonReport(testing::SameProblemOnJoints(6)));
+  for (const char* expected : {
+           "| `joint_compatibility(j0 … j5: 6 joints)` | `F_P(j0, upper)`, `F_A(j0, lower)` | "
+           "falsified | ❌ incompatible | `max_overshoot_rad` = 0.56 |\n\n",
+           "## Findings\n\n### ❌ `joint_compatibility(j0 … j5: 6 joints)`: incompatible "
+           "(falsified) — the same result for each; details for `j0`\n\n"
+           "after 2 admissible steps F_A(j0, lower) and F_P(j0, upper) admit no common control\n",
+           "**Witness** (replayed) on joint `j0`: 2 admissible steps",
+           "- Every step: `witness_j0.csv` (the same trace for all 6).\n",
+           "**Recommendations**\n\n1. replace F_P by F_P' (eq 26-29)\n",
+       })
+    EXPECT_NE(md.find(expected), std::string::npos) << expected << "\n---\n" << md;
+  EXPECT_EQ(testing::Count(md, "joint_compatibility("), 2u) << md;  // the row and the section
+  EXPECT_EQ(testing::Count(md, "replace F_P by F_P'"), 1u) << md;
+  EXPECT_EQ(testing::Count(md, "**Witness**"), 1u) << md;
+  for (const char* absent : {"j1", "j5)`:", "witness_j1.csv"})
+    EXPECT_EQ(md.find(absent), std::string::npos) << absent << "\n---\n" << md;
+
+  // Two or three are named one by one.
+  const std::string two = RenderMarkdownReport(FormatJsonReport(testing::SameProblemOnJoints(2)));
+  EXPECT_NE(two.find("### ❌ `joint_compatibility(j0, j1)`: incompatible (falsified) — the same "
+                     "result for each; details for `j0`\n"),
+            std::string::npos)
+      << two;
+  EXPECT_NE(two.find("(the same trace for all 2)"), std::string::npos) << two;
+}
+
+TEST(MarkdownReport, JointsWithTheSameReasonButOtherNumbersAreShownEach) {
+  analyzer::CheckReport r = testing::SameProblemOnJoints(3);
+  r.analyses[1].metrics[2].value = 0.57;  // j1 overshoots more: its numbers differ
+  // The terminal prints the same reason once; the page shows numbers, so j1 stands alone.
+  EXPECT_NE(analyzer::FormatCheckSummary(r).find("joint_compatibility(j0, j1, j2):"),
+            std::string::npos)
+      << analyzer::FormatCheckSummary(r);
+  const std::string md = RenderMarkdownReport(FormatJsonReport(r));
+  for (const char* expected : {
+           "### ❌ `joint_compatibility(j0)`: incompatible (falsified)\n\n",
+           "### ❌ `joint_compatibility(j1)`: incompatible (falsified)\n\n",
+           "### ❌ `joint_compatibility(j2)`: incompatible (falsified)\n\n",
+           "| `joint_compatibility(j1)` | `F_P(j1, upper)`, `F_A(j1, lower)` | falsified | ❌ "
+           "incompatible | `max_overshoot_rad` = 0.57 |\n",
+       })
+    EXPECT_NE(md.find(expected), std::string::npos) << expected << "\n---\n" << md;
+  EXPECT_EQ(md.find("the same result"), std::string::npos) << md;
+  // Their traces are the same, so they still share one CSV (reports/csv_traces.h).
+  EXPECT_EQ(testing::Count(md, "- Every step: `witness_j0.csv`.\n"), 3u) << md;
+
+  // Different joint limits also keep them apart, as does another witness.
+  r = testing::SameProblemOnJoints(2);
+  r.analyses[1].joint->upper[0] = 1.1;
+  EXPECT_EQ(RenderMarkdownReport(FormatJsonReport(r)).find("the same result"), std::string::npos);
+  r = testing::SameProblemOnJoints(2);
+  r.analyses[1].witness->states[0].values[1] = 0.31;
+  EXPECT_EQ(RenderMarkdownReport(FormatJsonReport(r)).find("the same result"), std::string::npos);
+}
+
+TEST(MarkdownReport, OnlyConsecutiveJointsWithTheSameResultAreGrouped) {
+  analyzer::CheckReport r = testing::SameProblemOnJoints(4);
+  r.analyses[2].reason = "another reason";
+  const std::string md = RenderMarkdownReport(FormatJsonReport(r));
+  for (const char* expected : {"| `joint_compatibility(j0, j1)` |", "| `joint_compatibility(j2)` |",
+                               "| `joint_compatibility(j3)` |"})
+    EXPECT_NE(md.find(expected), std::string::npos) << expected << "\n---\n" << md;
 }
 
 TEST(MarkdownReport, ShowsTheAnnouncedJointLimitsAndLeavesOutNullOnes) {

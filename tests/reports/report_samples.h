@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -128,6 +129,56 @@ inline analyzer::CheckReport WithJointFields(analyzer::CheckReport r) {
     a.phase_plane = plane;
   }
   return r;
+}
+
+// `text` with every whole-word "j0" replaced by `joint`.
+inline std::string RenamedJoint(std::string text, const std::string& joint) {
+  const auto name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+  };
+  for (size_t at = text.find("j0"); at != std::string::npos; at = text.find("j0", at + 1)) {
+    if ((at > 0 && name_char(text[at - 1])) || (at + 2 < text.size() && name_char(text[at + 2])))
+      continue;
+    text.replace(at, 2, joint);
+    at += joint.size() - 1;
+  }
+  return text;
+}
+
+// The analysis of joint j0 as if of `joint`: every name in it renamed, every number kept.
+inline analyzer::AnalysisReport OnJoint(analyzer::AnalysisReport a, const std::string& joint) {
+  const auto rename = [&](std::vector<std::string>* texts) {
+    for (std::string& t : *texts) t = RenamedJoint(t, joint);
+  };
+  a.name = RenamedJoint(a.name, joint);
+  a.reason = RenamedJoint(a.reason, joint);
+  rename(&a.constraints);
+  rename(&a.recommendations);
+  rename(&a.warnings);
+  if (a.witness) {
+    a.witness->subject = RenamedJoint(a.witness->subject, joint);
+    for (analyzer::ConflictRow& c : a.witness->conflict)
+      c.constraint = RenamedJoint(c.constraint, joint);
+  }
+  if (a.joint) a.joint->name = joint;
+  return a;
+}
+
+// Falsified() with its joint fields, its one analysis repeated for joints j0 … j<n−1>: n
+// joints with the same problem and the same result.
+inline analyzer::CheckReport SameProblemOnJoints(int n) {
+  analyzer::CheckReport r = WithJointFields(Falsified());
+  const analyzer::AnalysisReport j0 = r.analyses.front();
+  r.analyses.clear();
+  for (int k = 0; k < n; ++k) r.analyses.push_back(OnJoint(j0, "j" + std::to_string(k)));
+  return r;
+}
+
+// How often `needle` occurs in `text`.
+inline size_t Count(const std::string& text, const std::string& needle) {
+  size_t n = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
 }
 
 // A coupled finding beside a proved joint analysis: three joints, three steps at δt = 0.01 s
