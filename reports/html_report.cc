@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "analyzer/result_groups.h"
+#include "reports/internal/analysis_groups.h"
 #include "reports/internal/html_analysis.h"
 #include "reports/internal/html_coupled.h"
 #include "reports/internal/html_phase_plane.h"
@@ -18,6 +20,7 @@
 namespace ccert::reports {
 namespace {
 
+using internal::AnalysisGroup;
 using internal::AnalysisView;
 using internal::Badge;
 using internal::Code;
@@ -101,18 +104,35 @@ std::string ConflictSummary(const AnalysisView& a) {
   return Code(lo.value_or("?")) + " vs " + Code(hi.value_or("?"));
 }
 
+// A group of analyses as the page shows it: its views and its label.
+struct GroupView {
+  const AnalysisGroup* group;
+  const AnalysisView* first;  // whose details are shown for the group
+  std::string name;           // the label, or the lone analysis' name
+};
+
 // "What to change": each recommendation of the findings once, with where it applies (the same
-// advice often applies to every joint).
-std::string WhatToChange(const std::vector<const AnalysisView*>& findings) {
-  std::vector<std::pair<std::string, std::vector<const AnalysisView*>>> advice;
-  for (const AnalysisView* a : findings) {
-    for (const std::string& r : Texts(*a->node, "recommendations")) {
+// advice often applies to every joint). A group of joints with the same result gives its
+// advice once, as written for its first joint.
+std::string WhatToChange(const std::vector<GroupView>& findings, size_t finding_analyses) {
+  struct Advice {
+    std::string text;
+    std::vector<std::string> where;
+    size_t analyses = 0;
+  };
+  std::vector<Advice> advice;
+  for (const GroupView& g : findings) {
+    for (const std::string& r : Texts(*g.first->node, "recommendations")) {
+      std::string where = Html(g.name);
+      if (g.group->size() > 1 && analyzer::WithoutSubject(r, g.group->subject) != r)
+        where += " as written for " + Html(g.group->subject);
       auto it = std::find_if(advice.begin(), advice.end(),
-                             [&](const auto& entry) { return entry.first == r; });
+                             [&](const Advice& entry) { return entry.text == r; });
       if (it == advice.end()) {
-        advice.push_back({r, {a}});
+        advice.push_back({r, {where}, g.group->size()});
       } else {
-        it->second.push_back(a);
+        it->where.push_back(where);
+        it->analyses += g.group->size();
       }
     }
   }
@@ -120,20 +140,20 @@ std::string WhatToChange(const std::vector<const AnalysisView*>& findings) {
   if (advice.empty())
     return s + Missing("The report gives no recommendation for these findings.") + "</div>";
   s += "<ol class=\"recommendations\">";
-  for (const auto& [text, where] : advice) {
-    s += "<li>" + Html(text) + " <span class=\"applies\">(";
-    if (where.size() == findings.size() && findings.size() > 1) {
-      s += "all " + std::to_string(where.size()) + " findings";
+  for (const Advice& a : advice) {
+    s += "<li>" + Html(a.text) + " <span class=\"applies\">(";
+    if (a.analyses == finding_analyses && a.where.size() > 1) {
+      s += "all " + std::to_string(a.analyses) + " findings";
     } else {
-      for (size_t i = 0; i < where.size(); ++i)
-        s += std::string(i == 0 ? "" : ", ") + Html(where[i]->name);
+      for (size_t i = 0; i < a.where.size(); ++i) s += std::string(i == 0 ? "" : ", ") + a.where[i];
     }
     s += ")</span></li>";
   }
   return s + "</ol></div>";
 }
 
-std::string Banner(const Json& report, const std::vector<AnalysisView>& analyses) {
+std::string Banner(const Json& report, const std::vector<AnalysisView>& analyses,
+                   const std::vector<GroupView>& groups) {
   const std::optional<std::string> verdict = Text(report, "verdict");
   const std::string v = verdict.value_or("");
   std::string s = "<header id=\"verdict-banner\" class=\"banner tone-" + std::string(Tone(v)) +
@@ -153,17 +173,21 @@ std::string Banner(const Json& report, const std::vector<AnalysisView>& analyses
   else
     s += Missing("The report gives no reason.");
 
-  std::vector<const AnalysisView*> findings;
-  for (const AnalysisView& a : analyses)
-    if (IsFinding(a)) findings.push_back(&a);
+  std::vector<GroupView> findings;
+  size_t finding_analyses = 0;
+  for (const GroupView& g : groups)
+    if (IsFinding(*g.first)) {
+      findings.push_back(g);
+      finding_analyses += g.group->size();
+    }
   if (!findings.empty()) {
-    s += "<p class=\"failing\">Not certified: " + std::to_string(findings.size()) + " of " +
+    s += "<p class=\"failing\">Not certified: " + std::to_string(finding_analyses) + " of " +
          std::to_string(analyses.size()) + " analyses \xE2\x80\x94 ";
     for (size_t i = 0; i < findings.size(); ++i)
       s += std::string(i == 0 ? "" : ", ") + "<a href=\"#analysis-" +
-           std::to_string(findings[i]->index) + "\">" + Html(findings[i]->name) + "</a> (" +
-           Html(findings[i]->verdict) + ")";
-    s += "</p>" + WhatToChange(findings);
+           std::to_string(findings[i].first->index) + "\">" + Html(findings[i].name) + "</a> (" +
+           Html(findings[i].first->verdict) + ")";
+    s += "</p>" + WhatToChange(findings, finding_analyses);
   }
   // The analyses of DESIGN.md §3 that did not run, in the banner: the verdict does not cover
   // them (for a certified one, right below its reason).
@@ -177,7 +201,8 @@ std::string Banner(const Json& report, const std::vector<AnalysisView>& analyses
   return s + "</header>";
 }
 
-std::string SummaryTable(const Json& report, const std::vector<AnalysisView>& analyses) {
+std::string SummaryTable(const Json& report, const std::vector<AnalysisView>& analyses,
+                         const std::vector<GroupView>& groups) {
   std::string s = "<section id=\"summary\"><h2>Analyses</h2>";
   const Json* analyses_json = Find(report, "analyses");
   if (analyses_json == nullptr || !analyses_json->is_array()) {
@@ -188,9 +213,10 @@ std::string SummaryTable(const Json& report, const std::vector<AnalysisView>& an
     s += "<table id=\"summary-table\" class=\"summary\"><thead><tr><th>analysis</th><th>verdict"
          "</th><th>evidence</th><th>conflict (lower vs upper bound)</th><th>key metrics</th>"
          "</tr></thead><tbody>";
-    for (const AnalysisView& a : analyses) {
+    for (const GroupView& g : groups) {
+      const AnalysisView& a = *g.first;
       s += "<tr class=\"tone-" + std::string(Tone(a.verdict)) + "\"><td><a href=\"#analysis-" +
-           std::to_string(a.index) + "\">" + Html(a.name) + "</a></td><td>" + Badge(a.verdict) +
+           std::to_string(a.index) + "\">" + Html(g.name) + "</a></td><td>" + Badge(a.verdict) +
            "</td><td>" + (a.evidence.empty() ? std::string("(not given)") : Html(a.evidence)) +
            "</td><td>" + ConflictSummary(a) + "</td><td>" +
            MetricsInline(Find(*a.node, "metrics")) + "</td></tr>";
@@ -416,13 +442,23 @@ std::string Plots(const AnalysisView& a, std::vector<std::string>* notes) {
   return plots;
 }
 
-std::string AnalysisSection(const AnalysisView& a) {
+// One section per group: the first analysis' data stand for every analysis of the group.
+std::string AnalysisSection(const GroupView& g) {
+  const AnalysisView& a = *g.first;
+  const bool grouped = g.group->size() > 1;
   std::string s = "<section class=\"analysis tone-" + std::string(Tone(a.verdict)) +
                   "\" id=\"analysis-" + std::to_string(a.index) + "\" data-name=\"" + Html(a.name) +
                   "\" data-kind=\"" + Html(a.kind, "") + "\" data-verdict=\"" + Html(a.verdict) +
-                  "\" data-evidence=\"" + Html(a.evidence) + "\">";
-  s += "<h2>" + Html(a.name) + " " + Badge(a.verdict) + " <span class=\"evidence\">" +
+                  "\" data-evidence=\"" + Html(a.evidence) + "\"";
+  if (grouped) s += " data-group-size=\"" + std::to_string(g.group->size()) + "\"";
+  s += ">";
+  s += "<h2>" + Html(g.name) + " " + Badge(a.verdict) + " <span class=\"evidence\">" +
        (a.evidence.empty() ? std::string("evidence not given") : Html(a.evidence)) + "</span></h2>";
+  if (grouped) {
+    std::string note = internal::SameResultNote(*g.group);
+    note[0] = 'T';  // "The same result for each; …"
+    s += "<p class=\"same-result\">" + Html(note) + ".</p>";
+  }
   if (std::optional<std::string> reason = Text(*a.node, "reason"))
     s += "<p class=\"reason\">" + Html(*reason) + "</p>";
   s += Findings(a);
@@ -456,6 +492,7 @@ h2 { margin: 1.2em 0 0.4em; } h3 { margin: 1em 0 0.3em; font-size: 1.05em; }
 .not-checked h2 { margin: 0.3em 0; font-size: 1.2em; }
 .recommendations li { font-weight: 600; margin: 4px 0; }
 .recommendations .applies { font-weight: 400; color: #555; }
+.same-result { font-style: italic; color: #333; }
 table { border-collapse: collapse; }
 .summary { width: 100%; } .summary th, .summary td, .details th, .details td, .conflict th,
 .conflict td { border-bottom: 1px solid #dde1e7; padding: 4px 8px; text-align: left;
@@ -535,9 +572,14 @@ std::string RenderHtmlReport(std::string_view report_json) {
     body += Missing(
         "This is not a version-1 ccert report (\"ccert_report\": 1); showing what "
         "is recognised.");
-  body += Banner(report, analyses);
-  body += SummaryTable(report, analyses);
-  for (const AnalysisView& a : analyses) body += AnalysisSection(a);
+  const std::vector<AnalysisGroup> grouping =
+      internal::GroupAnalyses(internal::Array(report, "analyses"));
+  std::vector<GroupView> groups;
+  for (const AnalysisGroup& g : grouping)
+    groups.push_back({&g, &analyses[g.first], g.size() > 1 ? g.label : analyses[g.first].name});
+  body += Banner(report, analyses, groups);
+  body += SummaryTable(report, analyses, groups);
+  for (const GroupView& g : groups) body += AnalysisSection(g);
   const std::string title = "ccert " + Html(Text(report, "case"), "report") + ": " +
                             Html(Text(report, "verdict"), "no verdict");
   const bool any_coupled = std::any_of(analyses.begin(), analyses.end(),

@@ -193,8 +193,70 @@ TEST(HtmlReport, OpensWithTheVerdictBannerThenTheSummaryThenEachAnalysis) {
   // The shared advice is listed once, for all six joints.
   EXPECT_NE(b.find("replace F_P by F_P&#39; (eq 26-29)"), std::string::npos);
   EXPECT_NE(b.find("(all 6 findings)"), std::string::npos);
-  for (int i = 0; i < 6; ++i)
-    EXPECT_NE(html.find("id=\"analysis-" + std::to_string(i) + "\""), std::string::npos);
+  // Joints with the same result are one section: joint1 and joint2 (one witness), joint3 …
+  // joint6 (another).
+  EXPECT_NE(html.find("<h2>joint_compatibility(joint1, joint2) "), std::string::npos);
+  EXPECT_NE(html.find("id=\"analysis-2\" data-name=\"joint_compatibility(joint3)\""),
+            std::string::npos);
+  EXPECT_NE(html.find("<h2>joint_compatibility(joint3 … joint6: 4 joints) "), std::string::npos);
+  for (int i : {1, 3, 4, 5})
+    EXPECT_EQ(html.find("id=\"analysis-" + std::to_string(i) + "\""), std::string::npos);
+}
+
+TEST(HtmlReport, SixJointsWithTheSameProblemAreOneRowAndOneSection) {
+  const std::string html = RenderHtmlReport(FormatJsonReport(testing::SameProblemOnJoints(6)));
+  EXPECT_EQ(testing::Count(html, "<section class=\"analysis"), 1u);
+  const std::string section =
+      Element(html, "<section class=\"analysis tone-bad\" id=\"analysis-0\"", "</section>");
+  EXPECT_NE(section.find("data-group-size=\"6\""), std::string::npos) << section;
+  EXPECT_NE(section.find("<h2>joint_compatibility(j0 … j5: 6 joints) "), std::string::npos)
+      << section;
+  EXPECT_NE(section.find("<p class=\"same-result\">The same result for each; details for "
+                         "j0.</p>"),
+            std::string::npos)
+      << section;
+  // One phase plane and one set of time series, of the first joint.
+  EXPECT_EQ(testing::Count(html, "<svg class=\"phase-plane\""), 1u);
+  EXPECT_FALSE(PhasePlaneOf(html, "j0").empty());
+  EXPECT_EQ(testing::Count(html, "data-series=\"q\""), 1u);
+  // One row in the summary, one link and one recommendation in the banner.
+  const std::string table = Element(html, "<table id=\"summary-table\"", "</table>");
+  EXPECT_EQ(testing::Count(table, "<tr class="), 1u) << table;
+  EXPECT_NE(table.find(">joint_compatibility(j0 … j5: 6 joints)</a>"), std::string::npos) << table;
+  const std::string b = Element(html, "<header id=\"verdict-banner\"", "</header>");
+  EXPECT_NE(b.find("Not certified: 6 of 6 analyses \xE2\x80\x94 <a href=\"#analysis-0\">"
+                   "joint_compatibility(j0 … j5: 6 joints)</a> (incompatible)</p>"),
+            std::string::npos)
+      << b;
+  EXPECT_NE(b.find("<li>replace F_P by F_P&#39; (eq 26-29) <span class=\"applies\">("
+                   "joint_compatibility(j0 … j5: 6 joints))</span></li>"),
+            std::string::npos)
+      << b;
+  EXPECT_EQ(testing::Count(html, "replace F_P by F_P&#39;"), 2u);  // the banner and the section
+  EXPECT_EQ(html.find("j1"), std::string::npos);
+}
+
+TEST(HtmlReport, AGroupsAdviceThatNamesItsJointSaysForWhichJointItIsWritten) {
+  analyzer::CheckReport r = testing::SameProblemOnJoints(2);
+  for (analyzer::AnalysisReport& a : r.analyses)
+    a.recommendations = {testing::RenamedJoint("replace F_P(j0) by F_P'(j0)", a.joint->name)};
+  const std::string b =
+      Element(RenderHtmlReport(FormatJsonReport(r)), "<header id=\"verdict-banner\"", "</header>");
+  EXPECT_NE(b.find("<li>replace F_P(j0) by F_P&#39;(j0) <span class=\"applies\">("
+                   "joint_compatibility(j0, j1) as written for j0)</span></li>"),
+            std::string::npos)
+      << b;
+}
+
+TEST(HtmlReport, JointsWithTheSameReasonButOtherNumbersGetASectionEach) {
+  analyzer::CheckReport r = testing::SameProblemOnJoints(3);
+  r.analyses[1].metrics[2].value = 0.57;  // j1 overshoots more
+  const std::string html = RenderHtmlReport(FormatJsonReport(r));
+  EXPECT_EQ(testing::Count(html, "<section class=\"analysis"), 3u);
+  EXPECT_EQ(html.find("same-result\">"), std::string::npos);
+  EXPECT_EQ(html.find("data-group-size"), std::string::npos);
+  for (const char* joint : {"j0", "j1", "j2"}) EXPECT_FALSE(PhasePlaneOf(html, joint).empty());
+  EXPECT_NE(html.find("(all 3 findings)"), std::string::npos);
 }
 
 TEST(HtmlReport, ACertifiedBannerSaysWhatTheVerdictDoesNotCover) {
