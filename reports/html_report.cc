@@ -419,6 +419,8 @@ std::string Plots(const AnalysisView& a, std::vector<std::string>* notes) {
                Html(fig->caption) + "</figcaption></figure>";
     if (a.series) {
       plots += "<h3>Witness over time</h3>" + internal::WitnessOverTime(a, notes);
+      if (const std::string zoom = internal::ZoomBeforeEmpty(a); !zoom.empty())
+        plots += "<h3>The last steps before the empty set</h3>" + zoom;
     } else if (a.witness != nullptr) {
       notes->push_back("The witness has no states: no time series.");
     }
@@ -532,6 +534,9 @@ svg .series-line { fill: none; stroke: #1f3a93; stroke-width: 1.6; }
 svg .admissible-band { fill: #2e9e4f; fill-opacity: 0.3; stroke: #2e9e4f; stroke-width: 0.8; }
 svg .empty-interval line { stroke: #b00020; stroke-width: 2.5; }
 svg .empty-interval circle { fill: #b00020; }
+svg .bound-lower { fill: none; stroke: #2e7d32; stroke-width: 1.8; }
+svg .bound-upper { fill: none; stroke: #6a1b9a; stroke-width: 1.8; stroke-dasharray: 6 3; }
+svg .empty-line { stroke: #b00020; stroke-width: 1; stroke-dasharray: 2 3; }
 footer { margin-top: 40px; color: #666; font-size: 0.85em; }
 )css";
 

@@ -1,7 +1,9 @@
 // The HTML report: one self-contained page (inline CSS and SVG, no script, no network) that
 // shows the verdict with what it does not cover (the analyses not checked), each analysis'
 // conflicting constraints and recommendations and, per joint analysis, the phase plane and the
-// witness over time. It reads the canonical report.json text only, never analyzer structures,
+// witness over time (and, for a long witness, its last steps before the empty set).
+// Consecutive joints with the same result are shown once (reports/internal/analysis_groups.h).
+// It reads the canonical report.json text only, never analyzer structures,
 // so any stored report renders. Standard library only here; nlohmann-json stays in the .cc.
 #pragma once
 

@@ -120,7 +120,112 @@ std::string SeriesSvg(const AnalysisView& a, const SeriesSpec& s,
   return svg + "</svg>";
 }
 
+// The first state where the admissible interval is empty (L > U), or nullopt.
+std::optional<size_t> FirstEmptyState(const WitnessData& w) {
+  for (size_t k = 0; k < w.lower.size() && k < w.upper.size(); ++k)
+    if (w.lower[k] > w.upper[k]) return k;
+  return std::nullopt;
+}
+
+// L, U and u over the last kZoomSteps steps before the first empty state `empty`: the interval
+// closing on the control. Far bounds are clipped as in SeriesExtent.
+std::string ZoomSvg(const AnalysisView& a, size_t empty, double dt, const std::string& x_label) {
+  const WitnessData& w = *a.series;
+  const size_t first = empty > kZoomSteps ? empty - kZoomSteps : 0;
+  std::vector<double> t, lower, upper, t_u, u;
+  for (size_t k = first; k <= empty; ++k) {
+    t.push_back(static_cast<double>(k) * dt);
+    lower.push_back(w.lower[k]);
+    upper.push_back(w.upper[k]);
+    if (k < empty && k < w.u.size()) {
+      t_u.push_back(static_cast<double>(k) * dt);
+      u.push_back(w.u[k]);
+    }
+  }
+  Range x, base;
+  for (double v : t) x.Include(v);
+  for (double v : u) base.Include(v);
+  base.Include(lower.back());
+  base.Include(upper.back());
+  if (x.empty || base.empty) return "";
+  Range y = base;
+  const double span = std::max(base.hi - base.lo, 1e-9);
+  for (const std::vector<double>* b : {&lower, &upper})
+    for (double v : *b)
+      if (v > base.lo - span && v < base.hi + span) y.Include(v);
+  x.Pad(0.02);
+  y.Pad(0.08);
+  constexpr double kWidth = 760, kLeft = 70, kTop = 14, kPlotW = 670, kPlotH = 200;
+  const PlotArea p(kLeft, kTop, kPlotW, kPlotH, x, y);
+  const std::string id = "zoom-" + std::to_string(a.index);
+  std::vector<size_t> all(t.size()), all_u(t_u.size());
+  for (size_t k = 0; k < all.size(); ++k) all[k] = k;
+  for (size_t k = 0; k < all_u.size(); ++k) all_u[k] = k;
+  std::vector<LegendEntry> legend;
+  std::string body;
+  if (const std::string d = p.BandPath(t, lower, upper, all); !d.empty()) {
+    body += "<path class=\"admissible-band\" d=\"" + d + "\"/>";
+    legend.push_back({"admissible-band", RectSwatch("admissible-band"), "admissible [L, U]"});
+  }
+  body += "<path class=\"bound-lower\" d=\"" + p.PathData(t, lower, all) + "\"/>";
+  legend.push_back({"bound-lower", LineSwatch("bound-lower"), "lower bound L"});
+  body += "<path class=\"bound-upper\" d=\"" + p.PathData(t, upper, all) + "\"/>";
+  legend.push_back({"bound-upper", LineSwatch("bound-upper"), "upper bound U"});
+  if (const std::string d = p.PathData(t_u, u, all_u); !d.empty()) {
+    body += "<path class=\"series-line\" d=\"" + d + "\"/>";
+    legend.push_back({"series-line", LineSwatch("series-line"), "control u"});
+  }
+  body += p.VerticalLine("empty-line", t.back());
+  const auto y_in_area = [&](double v) {
+    return Coord(std::clamp(p.Y(v), p.top(), p.top() + p.height()));
+  };
+  const std::string xs = Coord(p.X(t.back()));
+  const std::string marker = "<g class=\"empty-interval\" data-step=\"" + std::to_string(empty) +
+                             "\"><line x1=\"" + xs + "\" y1=\"" + y_in_area(upper.back()) +
+                             "\" x2=\"" + xs + "\" y2=\"" + y_in_area(lower.back()) +
+                             "\"/><circle cx=\"" + xs + "\" cy=\"" + y_in_area(lower.back()) +
+                             "\" r=\"5\"/></g>";
+  legend.push_back({"empty-interval",
+                    "<g class=\"empty-interval\"><line x1=\"12\" y1=\"0\" x2=\"12\" y2=\"14\"/>"
+                    "<circle cx=\"12\" cy=\"3\" r=\"3\"/></g>",
+                    "empty: L &gt; U at step " + std::to_string(empty)});
+  const double legend_top = kTop + kPlotH + 48;
+  const double height = legend_top + LegendRows(legend.size(), 3) * 20.0 + 6;
+  std::string svg = "<svg class=\"time-series zoom-before-empty\" id=\"" + id +
+                    "\" data-series=\"zoom\" data-joint=\"" + Html(a.joint_name, "") +
+                    "\" data-first-step=\"" + std::to_string(first) + "\" data-empty-step=\"" +
+                    std::to_string(empty) + "\" viewBox=\"0 0 " + Coord(kWidth) + " " +
+                    Coord(height) + "\" role=\"img\"><title>The admissible interval closing on " +
+                    "the control before it is empty</title><defs>" + p.ClipPath("clip-" + id) +
+                    "</defs>";
+  svg += p.Axes(x_label, "L, U, u [rad/s]");
+  svg += "<g clip-path=\"url(#clip-" + id + ")\">" + body + "</g>" + marker;
+  svg += Legend(legend, kLeft, legend_top, 3, 220);
+  return svg + "</svg>";
+}
+
 }  // namespace
+
+std::string ZoomBeforeEmpty(const AnalysisView& a) {
+  if (!a.series) return "";
+  const std::optional<size_t> empty = FirstEmptyState(*a.series);
+  // A short witness is already shown whole by the u plot.
+  if (!empty || *empty <= kZoomSteps) return "";
+  const bool has_dt = a.dt && *a.dt > 0;
+  const double dt = has_dt ? *a.dt : 1.0;
+  const std::string svg = ZoomSvg(a, *empty, dt, has_dt ? "t = step \xC3\x97 dt [s]" : "step");
+  if (svg.empty()) return "";
+  const auto at = [&](size_t k) {
+    return has_dt ? "t = " + Significant(static_cast<double>(k) * dt, kCaptionDigits) + " s"
+                  : "step " + std::to_string(k);
+  };
+  return "<figure class=\"plot zoom\">" + svg + "<figcaption>The last " +
+         std::to_string(kZoomSteps) + " steps before the admissible set is empty (steps " +
+         std::to_string(*empty - kZoomSteps) + " to " + std::to_string(*empty) + ", " +
+         at(*empty - kZoomSteps) + " to " + at(*empty) +
+         "): the lower bound L and the upper bound U on u close in on the control until L &gt; "
+         "U and no control satisfies every constraint.</figcaption></figure>";
+}
 
 std::string WitnessOverTime(const AnalysisView& a, std::vector<std::string>* notes) {
   if (!a.series) return "";

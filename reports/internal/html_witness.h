@@ -3,12 +3,22 @@
 // state. Reads report.json through AnalysisView only.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include "reports/internal/html_analysis.h"
 
 namespace ccert::reports::internal {
+
+/// Steps shown before the admissible set becomes empty by ZoomBeforeEmpty.
+constexpr size_t kZoomSteps = 50;
+
+/// The admissible bounds L, U and the control u of `a`'s witness over the last kZoomSteps
+/// steps before its first state with L > U, against step × dt, with a caption; "" when the
+/// witness has no such state or it comes within kZoomSteps steps (the u plot of
+/// WitnessOverTime shows it whole then).
+std::string ZoomBeforeEmpty(const AnalysisView& a);
 
 /// The grid of the four time series of `a`'s witness with their caption; "" when `a` has no
 /// witness states. Appends to `notes` (plain text) what the report lacks for them.

@@ -364,6 +364,32 @@ TEST(HtmlReport, PlotsTheWitnessOverTimeAgainstItsLimitsAndAdmissibleInterval) {
   EXPECT_NE(u.find("(1 state)"), std::string::npos);
 }
 
+TEST(HtmlReport, ZoomsOnTheLastStepsBeforeTheAdmissibleSetIsEmpty) {
+  const std::string section = Element(
+      FixtureHtml(), "<section class=\"analysis tone-bad\" id=\"analysis-0\"", "</section>");
+  const std::string zoom =
+      Element(section, "<svg class=\"time-series zoom-before-empty\"", "</svg>");
+  ASSERT_FALSE(zoom.empty()) << section.substr(0, 2000);
+  EXPECT_NE(zoom.find("data-joint=\"joint1\" data-first-step=\"472\" data-empty-step=\"522\""),
+            std::string::npos)
+      << zoom.substr(0, 400);
+  // L and U at the 51 states 472 … 522, u at the 50 steps between them.
+  EXPECT_EQ(testing::Count(Attribute(TagWith(zoom, "class=\"bound-lower\""), "d"), " L"), 50u);
+  EXPECT_EQ(testing::Count(Attribute(TagWith(zoom, "class=\"bound-upper\""), "d"), " L"), 50u);
+  EXPECT_EQ(testing::Count(Attribute(TagWith(zoom, "class=\"series-line\""), "d"), " L"), 49u);
+  for (const char* part :
+       {"class=\"admissible-band\"", "class=\"empty-line\"",
+        "<g class=\"empty-interval\" data-step=\"522\">", "lower bound L", "upper bound U",
+        "control u", "empty: L &gt; U at step 522", "t = step \xC3\x97 dt [s]"})
+    EXPECT_NE(zoom.find(part), std::string::npos) << part;
+  EXPECT_NE(section.find("<h3>The last steps before the empty set</h3>"), std::string::npos);
+  EXPECT_NE(section.find("<figcaption>The last 50 steps before the admissible set is empty (steps "
+                         "472 to 522, t = 0.944 s to t = 1.044 s)"),
+            std::string::npos);
+  // A witness of 4 steps is shown whole by the u plot: no zoom.
+  EXPECT_EQ(RenderHtmlReport(JointReport().dump()).find("zoom-before-empty"), std::string::npos);
+}
+
 TEST(HtmlReport, EscapesEveryStringFromTheReport) {
   json r = JointReport();
   r["case"] = "<script>alert(1)</script>";
