@@ -112,26 +112,27 @@ struct GroupView {
 };
 
 // "What to change": each recommendation of the findings once, with where it applies (the same
-// advice often applies to every joint). A group of joints with the same result gives its
-// advice once, as written for its first joint.
+// advice often applies to every joint). Advice that differs only by the joint it names (a group
+// of joints with the same result, or joints apart by their numbers) is one entry, as written
+// for the first of them.
 std::string WhatToChange(const std::vector<GroupView>& findings, size_t finding_analyses) {
   struct Advice {
-    std::string text;
+    std::string text, key;  // as written for `subject`; with `subject` taken out
+    std::string subject;
     std::vector<std::string> where;
     size_t analyses = 0;
   };
   std::vector<Advice> advice;
   for (const GroupView& g : findings) {
+    const std::string& subject = g.group->subject;
     for (const std::string& r : Texts(*g.first->node, "recommendations")) {
-      std::string where = Html(g.name);
-      if (g.group->size() > 1 && analyzer::WithoutSubject(r, g.group->subject) != r)
-        where += " as written for " + Html(g.group->subject);
+      const std::string key = analyzer::WithoutSubject(r, subject);
       auto it = std::find_if(advice.begin(), advice.end(),
-                             [&](const Advice& entry) { return entry.text == r; });
+                             [&](const Advice& entry) { return entry.key == key; });
       if (it == advice.end()) {
-        advice.push_back({r, {where}, g.group->size()});
+        advice.push_back({r, key, key == r ? "" : subject, {Html(g.name)}, g.group->size()});
       } else {
-        it->where.push_back(where);
+        it->where.push_back(Html(g.name));
         it->analyses += g.group->size();
       }
     }
@@ -147,6 +148,7 @@ std::string WhatToChange(const std::vector<GroupView>& findings, size_t finding_
     } else {
       for (size_t i = 0; i < a.where.size(); ++i) s += std::string(i == 0 ? "" : ", ") + a.where[i];
     }
+    if (!a.subject.empty() && a.analyses > 1) s += "; as written for " + Html(a.subject);
     s += ")</span></li>";
   }
   return s + "</ol></div>";

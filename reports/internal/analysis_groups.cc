@@ -9,6 +9,24 @@
 namespace ccert::reports::internal {
 namespace {
 
+// `j` with the subject taken out of every string and key; numbers stay as they are (a joint
+// named "1" must not make the number 1 equal to another joint's 2).
+Json WithoutSubject(const Json& j, const std::string& subject) {
+  if (j.is_string()) return analyzer::WithoutSubject(j.get<std::string>(), subject);
+  if (j.is_array()) {
+    Json out = Json::array();
+    for (const Json& e : j) out.push_back(WithoutSubject(e, subject));
+    return out;
+  }
+  if (j.is_object()) {
+    Json out = Json::object();
+    for (const auto& [key, value] : j.items())
+      out[analyzer::WithoutSubject(key, subject)] = WithoutSubject(value, subject);
+    return out;
+  }
+  return j;
+}
+
 // The grouping key of one analysis: the shared result key, then everything else the pages
 // show, with the subject taken out; empty (never grouped) without a subject.
 std::string PageKey(const Json& a) {
@@ -24,7 +42,7 @@ std::string PageKey(const Json& a) {
   Json shown = a;
   shown.erase("name");
   shown.erase("wall_time_s");  // how long it took is not a result
-  return key + "|" + analyzer::WithoutSubject(shown.dump(), subject);
+  return key + "|" + WithoutSubject(shown, subject).dump();
 }
 
 }  // namespace

@@ -236,16 +236,24 @@ TEST(HtmlReport, SixJointsWithTheSameProblemAreOneRowAndOneSection) {
   EXPECT_EQ(html.find("j1"), std::string::npos);
 }
 
-TEST(HtmlReport, AGroupsAdviceThatNamesItsJointSaysForWhichJointItIsWritten) {
-  analyzer::CheckReport r = testing::SameProblemOnJoints(2);
+TEST(HtmlReport, AdviceThatDiffersOnlyByItsJointIsListedOnceAsWrittenForTheFirst) {
+  analyzer::CheckReport r = testing::SameProblemOnJoints(3);
   for (analyzer::AnalysisReport& a : r.analyses)
     a.recommendations = {testing::RenamedJoint("replace F_P(j0) by F_P'(j0)", a.joint->name)};
-  const std::string b =
+  std::string b =
       Element(RenderHtmlReport(FormatJsonReport(r)), "<header id=\"verdict-banner\"", "</header>");
   EXPECT_NE(b.find("<li>replace F_P(j0) by F_P&#39;(j0) <span class=\"applies\">("
-                   "joint_compatibility(j0, j1) as written for j0)</span></li>"),
+                   "joint_compatibility(j0, j1, j2); as written for j0)</span></li>"),
             std::string::npos)
       << b;
+  // j1 apart by its numbers: three sections, still one piece of advice.
+  r.analyses[1].metrics[2].value = 0.57;
+  b = Element(RenderHtmlReport(FormatJsonReport(r)), "<header id=\"verdict-banner\"", "</header>");
+  EXPECT_NE(b.find("<li>replace F_P(j0) by F_P&#39;(j0) <span class=\"applies\">(all 3 "
+                   "findings; as written for j0)</span></li>"),
+            std::string::npos)
+      << b;
+  EXPECT_EQ(testing::Count(b, "replace F_P("), 1u) << b;
 }
 
 TEST(HtmlReport, JointsWithTheSameReasonButOtherNumbersGetASectionEach) {

@@ -203,6 +203,21 @@ TEST(MarkdownReport, JointsWithTheSameReasonButOtherNumbersAreShownEach) {
   EXPECT_EQ(RenderMarkdownReport(FormatJsonReport(r)).find("the same result"), std::string::npos);
 }
 
+TEST(MarkdownReport, AJointNamedLikeANumberDoesNotMakeNumbersEqual) {
+  // Joint "1" with x = 1 and joint "2" with x = 2: their names are taken out of the texts,
+  // never out of the numbers.
+  const std::string md = RenderMarkdownReport(
+      R"j({"ccert_report": 1, "verdict": "incompatible", "analyses": [)j"
+      R"j({"kind": "joint_compatibility", "name": "joint_compatibility(1)", "verdict": )j"
+      R"j("incompatible", "evidence": "falsified", "reason": "joint 1 cannot stop", )j"
+      R"j("metrics": {"x": 1}},)j"
+      R"j({"kind": "joint_compatibility", "name": "joint_compatibility(2)", "verdict": )j"
+      R"j("incompatible", "evidence": "falsified", "reason": "joint 2 cannot stop", )j"
+      R"j("metrics": {"x": 2}}]})j");
+  EXPECT_EQ(md.find("the same result"), std::string::npos) << md;
+  EXPECT_NE(md.find("`x` = 2"), std::string::npos) << md;
+}
+
 TEST(MarkdownReport, OnlyConsecutiveJointsWithTheSameResultAreGrouped) {
   analyzer::CheckReport r = testing::SameProblemOnJoints(4);
   r.analyses[2].reason = "another reason";
