@@ -224,7 +224,11 @@ std::string MotionInWords(const reachability::JointWitness& w, double qdd_min, d
     const double v0 = w.states[k][1], v1 = w.controls[k];
     const double a = (v1 - v0) / dt;
     const double scale = std::max(std::fabs(qdd_min), std::fabs(qdd_max));
-    if (std::fabs(a) <= 1e-9 * scale) return kHold;
+    // A step whose change of speed is below the nine digits printed (the witness keeps its
+    // controls a hair inside [L, U]) is told as holding, not as a phase of its own.
+    if (std::fabs(a) <= 1e-9 * scale ||
+        std::fabs(v1 - v0) <= 1e-9 * std::max({1.0, std::fabs(v0), std::fabs(v1)}))
+      return kHold;
     const bool speeding = std::fabs(v1) > std::fabs(v0);
     const bool full = a > 0 ? a >= qdd_max * (1 - 1e-6) : a <= qdd_min * (1 - 1e-6);
     if (speeding) return full ? kFullAccel : kSpeedUp;

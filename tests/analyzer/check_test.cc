@@ -144,6 +144,8 @@ TEST(Check, TheWitnessIsToldAsAMotionInSeconds) {
   EXPECT_NE(reason.find("): the joint speeds up at its full acceleration for 0.75 s to 1.5 rad/s"),
             std::string::npos)
       << reason;
+  // The last hair of speed (controls sit 1e-12 inside [L, U]) is not a phase of its own.
+  EXPECT_NE(reason.find("to 1.5 rad/s, then holds 1.5 rad/s for "), std::string::npos) << reason;
   EXPECT_NE(reason.find(" rad/s, where F_A(j0, lower)"), std::string::npos) << reason;
   EXPECT_NE(reason.find("it is at q = "), std::string::npos) << reason;
 }
