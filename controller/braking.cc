@@ -58,25 +58,7 @@ double BrakingProfile::Acceleration(int j, int i) const {
 }
 
 std::vector<double> LeverArms(const model::CollisionScene& scene, int link) {
-  const model::RobotModel& robot = scene.robot();
-  std::vector<double> arms(static_cast<size_t>(robot.num_dofs()), 0.0);
-  double reach = scene.LinkBoundingRadius(link);  // bounds |p − o| for the joints below here
-  int current = link;
-  while (true) {
-    const int j = robot.links()[static_cast<size_t>(current)].parent_joint;
-    if (j < 0) break;
-    const model::Joint& joint = robot.joints()[static_cast<size_t>(j)];
-    const int dof = robot.dof_of_joint()[static_cast<size_t>(j)];
-    const bool prismatic = joint.type == model::JointType::kPrismatic;
-    if (dof >= 0) arms[static_cast<size_t>(dof)] = prismatic ? 1.0 : reach;
-    reach += joint.origin.translation().norm();
-    if (prismatic) {
-      reach += dof >= 0 ? std::max(std::abs(joint.limits.lower), std::abs(joint.limits.upper))
-                        : std::abs(robot.locked_positions()[static_cast<size_t>(j)]);
-    }
-    current = joint.parent_link;
-  }
-  return arms;
+  return model::LinkLeverArms(scene, link);
 }
 
 double PeriodPathLength(double v0, double v1, double dt, constraints::ExecutionModel execution) {

@@ -58,14 +58,10 @@ class BrakingProfile {
   bool ramp_ = false;
 };
 
-/// Lever arms of link `link` of `scene`: for each active joint (dof) j, a bound R_j on how
-/// fast any point of the link's collision geometry moves per unit of q̇_j, over every
-/// configuration within the joint limits: |ṗ| ≤ Σ_j R_j |q̇_j|. For a revolute joint,
-/// R_j = the link's bounding radius + the norms of the joint-origin offsets from joint j down
-/// to the link (every point of the link is within that distance of joint j's axis, whatever
-/// the angles); for a prismatic joint R_j = 1; prismatic joints between j and the link add
-/// max(|q_min|, |q_max|) of their limits (+∞ when unlimited). 0 for joints that do not move
-/// the link. The argument of model::CheckMotion, with ranges from the limits.
+/// Lever arms of link `link` of `scene` (model::LinkLeverArms, which documents the bound):
+/// for each active joint j, R_j with |ṗ| ≤ Σ_j R_j |q̇_j| for every point p of the link's
+/// collision geometry, over every configuration within the joint limits. The argument of
+/// model::CheckMotion, with ranges from the limits.
 std::vector<double> LeverArms(const model::CollisionScene& scene, int link);
 
 /// Path length of one joint over one period from velocity v0 to v1 [rad]: exact and

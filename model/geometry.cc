@@ -25,6 +25,7 @@ struct ElementGeometry {
   Isometry3d origin = Isometry3d::Identity();
   double shape_radius = 0.0;  // ball around the element frame origin containing the shape
   std::shared_ptr<fcl::CollisionGeometryd> fcl;
+  std::vector<Shape> hulls;  // shapes containing `shape` (same frame), see HullShapes
 };
 
 struct ObstacleGeometry {
@@ -34,6 +35,7 @@ struct ObstacleGeometry {
   Eigen::AlignedBox3d box;                        // world bounding box (unused for half-spaces)
   Vector3d half_space_normal = Vector3d::Zero();  // world, for half-spaces
   double half_space_offset = 0.0;
+  std::vector<Shape> hulls;  // shapes containing `shape` (same pose), see HullShapes
 };
 
 struct CollisionScene::Impl {
@@ -166,6 +168,25 @@ double ShapeRadius(const Shape& shape) {
   return std::numeric_limits<double>::infinity();
 }
 
+// Shapes that contain `shape` in its own frame and have closed-form distances to more kinds:
+// a cylinder (radius r, length L, axis z) lies inside the capsule of radius r around its axis
+// segment of length L and inside the box 2r × 2r × L. None for the other kinds.
+std::vector<Shape> HullShapes(const Shape& shape) {
+  std::vector<Shape> hulls;
+  if (shape.kind == ShapeKind::kCylinder) {
+    Shape capsule;
+    capsule.kind = ShapeKind::kCapsule;
+    capsule.radius = shape.radius;
+    capsule.length = shape.length;
+    hulls.push_back(capsule);
+    Shape box;
+    box.kind = ShapeKind::kBox;
+    box.size = Vector3d(2.0 * shape.radius, 2.0 * shape.radius, shape.length);
+    hulls.push_back(box);
+  }
+  return hulls;
+}
+
 fcl::Transform3d ToFcl(const Isometry3d& pose) {
   fcl::Transform3d t = fcl::Transform3d::Identity();
   t.linear() = pose.linear();
@@ -180,6 +201,28 @@ double BallLowerBound(const ObstacleGeometry& o, const Vector3d& centre, double 
   const Vector3d outside =
       (o.box.min() - centre).cwiseMax(centre - o.box.max()).cwiseMax(Vector3d::Zero());
   return outside.norm() - radius;
+}
+
+// A lower bound on the distance between element `element` at `pose` and `obstacle` whose
+// pair has no closed form, from closed forms between shapes containing them (HullShapes):
+// every point of the element lies in its hull and every point of the obstacle in its hull,
+// so the distance between the hulls is at most theirs. The largest such bound, less 1e-10 m
+// against the rounding of the closed forms; −∞ when no hull pair has a closed form.
+double HullLowerBound(const ElementGeometry& element, const Isometry3d& pose,
+                      const ObstacleGeometry& obstacle) {
+  double bound = -std::numeric_limits<double>::infinity();
+  auto try_pair = [&](const Shape& a, const Shape& b) {
+    if (!internal::HasAnalyticDistance(a.kind, b.kind)) return;
+    RawDistance raw;
+    if (internal::AnalyticDistance(a, pose, b, obstacle.pose, &raw) && std::isfinite(raw.distance))
+      bound = std::max(bound, raw.distance - 1e-10);
+  };
+  for (const Shape& b : obstacle.hulls) try_pair(element.shape, b);
+  for (const Shape& a : element.hulls) {
+    try_pair(a, obstacle.shape);
+    for (const Shape& b : obstacle.hulls) try_pair(a, b);
+  }
+  return bound;
 }
 
 // Exact (analytic or FCL) signed distance between element `e` at `pose` and obstacle `o`.
@@ -201,10 +244,12 @@ DistanceMethod ElementDistance(const CollisionScene::Impl& scene, GeometryWorksp
 }
 
 // Distance of one pair with link poses from `kinematics`; culls when every element's lower
-// bound exceeds `cull`.
+// bound exceeds `cull`. With `hull_bounds`, an element whose ball bound does not exceed
+// `cull` and whose distance would take FCL gets the tighter HullLowerBound for that test (the
+// exact distance computed, when it is, is the same).
 void PairDistanceAt(const CollisionScene::Impl& scene, const KinematicsWorkspace& kinematics,
                     GeometryWorkspace::Impl* ws, const LinkObstaclePair& pair, double cull,
-                    PairDistance* out) {
+                    PairDistance* out, bool hull_bounds = false) {
   const Isometry3d& link_pose = kinematics.link_poses()[static_cast<size_t>(pair.link)];
   const std::vector<int>& elements = scene.link_elements[static_cast<size_t>(pair.link)];
   const ObstacleGeometry& obstacle = scene.obstacle_geometry[static_cast<size_t>(pair.obstacle)];
@@ -218,7 +263,11 @@ void PairDistanceAt(const CollisionScene::Impl& scene, const KinematicsWorkspace
     const Vector3d centre = link_pose * element.origin.translation();
     const double bound = BallLowerBound(obstacle, centre, element.shape_radius);
     if (k < kMaxStack) bounds_stack[k] = bound;
-    min_bound = std::min(min_bound, bound);
+    double cull_bound = bound;
+    if (hull_bounds && !(bound > cull) &&
+        !internal::HasAnalyticDistance(element.shape.kind, obstacle.shape.kind))
+      cull_bound = std::max(bound, HullLowerBound(element, link_pose * element.origin, obstacle));
+    min_bound = std::min(min_bound, cull_bound);
   }
   if (min_bound > cull) {
     *out = PairDistance{};
@@ -292,6 +341,7 @@ LoadResult<CollisionScene> CollisionScene::Create(const RobotModel& robot,
                            &diagnostics))
         continue;
       geometry.shape_radius = ShapeRadius(geometry.shape);
+      geometry.hulls = HullShapes(geometry.shape);
       impl->link_radius[l] = std::max(impl->link_radius[l],
                                       element.origin.translation().norm() + geometry.shape_radius);
       impl->link_elements[l].push_back(static_cast<int>(impl->elements.size()));
@@ -340,6 +390,7 @@ LoadResult<CollisionScene> CollisionScene::Create(const RobotModel& robot,
   for (size_t o = 0; o < obstacles.size(); ++o) {
     ObstacleGeometry& geometry = impl->obstacle_geometry[o];
     geometry.fcl = internal::MakeFclGeometry(geometry.shape);
+    geometry.hulls = HullShapes(geometry.shape);
     if (geometry.shape.kind == ShapeKind::kHalfSpace) {
       geometry.half_space_normal = geometry.pose.linear() * geometry.shape.normal;
       geometry.half_space_offset =
@@ -438,11 +489,13 @@ GeometryWorkspace& GeometryWorkspace::operator=(GeometryWorkspace&&) noexcept = 
 DistanceResult::DistanceResult(const CollisionScene& scene)
     : pairs(static_cast<size_t>(scene.num_pairs())) {}
 
-void ComputeDistances(const CollisionScene& scene, const KinematicsWorkspace& kinematics,
-                      const DistanceRequest& request, GeometryWorkspace* workspace,
-                      DistanceResult* result) {
-  const CollisionScene::Impl& impl = scene.impl();
-  GeometryWorkspace::Impl* ws = CheckScene(impl, kinematics, workspace);
+namespace {
+
+// ComputeDistances with the cull threshold of pair i = cull(i).
+template <typename Cull>
+void DistancesCulledBy(const CollisionScene::Impl& impl, const KinematicsWorkspace& kinematics,
+                       GeometryWorkspace::Impl* ws, const Cull& cull, bool hull_bounds,
+                       DistanceResult* result) {
   if (result == nullptr || result->pairs.size() != impl.pairs.size())
     throw std::invalid_argument("distance result is not sized for the scene");
   result->min_distance = std::numeric_limits<double>::infinity();
@@ -453,7 +506,7 @@ void ComputeDistances(const CollisionScene& scene, const KinematicsWorkspace& ki
     if (impl.static_pair[i]) {
       pair = impl.static_distance[i];
     } else {
-      PairDistanceAt(impl, kinematics, ws, impl.pairs[i], request.cull_distance, &pair);
+      PairDistanceAt(impl, kinematics, ws, impl.pairs[i], cull(i), &pair, hull_bounds);
     }
     if (unusable) continue;
     if (std::isnan(pair.distance)) {
@@ -465,6 +518,66 @@ void ComputeDistances(const CollisionScene& scene, const KinematicsWorkspace& ki
       result->closest_pair = static_cast<int>(i);
     }
   }
+}
+
+}  // namespace
+
+void ComputeDistances(const CollisionScene& scene, const KinematicsWorkspace& kinematics,
+                      const DistanceRequest& request, GeometryWorkspace* workspace,
+                      DistanceResult* result) {
+  const CollisionScene::Impl& impl = scene.impl();
+  GeometryWorkspace::Impl* ws = CheckScene(impl, kinematics, workspace);
+  DistancesCulledBy(
+      impl, kinematics, ws, [&](size_t) { return request.cull_distance; }, false, result);
+}
+
+void ComputeDistancesCulledPerPair(const CollisionScene& scene,
+                                   const KinematicsWorkspace& kinematics,
+                                   std::span<const double> pair_cull_distance,
+                                   GeometryWorkspace* workspace, DistanceResult* result) {
+  const CollisionScene::Impl& impl = scene.impl();
+  GeometryWorkspace::Impl* ws = CheckScene(impl, kinematics, workspace);
+  if (pair_cull_distance.size() != impl.pairs.size())
+    throw std::invalid_argument("one cull distance per pair is needed");
+  DistancesCulledBy(
+      impl, kinematics, ws, [&](size_t i) { return pair_cull_distance[i]; }, true, result);
+}
+
+void ComputePairDistance(const CollisionScene& scene, const KinematicsWorkspace& kinematics,
+                         int pair, GeometryWorkspace* workspace, PairDistance* result) {
+  const CollisionScene::Impl& impl = scene.impl();
+  GeometryWorkspace::Impl* ws = CheckScene(impl, kinematics, workspace);
+  if (pair < 0 || pair >= static_cast<int>(impl.pairs.size()) || result == nullptr)
+    throw std::invalid_argument("ComputePairDistance: pair index out of range or null result");
+  const size_t i = static_cast<size_t>(pair);
+  if (impl.static_pair[i]) {
+    *result = impl.static_distance[i];
+  } else {
+    PairDistanceAt(impl, kinematics, ws, impl.pairs[i], std::numeric_limits<double>::infinity(),
+                   result);
+  }
+}
+
+std::vector<double> LinkLeverArms(const CollisionScene& scene, int link) {
+  const RobotModel& robot = scene.robot();
+  std::vector<double> arms(static_cast<size_t>(robot.num_dofs()), 0.0);
+  double reach = scene.LinkBoundingRadius(link);  // bounds |p − o| for the joints below here
+  int current = link;
+  while (true) {
+    const int j = robot.links()[static_cast<size_t>(current)].parent_joint;
+    if (j < 0) break;
+    const Joint& joint = robot.joints()[static_cast<size_t>(j)];
+    const int dof = robot.dof_of_joint()[static_cast<size_t>(j)];
+    const bool prismatic = joint.type == JointType::kPrismatic;
+    if (dof >= 0) arms[static_cast<size_t>(dof)] = prismatic ? 1.0 : reach;
+    reach += joint.origin.translation().norm();
+    if (prismatic) {
+      reach += dof >= 0 ? std::max(std::abs(joint.limits.lower), std::abs(joint.limits.upper))
+                        : std::abs(robot.locked_positions()[static_cast<size_t>(j)]);
+    }
+    current = joint.parent_link;
+  }
+  return arms;
 }
 
 void ComputeObstacleRows(const CollisionScene& scene, const KinematicsWorkspace& kinematics,

@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -167,6 +168,44 @@ struct DistanceResult {
 void ComputeDistances(const CollisionScene& scene, const KinematicsWorkspace& kinematics,
                       const DistanceRequest& request, GeometryWorkspace* workspace,
                       DistanceResult* result);
+
+/// As ComputeDistances, with one cull threshold per pair: `pair_cull_distance` has
+/// num_pairs() entries in pairs() order, and pair i is culled (kCulled, `distance` a proved
+/// lower bound > pair_cull_distance[i]) when that bound exceeds its threshold; −∞ culls a pair
+/// always (only its lower bound is computed), +∞ never. The bound of each link element is
+/// its bounding ball against the obstacle's bounding box or half-space and, for an element
+/// whose distance would need FCL (a cylinder against a capsule, box or cylinder, …), also the
+/// closed-form distance between shapes containing the two (a cylinder lies in the capsule
+/// around its axis and in its 2r × 2r × L box), less 1e-10 m: no GJK. A positive bound is a
+/// lower bound on the distance (up to rounding, ~1e-16 relative: equal to the distance for a
+/// sphere against a box); a bound ≤ 0 bounds no penetration depth, so thresholds below 0
+/// serve only to skip pairs whose distance is not needed. The pairs computed get exactly
+/// what ComputeDistances without culling gives them. Pairs of links that no active
+/// joint moves keep their exact distance (computed once by Create). Does not allocate.
+/// Throws std::invalid_argument on a threshold count other than num_pairs() and as
+/// ComputeDistances.
+void ComputeDistancesCulledPerPair(const CollisionScene& scene,
+                                   const KinematicsWorkspace& kinematics,
+                                   std::span<const double> pair_cull_distance,
+                                   GeometryWorkspace* workspace, DistanceResult* result);
+
+/// The exact distance of pair `pair` alone at the poses in `kinematics` (what ComputeDistances
+/// without culling writes for that pair, bit for bit): for a caller that culled the pair and
+/// then needs its distance after all. Same accuracy as ComputeDistances. Does not allocate.
+/// Throws std::invalid_argument on a pair index out of range and as ComputeDistances.
+void ComputePairDistance(const CollisionScene& scene, const KinematicsWorkspace& kinematics,
+                         int pair, GeometryWorkspace* workspace, PairDistance* result);
+
+/// Lever arms of link `link` of `scene`: for each active joint (dof) j, a bound R_j on how
+/// fast any point of the link's collision geometry moves per unit of q̇_j, over every
+/// configuration within the joint limits: |ṗ| ≤ Σ_j R_j |q̇_j|. For a revolute joint,
+/// R_j = the link's bounding radius + the norms of the joint-origin offsets from joint j down
+/// to the link (every point of the link is within that distance of joint j's axis, whatever
+/// the angles); for a prismatic joint R_j = 1; prismatic joints between j and the link add
+/// max(|q_min|, |q_max|) of their limits (+∞ when unlimited). 0 for joints that do not move
+/// the link. Sound over-approximation (exact arithmetic; callers inflate against rounding).
+/// Throws std::out_of_range on a bad link index.
+std::vector<double> LinkLeverArms(const CollisionScene& scene, int link);
 
 /// F_O rows (eq 22): row i = n_ABᵀ · J_lin(A) for pair i, J_lin the linear point Jacobian of
 /// the nearest point A rigidly attached to the link, so that along a motion q̇ the distance
