@@ -105,12 +105,14 @@ void RunClosedLoop(benchmark::State& bench, const constraints::Case& c,
   std::vector<double> u(static_cast<size_t>(n), 0.0);
   const int period = static_cast<int>(task.duration() / dt);
   int k = 0;
-  long asb = 0, queries = 0, steps = 0;
+  long asb = 0, queries = 0, steps = 0, culled = 0;
+  const int pairs = c.schema.num_pairs();
   for (auto _ : bench) {
     controller.Step(k * dt, state, u);
     benchmark::DoNotOptimize(u.data());
     asb += controller.info().sent == Behaviour::kAsb;
     queries += controller.info().distance_queries;
+    for (int p = 0; p < pairs; ++p) culled += controller.evaluator().PairCulled(p);
     ++steps;
     for (size_t j = 0; j < static_cast<size_t>(n); ++j) {
       state.qdd[j] = (u[j] - state.qd[j]) / dt;
@@ -127,6 +129,9 @@ void RunClosedLoop(benchmark::State& bench, const constraints::Case& c,
   bench.counters["distance_queries_per_step"] =
       static_cast<double>(queries) / static_cast<double>(steps);
   bench.counters["pairs"] = c.schema.num_pairs();
+  // Pairs whose rows the step left out as implied (their distance not computed), per step.
+  bench.counters["culled_pairs_per_step"] =
+      static_cast<double>(culled) / static_cast<double>(steps);
   bench.counters["rows"] = c.constraints.num_rows();
 }
 

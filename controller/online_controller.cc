@@ -128,8 +128,10 @@ struct OnlineController::Impl {
   std::vector<int> sample_index;        // path index of each sample slot
   std::vector<double> sample_distance;  // slots × pairs
   std::vector<std::pair<int, int>> stack;
-  std::vector<double> scratch;  // joints
-  std::vector<double> decel;    // the braking control q̇_dec
+  std::vector<double> sample_cull;  // per scene pair: cull threshold of the next sample [m]
+  std::vector<char> bound0;         // per schema pair: slot 0 holds a lower bound only
+  std::vector<double> scratch;      // joints
+  std::vector<double> decel;        // the braking control q̇_dec
   int queries = 0;
 
   StepInfo info;
@@ -158,13 +160,26 @@ struct OnlineController::Impl {
     return sweep * (1.0 + 1e-9) + 1e-12;
   }
 
-  // Distances of every schema pair at path index `index` into sample slot `slot`; false when
-  // a distance is NaN or one below e_c.
+  // Slot 0 of pair k becomes its exact distance at the current state.
+  double Exact0(int k) {
+    const size_t kk = static_cast<size_t>(k);
+    sample_distance[kk] = evaluator.ExactDistance(k);
+    bound0[kk] = 0;
+    return sample_distance[kk];
+  }
+  void SetSampleCull(int k, double cull) {
+    if (!options.cull_far_pairs) return;  // every sample exact
+    sample_cull[static_cast<size_t>(scene_pair[static_cast<size_t>(k)])] = cull;
+  }
+
+  // Distances of every schema pair at path index `index` into sample slot `slot`, pairs culled
+  // at their sample_cull threshold (a lower bound above it is stored instead); false when a
+  // distance is NaN or one below e_c.
   bool SampleDistances(const constraints::RobotState& s, const BrakingProfile& p, bool prefix,
-                       int index, int slot, double cull) {
+                       int index, int slot) {
     for (int j = 0; j < n; ++j) q_robot[j] = PathPosition(s, p, prefix, j, index);
     model::ComputeLinkPoses(scene.robot(), q_robot, &kinematics);
-    model::ComputeDistances(scene, kinematics, model::DistanceRequest{cull}, &geometry, &distances);
+    model::ComputeDistancesCulledPerPair(scene, kinematics, sample_cull, &geometry, &distances);
     ++queries;
     sample_index[static_cast<size_t>(slot)] = index;
     const int pairs = static_cast<int>(scene_pair.size());
@@ -203,29 +218,40 @@ struct OnlineController::Impl {
     }
     if (!any_pair_checked) return true;
     const int pairs = static_cast<int>(scene_pair.size());
-    // Slot 0: the current state, from the rows' evaluation.
+    // Slot 0: the current state, from the rows' evaluation. A pair the evaluator culled has
+    // only a lower bound there (bound0). Every test below is monotone in a slot-0 value
+    // (d ≥ e_c, d − Δ ≥ e_c, (d + d_b − Δ)/2 ≥ e_c), so a test the bound passes, the distance
+    // passes too; where the bound fails, the exact distance is computed (ExactDistance, the
+    // value an unculled evaluation has) and the test taken again. Every decision is hence the
+    // one the exact distances give.
     sample_index[0] = 0;
     for (int k = 0; k < pairs; ++k) {
-      const double d = evaluator.distance(k);
-      sample_distance[static_cast<size_t>(k)] = d;
-      if (pair_checked[static_cast<size_t>(k)] && !(d >= clearance)) return false;
+      const size_t kk = static_cast<size_t>(k);
+      double d = evaluator.DistanceLowerBound(k);
+      bound0[kk] = evaluator.PairCulled(k) ? 1 : 0;
+      if (pair_checked[kk] && bound0[kk] && !(d >= clearance)) d = Exact0(k);
+      sample_distance[kk] = d;
+      if (pair_checked[kk] && !(d >= clearance)) return false;
     }
     if (last == 0) return true;  // static: nothing moves
     // d(s) ≥ d_0 − Δ(0, s) ≥ d_0 − Δ(0, last): a pair that clears e_c by the whole sweep from
     // the current state alone needs no sample; when every pair does, none is taken.
-    double cull = 0.0;
     bool all_clear = true;
     for (int k = 0; k < pairs; ++k) {
-      if (!pair_checked[static_cast<size_t>(k)]) continue;
+      const size_t kk = static_cast<size_t>(k);
+      if (!pair_checked[kk]) continue;
       const double sweep = Sweep(s, p, prefix, k, 0, last);
-      cull = std::max(cull, sweep);
-      all_clear = all_clear && sample_distance[static_cast<size_t>(k)] - sweep >= clearance;
+      SetSampleCull(k, clearance + sweep);
+      if (bound0[kk] && !(sample_distance[kk] - sweep >= clearance)) Exact0(k);
+      all_clear = all_clear && sample_distance[kk] - sweep >= clearance;
     }
     if (all_clear) return true;
-    cull += clearance;
     int slots = 1;
     if (queries >= options.max_distance_queries) return false;
-    if (!SampleDistances(s, p, prefix, last, slots, cull)) return false;
+    // Pair k culled at the end (bound > e_c + Δ_k(0, last)) passes every segment test that
+    // involves that sample, since every stored value is ≥ e_c and each segment's Δ_k is at
+    // most Δ_k(0, last): it needs no exact distance there.
+    if (!SampleDistances(s, p, prefix, last, slots)) return false;
     ++slots;
     stack.clear();
     stack.emplace_back(0, 1);
@@ -235,13 +261,14 @@ struct OnlineController::Impl {
       const int ia = sample_index[static_cast<size_t>(sa)];
       const int ib = sample_index[static_cast<size_t>(sb)];
       bool ok = true;
-      double segment_sweep = 0.0;
       for (int k = 0; k < pairs; ++k) {
-        if (!pair_checked[static_cast<size_t>(k)]) continue;
-        const double da = sample_distance[static_cast<size_t>(sa * pairs + k)];
+        const size_t kk = static_cast<size_t>(k);
+        if (!pair_checked[kk]) continue;
         const double db = sample_distance[static_cast<size_t>(sb * pairs + k)];
         const double sweep = Sweep(s, p, prefix, k, ia, ib);
-        segment_sweep = std::max(segment_sweep, sweep);
+        SetSampleCull(k, clearance + sweep);
+        double da = sample_distance[static_cast<size_t>(sa * pairs + k)];
+        if (sa == 0 && bound0[kk] && !((da + db - sweep) / 2.0 >= clearance)) da = Exact0(k);
         ok = ok && (da + db - sweep) / 2.0 >= clearance;
       }
       if (ok) continue;
@@ -249,9 +276,10 @@ struct OnlineController::Impl {
           slots >= static_cast<int>(sample_index.size()))
         return false;
       const int mid = ia + (ib - ia) / 2;
-      // Pairs culled at the midpoint are farther than e_c + the sweep of either half (a proved
-      // lower bound), so both halves pass for them: only the near pairs are computed.
-      if (!SampleDistances(s, p, prefix, mid, slots, clearance + segment_sweep)) return false;
+      // Pair k culled at the midpoint is farther than e_c + Δ_k(ia, ib) ≥ e_c + the sweep of
+      // either half (a proved lower bound), so both halves pass for it: only the near pairs
+      // are computed.
+      if (!SampleDistances(s, p, prefix, mid, slots)) return false;
       stack.emplace_back(slots, sb);
       stack.emplace_back(sa, slots);
       ++slots;
@@ -452,8 +480,9 @@ StepStatus OnlineController::Impl::Step(double t, const constraints::RobotState&
 
 OnlineController::OnlineController(const constraints::Case& loaded,
                                    const constraints::TaskSpec& task, ControllerOptions options) {
-  model::LoadResult<constraints::RobotEvaluator> evaluator =
-      constraints::RobotEvaluator::Create(loaded);
+  model::LoadResult<constraints::RobotEvaluator> evaluator = constraints::RobotEvaluator::Create(
+      loaded, options.cull_far_pairs ? constraints::PairCulling::kImpliedRows
+                                     : constraints::PairCulling::kNone);
   if (!evaluator.ok())
     throw std::runtime_error("OnlineController: " + evaluator.diagnostics.Format());
   std::vector<model::Obstacle> obstacles;
@@ -562,6 +591,9 @@ OnlineController::OnlineController(const constraints::Case& loaded,
   m.decel.assign(n, 0.0);
   const size_t slots = static_cast<size_t>(std::max(options.max_distance_queries, 0) + 2);
   m.sample_index.assign(slots, 0);
+  // Pairs without f_O are never tested along a trajectory: only their bound is sampled.
+  m.sample_cull.assign(scene_pairs.size(), options.cull_far_pairs ? -kInf : kInf);
+  m.bound0.assign(pairs, 0);
   m.sample_distance.assign(slots * pairs, 0.0);
   m.stack.reserve(slots + 2);
 }

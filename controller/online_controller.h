@@ -64,6 +64,11 @@ struct ControllerOptions {
   /// Tolerance on the joint limits of the e-states checked along an ASB trajectory
   /// [rad, rad/s, rad/s²]: the QP's u satisfies F_V, F_A only up to its feasibility tolerance.
   double joint_tolerance = 1e-9;
+  /// Culling of far (link, obstacle) pairs (constraints::PairCulling::kImpliedRows and the
+  /// ASB samples' per-pair thresholds; see the class comment). false computes every distance
+  /// exactly, in the rows and in every ASB sample: the reference the culled step equals
+  /// (tests/controller/pair_culling_test.cc), several times slower among many obstacles.
+  bool cull_far_pairs = true;
 };
 
 /// What one Step did, for logs and the simulator's time series.
@@ -80,10 +85,10 @@ struct StepInfo {
 
 /// The controller of one case and task. Construction validates and allocates; Step never
 /// throws and never allocates in ccert code: with analytic distances only (case 08) it makes
-/// no allocation at all, but FCL allocates inside the distance queries of kFcl pairs (case 07,
-/// whose wheel is a cylinder: ~35 operator new calls per step, measured by
-/// tests/controller/online_controller_test.cc), which ccert cannot avoid without replacing
-/// FCL's GJK for those shape pairs.
+/// no allocation at all, but FCL allocates inside the distance queries of the kFcl pairs it
+/// computes (case 07, whose wheel is a cylinder: ~4 operator new calls per step with the far
+/// pairs culled, ~35 without, measured by tests/controller/online_controller_test.cc), which
+/// ccert cannot avoid without replacing FCL's GJK for those shape pairs.
 ///
 /// ASB-safe e-state (the "instant-safe" test of Algorithms 1 and 2, step 3). A state of an ASB
 /// trajectory is ASB-safe when every e-state check the case declares holds, where f_O is
@@ -116,6 +121,18 @@ struct StepInfo {
 /// the distances: exact for analytic pairs, NOT guaranteed for kFcl pairs (FCL can overestimate,
 /// see model/geometry.h), and Δ is inflated by 1e-9 relative + 1e-12 m against the rounding of the
 /// closed-form positions.
+///
+/// Culling (ControllerOptions::cull_far_pairs, on by default). The rows come from a
+/// RobotEvaluator in PairCulling::kImpliedRows mode: a pair whose bounding-ball lower bound
+/// exceeds its threshold (F_O: the largest approach speed the F_V rows allow, Σ_j R_j q̇_M,j,
+/// times δt; F_C: d_i; f_O: 0) is not computed, and its rows, implied by the F_V rows (F_O) or
+/// inactive (F_C), are left out of the QP, which therefore has the same admissible set and
+/// minimiser. The ASB check reads the bound of such a pair at P_0 and computes its distance
+/// only when the bound fails a test (every test is monotone in it), and each sample culls pair
+/// k at e_c + its own sweep Δ_k of the segment (a culled pair passes every test of that
+/// segment's halves). So the step sends the same control with the same status as with every
+/// distance computed, given distances at least the bounds (FCL's are not guaranteed); a NaN
+/// that FCL would give for a culled pair is not seen.
 ///
 /// First step. Step relies on a checked ASB from the current state. With no such trajectory
 /// (the first step, or a state that is not the one the last step predicted), it checks the
