@@ -3,13 +3,22 @@
 // F_O-like obstacle rows), H = J_TᵀJ_T + εI for a 3-D position task (rank deficient, so ε
 // matters), a desired task velocity that several rows stop. A pool of random e-states is cycled.
 // The same problems through CGAL's exact QP solver give the ratio to the exact solve.
+// Issue 14 asks for the QP solve alone as ratios: after the table, one line gives our solve's
+// CPU time over CGAL's exact solve (Gmpzf and Exact_rational) and over the issue's reference
+// figure for dense active-set solvers of this class (1.1–2.0 µs median for 6 variables × 30
+// rows), from the medians when repeated (--benchmark_repetitions=5).
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Gmpzf.h>
 #include <CGAL/QP_functions.h>
 #include <CGAL/QP_models.h>
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "controller/qp_solver.h"
@@ -124,7 +133,60 @@ void BM_CgalExactQp(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_CgalExactQp, CGAL::Gmpzf)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_CgalExactQp, CGAL::Exact_rational)->Unit(benchmark::kMicrosecond);
 
+// The console output, remembering each benchmark's CPU time per iteration [µs]: the median
+// aggregate when there are repetitions, else the (last) run.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  RatioReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_Color : OO_None) {}
+
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      if (run.error_occurred) continue;
+      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+      if (run.run_type == Run::RT_Aggregate && !median) continue;
+      const std::string name = run.run_name.function_name;
+      if (!median && medians_.count(name)) continue;  // a median already came
+      const double us = run.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
+      (median ? medians_ : times_)[name] = us * 1e6;
+    }
+  }
+
+  // CPU time of `name` [µs], or a negative value when it did not run.
+  double Time(const std::string& name) const {
+    if (auto it = medians_.find(name); it != medians_.end()) return it->second;
+    if (auto it = times_.find(name); it != times_.end()) return it->second;
+    return -1.0;
+  }
+
+ private:
+  std::map<std::string, double> medians_, times_;
+};
+
+void PrintRatios(const RatioReporter& reporter) {
+  const double ours = reporter.Time("BM_QpSolve");
+  if (ours < 0.0) return;
+  std::printf("QP solve alone (%d variables x %d rows), CPU time: ours %.3g us", kJoints, kRows,
+              ours);
+  for (const char* exact :
+       {"BM_CgalExactQp<CGAL::Gmpzf>", "BM_CgalExactQp<CGAL::Exact_rational>"}) {
+    const double t = reporter.Time(exact);
+    if (t > 0.0) std::printf("; ours / %s = %.3g (%.0fx faster)", exact + 3, ours / t, t / ours);
+  }
+  // Issue 14's reference for dense active-set solvers of this class: 1.1–2.0 µs median.
+  std::printf("; ours / reference dense active-set solver (1.1-2.0 us) = %.2f-%.2f\n", ours / 2.0,
+              ours / 1.1);
+}
+
 }  // namespace
 }  // namespace ccert::controller
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  ccert::controller::RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  ccert::controller::PrintRatios(reporter);
+  benchmark::Shutdown();
+  return 0;
+}
