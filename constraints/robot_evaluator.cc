@@ -87,6 +87,8 @@ struct RobotEvaluator::Impl {
   std::vector<double> view_distance;    // what the lowering reads: distance or bound
   std::vector<double> late_distance;    // ExactDistance of a culled pair
   std::vector<char> computed_late;      // late_distance is set (since the last Evaluate)
+  std::vector<double> tight_bound;      // TightLowerBound of a culled pair
+  std::vector<char> computed_tight;     // tight_bound is set (since the last Evaluate)
   model::PairDistance scratch;          // ExactDistance's result
 };
 
@@ -222,6 +224,8 @@ model::LoadResult<RobotEvaluator> RobotEvaluator::Create(const Case& loaded, Pai
     impl->view_distance.assign(pairs, 0.0);
     impl->late_distance.assign(pairs, 0.0);
     impl->computed_late.assign(pairs, 0);
+    impl->tight_bound.assign(pairs, 0.0);
+    impl->computed_tight.assign(pairs, 0);
     impl->culling = true;
   }
   out.value.emplace(RobotEvaluator(std::move(impl)));
@@ -258,6 +262,7 @@ bool RobotEvaluator::Evaluate(const RobotState& state) {
         const bool culled = d.method == model::DistanceMethod::kCulled;
         m.culled[p] = culled ? 1 : 0;
         m.computed_late[p] = 0;
+        m.computed_tight[p] = 0;
         m.lower_bound[p] = d.distance;
         m.view_distance[p] = d.distance;
         m.distance[p] = culled ? std::numeric_limits<double>::quiet_NaN() : d.distance;
@@ -321,6 +326,19 @@ double RobotEvaluator::ExactDistance(int pair) {
     m.computed_late[p] = 1;
   }
   return m.late_distance[p];
+}
+double RobotEvaluator::TightLowerBound(int pair) {
+  Impl& m = *impl_;
+  const size_t p = static_cast<size_t>(pair);
+  if (!m.culled[p]) return m.distance[p];
+  if (m.computed_late[p]) return m.late_distance[p];
+  if (!m.computed_tight[p]) {
+    m.tight_bound[p] = std::max(
+        m.lower_bound[p],
+        model::PairDistanceLowerBound(m.scene, m.kinematics, m.scene_pair[p], &m.geometry));
+    m.computed_tight[p] = 1;
+  }
+  return m.tight_bound[p];
 }
 double RobotEvaluator::CullThreshold(int pair) const {
   return impl_->threshold[static_cast<size_t>(pair)];

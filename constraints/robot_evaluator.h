@@ -105,6 +105,11 @@ class RobotEvaluator {
   /// pair was computed, the culling bound (> CullThreshold) when it was culled. Sound given
   /// the geometry (bounding balls and boxes, no iterative solver).
   double DistanceLowerBound(int pair) const;
+  /// A lower bound on the distance of `pair` at the last Evaluate [m], at least
+  /// DistanceLowerBound and without GJK (model::PairDistanceLowerBound: closed forms where
+  /// they exist, hull bounds elsewhere); the distance when it is known (computed, or by
+  /// ExactDistance since). Remembered until the next Evaluate. Does not allocate.
+  double TightLowerBound(int pair);
   /// The distance of `pair` at the last Evaluate's configuration [m]: distance() when it was
   /// computed, else computed now (exactly what PairCulling::kNone would have given; no J_AB,
   /// rows unchanged, remembered until the next Evaluate). Does not allocate.

@@ -128,10 +128,12 @@ struct OnlineController::Impl {
   std::vector<int> sample_index;        // path index of each sample slot
   std::vector<double> sample_distance;  // slots × pairs
   std::vector<std::pair<int, int>> stack;
-  std::vector<double> sample_cull;  // per scene pair: cull threshold of the next sample [m]
-  std::vector<char> bound0;         // per schema pair: slot 0 holds a lower bound only
-  std::vector<double> scratch;      // joints
-  std::vector<double> decel;        // the braking control q̇_dec
+  std::vector<double> sample_cull;     // per scene pair: cull threshold of the next sample [m]
+  std::vector<char> bound0;            // per schema pair: slot 0 holds a lower bound only (1: the
+                                       // evaluator's, 2: refined)
+  std::vector<double> segment_length;  // joints: path length of the segment [rad]
+  std::vector<double> scratch;         // joints
+  std::vector<double> decel;           // the braking control q̇_dec
   int queries = 0;
 
   StepInfo info;
@@ -149,23 +151,38 @@ struct OnlineController::Impl {
              std::abs(p.Position(j, ib - 1) - p.Position(j, 0));
     return std::abs(PathPosition(s, p, prefix, j, ib) - PathPosition(s, p, prefix, j, ia));
   }
-  double Sweep(const constraints::RobotState& s, const BrakingProfile& p, bool prefix, int pair,
-               int ia, int ib) const {
+  // The path length of every joint between ia and ib into segment_length, for Sweep.
+  void SegmentLengths(const constraints::RobotState& s, const BrakingProfile& p, bool prefix,
+                      int ia, int ib) {
+    for (int j = 0; j < n; ++j)
+      segment_length[static_cast<size_t>(j)] = PathLength(s, p, prefix, j, ia, ib);
+  }
+  // Δ_pair of the segment whose SegmentLengths were taken last.
+  double Sweep(int pair) const {
     double sweep = 0.0;
     const double* r = arms.data() + static_cast<size_t>(pair) * static_cast<size_t>(n);
     for (int j = 0; j < n; ++j) {
       if (r[j] == 0.0) continue;
-      sweep += r[j] * PathLength(s, p, prefix, j, ia, ib);
+      sweep += r[j] * segment_length[static_cast<size_t>(j)];
     }
     return sweep * (1.0 + 1e-9) + 1e-12;
   }
 
-  // Slot 0 of pair k becomes its exact distance at the current state.
-  double Exact0(int k) {
+  // Slot 0 of pair k, holding a lower bound only, gets a better value: first the evaluator's
+  // tight bound (closed forms and hull bounds, no GJK) when it is > 0 and improves on the
+  // stored one, else the exact distance at the current state (then bound0 is cleared).
+  void Refine0(int k) {
     const size_t kk = static_cast<size_t>(k);
+    if (bound0[kk] == 1) {
+      bound0[kk] = 2;
+      const double tight = evaluator.TightLowerBound(k);
+      if (tight > 0.0 && tight > sample_distance[kk]) {
+        sample_distance[kk] = tight;
+        return;
+      }
+    }
     sample_distance[kk] = evaluator.ExactDistance(k);
     bound0[kk] = 0;
-    return sample_distance[kk];
   }
   void SetSampleCull(int k, double cull) {
     if (!options.cull_far_pairs) return;  // every sample exact
@@ -219,30 +236,31 @@ struct OnlineController::Impl {
     if (!any_pair_checked) return true;
     const int pairs = static_cast<int>(scene_pair.size());
     // Slot 0: the current state, from the rows' evaluation. A pair the evaluator culled has
-    // only a lower bound there (bound0). Every test below is monotone in a slot-0 value
-    // (d ≥ e_c, d − Δ ≥ e_c, (d + d_b − Δ)/2 ≥ e_c), so a test the bound passes, the distance
-    // passes too; where the bound fails, the exact distance is computed (ExactDistance, the
-    // value an unculled evaluation has) and the test taken again. Every decision is hence the
-    // one the exact distances give.
+    // only a lower bound > 0 there (bound0). Every test below is monotone in a slot-0 value
+    // (d ≥ e_c, d − Δ ≥ e_c, (d + d_b − Δ)/2 ≥ e_c), so a test a bound passes, the distance
+    // passes too; where the bound fails, it is refined (Refine0: a tighter bound > 0, then the
+    // exact distance, ExactDistance, the value an unculled evaluation has) and the test taken
+    // again. Every decision is hence the one the exact distances give.
     sample_index[0] = 0;
     for (int k = 0; k < pairs; ++k) {
       const size_t kk = static_cast<size_t>(k);
-      double d = evaluator.DistanceLowerBound(k);
+      sample_distance[kk] = evaluator.DistanceLowerBound(k);
       bound0[kk] = evaluator.PairCulled(k) ? 1 : 0;
-      if (pair_checked[kk] && bound0[kk] && !(d >= clearance)) d = Exact0(k);
-      sample_distance[kk] = d;
-      if (pair_checked[kk] && !(d >= clearance)) return false;
+      if (!pair_checked[kk]) continue;
+      while (bound0[kk] && !(sample_distance[kk] >= clearance)) Refine0(k);
+      if (!(sample_distance[kk] >= clearance)) return false;
     }
     if (last == 0) return true;  // static: nothing moves
     // d(s) ≥ d_0 − Δ(0, s) ≥ d_0 − Δ(0, last): a pair that clears e_c by the whole sweep from
     // the current state alone needs no sample; when every pair does, none is taken.
     bool all_clear = true;
+    SegmentLengths(s, p, prefix, 0, last);
     for (int k = 0; k < pairs; ++k) {
       const size_t kk = static_cast<size_t>(k);
       if (!pair_checked[kk]) continue;
-      const double sweep = Sweep(s, p, prefix, k, 0, last);
+      const double sweep = Sweep(k);
       SetSampleCull(k, clearance + sweep);
-      if (bound0[kk] && !(sample_distance[kk] - sweep >= clearance)) Exact0(k);
+      while (bound0[kk] && !(sample_distance[kk] - sweep >= clearance)) Refine0(k);
       all_clear = all_clear && sample_distance[kk] - sweep >= clearance;
     }
     if (all_clear) return true;
@@ -261,15 +279,16 @@ struct OnlineController::Impl {
       const int ia = sample_index[static_cast<size_t>(sa)];
       const int ib = sample_index[static_cast<size_t>(sb)];
       bool ok = true;
+      SegmentLengths(s, p, prefix, ia, ib);
       for (int k = 0; k < pairs; ++k) {
         const size_t kk = static_cast<size_t>(k);
         if (!pair_checked[kk]) continue;
         const double db = sample_distance[static_cast<size_t>(sb * pairs + k)];
-        const double sweep = Sweep(s, p, prefix, k, ia, ib);
+        const double sweep = Sweep(k);
         SetSampleCull(k, clearance + sweep);
-        double da = sample_distance[static_cast<size_t>(sa * pairs + k)];
-        if (sa == 0 && bound0[kk] && !((da + db - sweep) / 2.0 >= clearance)) da = Exact0(k);
-        ok = ok && (da + db - sweep) / 2.0 >= clearance;
+        const double* da = &sample_distance[static_cast<size_t>(sa * pairs + k)];
+        while (sa == 0 && bound0[kk] && !((*da + db - sweep) / 2.0 >= clearance)) Refine0(k);
+        ok = ok && (*da + db - sweep) / 2.0 >= clearance;
       }
       if (ok) continue;
       if (ib - ia <= 1 || queries >= options.max_distance_queries ||
@@ -594,6 +613,7 @@ OnlineController::OnlineController(const constraints::Case& loaded,
   // Pairs without f_O are never tested along a trajectory: only their bound is sampled.
   m.sample_cull.assign(scene_pairs.size(), options.cull_far_pairs ? -kInf : kInf);
   m.bound0.assign(pairs, 0);
+  m.segment_length.assign(n, 0.0);
   m.sample_distance.assign(slots * pairs, 0.0);
   m.stack.reserve(slots + 2);
 }

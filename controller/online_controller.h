@@ -86,9 +86,9 @@ struct StepInfo {
 /// The controller of one case and task. Construction validates and allocates; Step never
 /// throws and never allocates in ccert code: with analytic distances only (case 08) it makes
 /// no allocation at all, but FCL allocates inside the distance queries of the kFcl pairs it
-/// computes (case 07, whose wheel is a cylinder: ~4 operator new calls per step with the far
-/// pairs culled, ~35 without, measured by tests/controller/online_controller_test.cc), which
-/// ccert cannot avoid without replacing FCL's GJK for those shape pairs.
+/// computes (case 07, whose wheel is a cylinder: ~0.1 operator new calls per step on average
+/// with the far pairs culled, ~35 without, measured by tests/controller/online_controller_test.cc),
+/// which ccert cannot avoid without replacing FCL's GJK for those shape pairs.
 ///
 /// ASB-safe e-state (the "instant-safe" test of Algorithms 1 and 2, step 3). A state of an ASB
 /// trajectory is ASB-safe when every e-state check the case declares holds, where f_O is
@@ -127,8 +127,9 @@ struct StepInfo {
 /// exceeds its threshold (F_O: the largest approach speed the F_V rows allow, Σ_j R_j q̇_M,j,
 /// times δt; F_C: d_i; f_O: 0) is not computed, and its rows, implied by the F_V rows (F_O) or
 /// inactive (F_C), are left out of the QP, which therefore has the same admissible set and
-/// minimiser. The ASB check reads the bound of such a pair at P_0 and computes its distance
-/// only when the bound fails a test (every test is monotone in it), and each sample culls pair
+/// minimiser. The ASB check reads the bound of such a pair at P_0 and only when the bound fails
+/// a test (every test is monotone in it) refines it: first a tighter bound without GJK
+/// (RobotEvaluator::TightLowerBound), then the exact distance. Each sample culls pair
 /// k at e_c + its own sweep Δ_k of the segment (a culled pair passes every test of that
 /// segment's halves). So the step sends the same control with the same status as with every
 /// distance computed, given distances at least the bounds (FCL's are not guaranteed); a NaN

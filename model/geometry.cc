@@ -558,6 +558,36 @@ void ComputePairDistance(const CollisionScene& scene, const KinematicsWorkspace&
   }
 }
 
+double PairDistanceLowerBound(const CollisionScene& scene, const KinematicsWorkspace& kinematics,
+                              int pair, GeometryWorkspace* workspace) {
+  const CollisionScene::Impl& impl = scene.impl();
+  CheckScene(impl, kinematics, workspace);
+  if (pair < 0 || pair >= static_cast<int>(impl.pairs.size()))
+    throw std::invalid_argument("PairDistanceLowerBound: pair index out of range");
+  const size_t i = static_cast<size_t>(pair);
+  if (impl.static_pair[i]) return impl.static_distance[i].distance;
+  const LinkObstaclePair& p = impl.pairs[i];
+  const Isometry3d& link_pose = kinematics.link_poses()[static_cast<size_t>(p.link)];
+  const ObstacleGeometry& obstacle = impl.obstacle_geometry[static_cast<size_t>(p.obstacle)];
+  double bound = std::numeric_limits<double>::infinity();
+  for (int e : impl.link_elements[static_cast<size_t>(p.link)]) {
+    const ElementGeometry& element = impl.elements[static_cast<size_t>(e)];
+    const Isometry3d pose = link_pose * element.origin;
+    double element_bound =
+        BallLowerBound(obstacle, link_pose * element.origin.translation(), element.shape_radius);
+    RawDistance raw;
+    if (internal::HasAnalyticDistance(element.shape.kind, obstacle.shape.kind)) {
+      if (internal::AnalyticDistance(element.shape, pose, obstacle.shape, obstacle.pose, &raw) &&
+          !std::isnan(raw.distance))
+        element_bound = raw.distance;
+    } else {
+      element_bound = std::max(element_bound, HullLowerBound(element, pose, obstacle));
+    }
+    bound = std::min(bound, element_bound);
+  }
+  return bound;
+}
+
 std::vector<double> LinkLeverArms(const CollisionScene& scene, int link) {
   const RobotModel& robot = scene.robot();
   std::vector<double> arms(static_cast<size_t>(robot.num_dofs()), 0.0);

@@ -196,6 +196,16 @@ void ComputeDistancesCulledPerPair(const CollisionScene& scene,
 void ComputePairDistance(const CollisionScene& scene, const KinematicsWorkspace& kinematics,
                          int pair, GeometryWorkspace* workspace, PairDistance* result);
 
+/// A lower bound on the distance of pair `pair` at the poses in `kinematics` [m], tighter
+/// than the culling bound and without GJK: the minimum over the link's elements of the
+/// element's closed-form distance where one exists (sphere, capsule, box pairs, …), else the
+/// larger of its bounding-ball and hull bounds (see ComputeDistancesCulledPerPair). A value
+/// > 0 bounds the distance from below (up to rounding, ~1e-16 relative); ≤ 0 bounds nothing.
+/// Does not allocate. Throws std::invalid_argument on a pair index out of range and as
+/// ComputeDistances.
+double PairDistanceLowerBound(const CollisionScene& scene, const KinematicsWorkspace& kinematics,
+                              int pair, GeometryWorkspace* workspace);
+
 /// Lever arms of link `link` of `scene`: for each active joint (dof) j, a bound R_j on how
 /// fast any point of the link's collision geometry moves per unit of q̇_j, over every
 /// configuration within the joint limits: |ṗ| ≤ Σ_j R_j |q̇_j|. For a revolute joint,

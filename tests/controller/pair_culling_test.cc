@@ -200,7 +200,11 @@ void CheckCulledPairs(const Case& c, int samples, unsigned seed, int* culled_cou
       EXPECT_GT(d, culled.value->CullThreshold(p));
       EXPECT_GT(culled.value->DistanceLowerBound(p), culled.value->CullThreshold(p));
       EXPECT_LE(culled.value->DistanceLowerBound(p), d + 1e-12);  // equal for spheres
-      EXPECT_EQ(culled.value->ExactDistance(p), d);               // on demand, the unculled value
+      const double tight = culled.value->TightLowerBound(p);      // closed forms, hull bounds
+      EXPECT_GE(tight, culled.value->DistanceLowerBound(p));
+      EXPECT_LE(tight, d + 1e-12);
+      EXPECT_EQ(culled.value->ExactDistance(p), d);    // on demand, the unculled value
+      EXPECT_EQ(culled.value->TightLowerBound(p), d);  // known now
       for (int r = 0; r < c.constraints.num_rows(); ++r) {
         const constraints::RowInfo& row = c.constraints.rows()[static_cast<size_t>(r)];
         if (row.pair != p) continue;
