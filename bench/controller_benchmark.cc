@@ -154,15 +154,21 @@ void BM_ControllerStepTenObstaclesBoxesAndSpheres(benchmark::State& bench) {
 }
 BENCHMARK(BM_ControllerStepTenObstaclesBoxesAndSpheres)->Unit(benchmark::kMicrosecond);
 
-// The rows alone (constraints::RobotEvaluator at q = 0: kinematics, every pair's distance and
-// J_AB, lowering): the part of a step the controller shares with the analyzer.
-void RowsOnly(benchmark::State& bench, const constraints::Case& c) {
-  model::LoadResult<constraints::RobotEvaluator> evaluator = constraints::RobotEvaluator::Create(c);
+// The rows alone (constraints::RobotEvaluator at q = 0.1: kinematics, every pair's distance
+// and J_AB, lowering): the part of a step the controller shares with the analyzer. *Culled:
+// in the controller's PairCulling::kImpliedRows mode (far pairs' implied rows skipped).
+void RowsOnly(benchmark::State& bench, const constraints::Case& c,
+              constraints::PairCulling culling = constraints::PairCulling::kNone) {
+  model::LoadResult<constraints::RobotEvaluator> evaluator =
+      constraints::RobotEvaluator::Create(c, culling);
   if (!evaluator.ok()) throw std::runtime_error(evaluator.diagnostics.Format());
   const size_t n = static_cast<size_t>(c.schema.num_joints());
   const constraints::RobotState state{std::vector<double>(n, 0.1), std::vector<double>(n, 0.2),
                                       std::vector<double>(n, 0.0)};
   for (auto _ : bench) benchmark::DoNotOptimize(evaluator.value->Evaluate(state));
+  int culled = 0;
+  for (int p = 0; p < c.schema.num_pairs(); ++p) culled += evaluator.value->PairCulled(p);
+  bench.counters["culled_pairs"] = culled;
 }
 void BM_RowsOnlyTenObstacles(benchmark::State& bench) { RowsOnly(bench, Load(kTenObstacles)); }
 BENCHMARK(BM_RowsOnlyTenObstacles)->Unit(benchmark::kMicrosecond);
@@ -170,6 +176,14 @@ void BM_RowsOnlyCase07(benchmark::State& bench) {
   RowsOnly(bench, Load(ReadCase("07_experiment_2.yaml")));
 }
 BENCHMARK(BM_RowsOnlyCase07)->Unit(benchmark::kMicrosecond);
+void BM_RowsOnlyTenObstaclesCulled(benchmark::State& bench) {
+  RowsOnly(bench, Load(kTenObstacles), constraints::PairCulling::kImpliedRows);
+}
+BENCHMARK(BM_RowsOnlyTenObstaclesCulled)->Unit(benchmark::kMicrosecond);
+void BM_RowsOnlyCase07Culled(benchmark::State& bench) {
+  RowsOnly(bench, Load(ReadCase("07_experiment_2.yaml")), constraints::PairCulling::kImpliedRows);
+}
+BENCHMARK(BM_RowsOnlyCase07Culled)->Unit(benchmark::kMicrosecond);
 
 void BM_ControllerStepCase07(benchmark::State& bench) {
   RunClosedLoop(bench, Load(ReadCase("07_experiment_2.yaml")), Task());
