@@ -164,7 +164,10 @@ class OnlineController {
 
   /// Details of the last Step.
   const StepInfo& info() const;
-  /// The rows' evaluator (distances, J_AB and rows at the last Step's state).
+  /// The rows' evaluator (distances, J_AB and rows at the last Step's state). With
+  /// cull_far_pairs, a culled pair's distance() is NaN and its rows are dropped (see
+  /// constraints::RobotEvaluator: DistanceLowerBound, ExactDistance); for every pair's
+  /// distance use a separate evaluator in PairCulling::kNone mode, as the simulator does.
   const constraints::RobotEvaluator& evaluator() const;
   /// Task point position at the last Step's state and the desired velocity used [m], [m/s].
   Eigen::Vector3d task_point() const;
