@@ -100,22 +100,24 @@ void Advance(RobotState* s, const std::vector<double>& u, double dt) {
 }
 
 struct Comparison {
-  int steps = 0, culled_pairs = 0, sent_task = 0, sent_asb = 0;
+  int steps = 0, culled_pairs = 0, sent_task = 0, sent_asb = 0, damper_off = 0;
 };
 
 // From each of `starts` random states, `horizon` closed-loop steps of the culled controller
 // and of the reference (every distance exact), compared step by step. Half the starts are
 // slow states near the middle of the range, from which the ASB checks pass and the task
 // presses the arm toward the obstacles; the others anywhere at any speed.
-void CompareSteps(const Case& c, int starts, int horizon, unsigned seed, Comparison* result) {
+void CompareSteps(const Case& c, int starts, int horizon, unsigned seed, Comparison* result,
+                  ControllerOptions options = {}) {
   Comparison& out = *result;
-  ControllerOptions exact_options;
+  options.cull_far_pairs = true;
+  ControllerOptions exact_options = options;
   exact_options.cull_far_pairs = false;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int start = 0; start < starts; ++start) {
     const TaskSpec task = VelocityTask(0.3 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
-    OnlineController culled(c, task);
+    OnlineController culled(c, task, options);
     OnlineController exact(c, task, exact_options);
     const int n = culled.num_joints();
     RobotState s = start % 2 == 0 ? RandomState(c, &rng, 0.6, 0.05) : RandomState(c, &rng);
@@ -140,6 +142,7 @@ void CompareSteps(const Case& c, int starts, int horizon, unsigned seed, Compari
         out.culled_pairs += culled.evaluator().PairCulled(p) ? 1 : 0;
       out.sent_task += culled.info().sent == Behaviour::kTask;
       out.sent_asb += culled.info().sent == Behaviour::kAsb;
+      out.damper_off += culled.info().damper_off;
       Advance(&s, u, c.schema.dt);
     }
   }
@@ -156,14 +159,21 @@ TEST(PairCulling, Case07StepEqualsTheStepWithEveryDistanceComputed) {
 }
 
 TEST(PairCulling, Case08StepEqualsTheStepWithEveryDistanceComputed) {
-  // Algorithm 2 with F_C.
+  // Algorithm 2 with F_C, under each damper switching rule.
   const Case c = LoadText(ReadCase("08_experiment_3.yaml"));
-  Comparison r;
-  CompareSteps(c, 40, 150, 8, &r);
-  std::printf("[culling] case 08: %d steps, %d culled pairs, %d task, %d asb\n", r.steps,
-              r.culled_pairs, r.sent_task, r.sent_asb);
-  EXPECT_GT(r.culled_pairs, 0);
-  EXPECT_GT(r.sent_task, 0);
+  for (DamperSwitching rule :
+       {DamperSwitching::kAllRows, DamperSwitching::kPerRow, DamperSwitching::kWhenInfeasible}) {
+    ControllerOptions options;
+    options.damper_switching = rule;
+    Comparison r;
+    CompareSteps(c, 40, 150, 8, &r, options);
+    std::printf(
+        "[culling] case 08, rule %d: %d steps, %d culled pairs, %d task, %d asb, %d with "
+        "F_C off\n",
+        static_cast<int>(rule), r.steps, r.culled_pairs, r.sent_task, r.sent_asb, r.damper_off);
+    EXPECT_GT(r.culled_pairs, 0);
+    EXPECT_GT(r.sent_task, 0);
+  }
 }
 
 TEST(PairCulling, TenObstaclesStepEqualsTheStepWithEveryDistanceComputed) {
