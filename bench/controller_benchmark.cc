@@ -105,12 +105,14 @@ void RunClosedLoop(benchmark::State& bench, const constraints::Case& c,
   std::vector<double> u(static_cast<size_t>(n), 0.0);
   const int period = static_cast<int>(task.duration() / dt);
   int k = 0;
-  long asb = 0, queries = 0, steps = 0;
+  long asb = 0, queries = 0, steps = 0, culled = 0;
+  const int pairs = c.schema.num_pairs();
   for (auto _ : bench) {
     controller.Step(k * dt, state, u);
     benchmark::DoNotOptimize(u.data());
     asb += controller.info().sent == Behaviour::kAsb;
     queries += controller.info().distance_queries;
+    for (int p = 0; p < pairs; ++p) culled += controller.evaluator().PairCulled(p);
     ++steps;
     for (size_t j = 0; j < static_cast<size_t>(n); ++j) {
       state.qdd[j] = (u[j] - state.qd[j]) / dt;
@@ -127,6 +129,9 @@ void RunClosedLoop(benchmark::State& bench, const constraints::Case& c,
   bench.counters["distance_queries_per_step"] =
       static_cast<double>(queries) / static_cast<double>(steps);
   bench.counters["pairs"] = c.schema.num_pairs();
+  // Pairs whose rows the step left out as implied (their distance not computed), per step.
+  bench.counters["culled_pairs_per_step"] =
+      static_cast<double>(culled) / static_cast<double>(steps);
   bench.counters["rows"] = c.constraints.num_rows();
 }
 
@@ -149,15 +154,21 @@ void BM_ControllerStepTenObstaclesBoxesAndSpheres(benchmark::State& bench) {
 }
 BENCHMARK(BM_ControllerStepTenObstaclesBoxesAndSpheres)->Unit(benchmark::kMicrosecond);
 
-// The rows alone (constraints::RobotEvaluator at q = 0: kinematics, every pair's distance and
-// J_AB, lowering): the part of a step the controller shares with the analyzer.
-void RowsOnly(benchmark::State& bench, const constraints::Case& c) {
-  model::LoadResult<constraints::RobotEvaluator> evaluator = constraints::RobotEvaluator::Create(c);
+// The rows alone (constraints::RobotEvaluator at q = 0.1: kinematics, every pair's distance
+// and J_AB, lowering): the part of a step the controller shares with the analyzer. *Culled:
+// in the controller's PairCulling::kImpliedRows mode (far pairs' implied rows skipped).
+void RowsOnly(benchmark::State& bench, const constraints::Case& c,
+              constraints::PairCulling culling = constraints::PairCulling::kNone) {
+  model::LoadResult<constraints::RobotEvaluator> evaluator =
+      constraints::RobotEvaluator::Create(c, culling);
   if (!evaluator.ok()) throw std::runtime_error(evaluator.diagnostics.Format());
   const size_t n = static_cast<size_t>(c.schema.num_joints());
   const constraints::RobotState state{std::vector<double>(n, 0.1), std::vector<double>(n, 0.2),
                                       std::vector<double>(n, 0.0)};
   for (auto _ : bench) benchmark::DoNotOptimize(evaluator.value->Evaluate(state));
+  int culled = 0;
+  for (int p = 0; p < c.schema.num_pairs(); ++p) culled += evaluator.value->PairCulled(p);
+  bench.counters["culled_pairs"] = culled;
 }
 void BM_RowsOnlyTenObstacles(benchmark::State& bench) { RowsOnly(bench, Load(kTenObstacles)); }
 BENCHMARK(BM_RowsOnlyTenObstacles)->Unit(benchmark::kMicrosecond);
@@ -165,6 +176,14 @@ void BM_RowsOnlyCase07(benchmark::State& bench) {
   RowsOnly(bench, Load(ReadCase("07_experiment_2.yaml")));
 }
 BENCHMARK(BM_RowsOnlyCase07)->Unit(benchmark::kMicrosecond);
+void BM_RowsOnlyTenObstaclesCulled(benchmark::State& bench) {
+  RowsOnly(bench, Load(kTenObstacles), constraints::PairCulling::kImpliedRows);
+}
+BENCHMARK(BM_RowsOnlyTenObstaclesCulled)->Unit(benchmark::kMicrosecond);
+void BM_RowsOnlyCase07Culled(benchmark::State& bench) {
+  RowsOnly(bench, Load(ReadCase("07_experiment_2.yaml")), constraints::PairCulling::kImpliedRows);
+}
+BENCHMARK(BM_RowsOnlyCase07Culled)->Unit(benchmark::kMicrosecond);
 
 void BM_ControllerStepCase07(benchmark::State& bench) {
   RunClosedLoop(bench, Load(ReadCase("07_experiment_2.yaml")), Task());

@@ -128,8 +128,12 @@ struct OnlineController::Impl {
   std::vector<int> sample_index;        // path index of each sample slot
   std::vector<double> sample_distance;  // slots × pairs
   std::vector<std::pair<int, int>> stack;
-  std::vector<double> scratch;  // joints
-  std::vector<double> decel;    // the braking control q̇_dec
+  std::vector<double> sample_cull;     // per scene pair: cull threshold of the next sample [m]
+  std::vector<char> bound0;            // per schema pair: slot 0 holds a lower bound only (1: the
+                                       // evaluator's, 2: refined)
+  std::vector<double> segment_length;  // joints: path length of the segment [rad]
+  std::vector<double> scratch;         // joints
+  std::vector<double> decel;           // the braking control q̇_dec
   int queries = 0;
 
   StepInfo info;
@@ -147,24 +151,52 @@ struct OnlineController::Impl {
              std::abs(p.Position(j, ib - 1) - p.Position(j, 0));
     return std::abs(PathPosition(s, p, prefix, j, ib) - PathPosition(s, p, prefix, j, ia));
   }
-  double Sweep(const constraints::RobotState& s, const BrakingProfile& p, bool prefix, int pair,
-               int ia, int ib) const {
+  // The path length of every joint between ia and ib into segment_length, for Sweep.
+  void SegmentLengths(const constraints::RobotState& s, const BrakingProfile& p, bool prefix,
+                      int ia, int ib) {
+    for (int j = 0; j < n; ++j)
+      segment_length[static_cast<size_t>(j)] = PathLength(s, p, prefix, j, ia, ib);
+  }
+  // Δ_pair of the segment whose SegmentLengths were taken last.
+  double Sweep(int pair) const {
     double sweep = 0.0;
     const double* r = arms.data() + static_cast<size_t>(pair) * static_cast<size_t>(n);
     for (int j = 0; j < n; ++j) {
       if (r[j] == 0.0) continue;
-      sweep += r[j] * PathLength(s, p, prefix, j, ia, ib);
+      sweep += r[j] * segment_length[static_cast<size_t>(j)];
     }
     return sweep * (1.0 + 1e-9) + 1e-12;
   }
 
-  // Distances of every schema pair at path index `index` into sample slot `slot`; false when
-  // a distance is NaN or one below e_c.
+  // Slot 0 of pair k, holding a lower bound only, gets a better value: first the evaluator's
+  // tight bound (closed forms and hull bounds, no GJK) when it is > 0 and improves on the
+  // stored one, else the exact distance at the current state (then bound0 is cleared).
+  void Refine0(int k) {
+    const size_t kk = static_cast<size_t>(k);
+    if (bound0[kk] == 1) {
+      bound0[kk] = 2;
+      const double tight = evaluator.TightLowerBound(k);
+      if (tight > 0.0 && tight > sample_distance[kk]) {
+        sample_distance[kk] = tight;
+        return;
+      }
+    }
+    sample_distance[kk] = evaluator.ExactDistance(k);
+    bound0[kk] = 0;
+  }
+  void SetSampleCull(int k, double cull) {
+    if (!options.cull_far_pairs) return;  // every sample exact
+    sample_cull[static_cast<size_t>(scene_pair[static_cast<size_t>(k)])] = cull;
+  }
+
+  // Distances of every schema pair at path index `index` into sample slot `slot`, pairs culled
+  // at their sample_cull threshold (a lower bound above it is stored instead); false when a
+  // distance is NaN or one below e_c.
   bool SampleDistances(const constraints::RobotState& s, const BrakingProfile& p, bool prefix,
-                       int index, int slot, double cull) {
+                       int index, int slot) {
     for (int j = 0; j < n; ++j) q_robot[j] = PathPosition(s, p, prefix, j, index);
     model::ComputeLinkPoses(scene.robot(), q_robot, &kinematics);
-    model::ComputeDistances(scene, kinematics, model::DistanceRequest{cull}, &geometry, &distances);
+    model::ComputeDistancesCulledPerPair(scene, kinematics, sample_cull, &geometry, &distances);
     ++queries;
     sample_index[static_cast<size_t>(slot)] = index;
     const int pairs = static_cast<int>(scene_pair.size());
@@ -203,29 +235,41 @@ struct OnlineController::Impl {
     }
     if (!any_pair_checked) return true;
     const int pairs = static_cast<int>(scene_pair.size());
-    // Slot 0: the current state, from the rows' evaluation.
+    // Slot 0: the current state, from the rows' evaluation. A pair the evaluator culled has
+    // only a lower bound > 0 there (bound0). Every test below is monotone in a slot-0 value
+    // (d ≥ e_c, d − Δ ≥ e_c, (d + d_b − Δ)/2 ≥ e_c), so a test a bound passes, the distance
+    // passes too; where the bound fails, it is refined (Refine0: a tighter bound > 0, then the
+    // exact distance, ExactDistance, the value an unculled evaluation has) and the test taken
+    // again. Every decision is hence the one the exact distances give.
     sample_index[0] = 0;
     for (int k = 0; k < pairs; ++k) {
-      const double d = evaluator.distance(k);
-      sample_distance[static_cast<size_t>(k)] = d;
-      if (pair_checked[static_cast<size_t>(k)] && !(d >= clearance)) return false;
+      const size_t kk = static_cast<size_t>(k);
+      sample_distance[kk] = evaluator.DistanceLowerBound(k);
+      bound0[kk] = evaluator.PairCulled(k) ? 1 : 0;
+      if (!pair_checked[kk]) continue;
+      while (bound0[kk] && !(sample_distance[kk] >= clearance)) Refine0(k);
+      if (!(sample_distance[kk] >= clearance)) return false;
     }
     if (last == 0) return true;  // static: nothing moves
     // d(s) ≥ d_0 − Δ(0, s) ≥ d_0 − Δ(0, last): a pair that clears e_c by the whole sweep from
     // the current state alone needs no sample; when every pair does, none is taken.
-    double cull = 0.0;
     bool all_clear = true;
+    SegmentLengths(s, p, prefix, 0, last);
     for (int k = 0; k < pairs; ++k) {
-      if (!pair_checked[static_cast<size_t>(k)]) continue;
-      const double sweep = Sweep(s, p, prefix, k, 0, last);
-      cull = std::max(cull, sweep);
-      all_clear = all_clear && sample_distance[static_cast<size_t>(k)] - sweep >= clearance;
+      const size_t kk = static_cast<size_t>(k);
+      if (!pair_checked[kk]) continue;
+      const double sweep = Sweep(k);
+      SetSampleCull(k, clearance + sweep);
+      while (bound0[kk] && !(sample_distance[kk] - sweep >= clearance)) Refine0(k);
+      all_clear = all_clear && sample_distance[kk] - sweep >= clearance;
     }
     if (all_clear) return true;
-    cull += clearance;
     int slots = 1;
     if (queries >= options.max_distance_queries) return false;
-    if (!SampleDistances(s, p, prefix, last, slots, cull)) return false;
+    // Pair k culled at the end (bound > e_c + Δ_k(0, last)) passes every segment test that
+    // involves that sample, since every stored value is ≥ e_c and each segment's Δ_k is at
+    // most Δ_k(0, last): it needs no exact distance there.
+    if (!SampleDistances(s, p, prefix, last, slots)) return false;
     ++slots;
     stack.clear();
     stack.emplace_back(0, 1);
@@ -235,23 +279,26 @@ struct OnlineController::Impl {
       const int ia = sample_index[static_cast<size_t>(sa)];
       const int ib = sample_index[static_cast<size_t>(sb)];
       bool ok = true;
-      double segment_sweep = 0.0;
+      SegmentLengths(s, p, prefix, ia, ib);
       for (int k = 0; k < pairs; ++k) {
-        if (!pair_checked[static_cast<size_t>(k)]) continue;
-        const double da = sample_distance[static_cast<size_t>(sa * pairs + k)];
+        const size_t kk = static_cast<size_t>(k);
+        if (!pair_checked[kk]) continue;
         const double db = sample_distance[static_cast<size_t>(sb * pairs + k)];
-        const double sweep = Sweep(s, p, prefix, k, ia, ib);
-        segment_sweep = std::max(segment_sweep, sweep);
-        ok = ok && (da + db - sweep) / 2.0 >= clearance;
+        const double sweep = Sweep(k);
+        SetSampleCull(k, clearance + sweep);
+        const double* da = &sample_distance[static_cast<size_t>(sa * pairs + k)];
+        while (sa == 0 && bound0[kk] && !((*da + db - sweep) / 2.0 >= clearance)) Refine0(k);
+        ok = ok && (*da + db - sweep) / 2.0 >= clearance;
       }
       if (ok) continue;
       if (ib - ia <= 1 || queries >= options.max_distance_queries ||
           slots >= static_cast<int>(sample_index.size()))
         return false;
       const int mid = ia + (ib - ia) / 2;
-      // Pairs culled at the midpoint are farther than e_c + the sweep of either half (a proved
-      // lower bound), so both halves pass for them: only the near pairs are computed.
-      if (!SampleDistances(s, p, prefix, mid, slots, clearance + segment_sweep)) return false;
+      // Pair k culled at the midpoint is farther than e_c + Δ_k(ia, ib) ≥ e_c + the sweep of
+      // either half (a proved lower bound), so both halves pass for it: only the near pairs
+      // are computed.
+      if (!SampleDistances(s, p, prefix, mid, slots)) return false;
       stack.emplace_back(slots, sb);
       stack.emplace_back(sa, slots);
       ++slots;
@@ -452,8 +499,9 @@ StepStatus OnlineController::Impl::Step(double t, const constraints::RobotState&
 
 OnlineController::OnlineController(const constraints::Case& loaded,
                                    const constraints::TaskSpec& task, ControllerOptions options) {
-  model::LoadResult<constraints::RobotEvaluator> evaluator =
-      constraints::RobotEvaluator::Create(loaded);
+  model::LoadResult<constraints::RobotEvaluator> evaluator = constraints::RobotEvaluator::Create(
+      loaded, options.cull_far_pairs ? constraints::PairCulling::kImpliedRows
+                                     : constraints::PairCulling::kNone);
   if (!evaluator.ok())
     throw std::runtime_error("OnlineController: " + evaluator.diagnostics.Format());
   std::vector<model::Obstacle> obstacles;
@@ -562,6 +610,10 @@ OnlineController::OnlineController(const constraints::Case& loaded,
   m.decel.assign(n, 0.0);
   const size_t slots = static_cast<size_t>(std::max(options.max_distance_queries, 0) + 2);
   m.sample_index.assign(slots, 0);
+  // Pairs without f_O are never tested along a trajectory: only their bound is sampled.
+  m.sample_cull.assign(scene_pairs.size(), options.cull_far_pairs ? -kInf : kInf);
+  m.bound0.assign(pairs, 0);
+  m.segment_length.assign(n, 0.0);
   m.sample_distance.assign(slots * pairs, 0.0);
   m.stack.reserve(slots + 2);
 }
