@@ -29,6 +29,18 @@ std::string FreshDir(const std::string& name) {
   return dir.string();
 }
 
+// The value of the first "  KEY: VALUE" line of `text`, read as a path from `case_dir` (the
+// folder of the case file), normalised; empty when there is no such line.
+fs::path PathWrittenFor(const std::string& text, const std::string& key,
+                        const std::string& case_dir) {
+  const std::string prefix = "  " + key + ": ";
+  const size_t at = text.find("\n" + prefix);
+  if (at == std::string::npos) return {};
+  const size_t begin = at + 1 + prefix.size();
+  const fs::path written = text.substr(begin, text.find('\n', begin) - begin);
+  return (fs::path(case_dir) / written).lexically_normal();
+}
+
 TEST(Init, TheArmCaseHasTheUrdfLimitsTheRecommendedSetAndComments) {
   const RunResult result = RunCcert("init cases/robots/arm_6dof.urdf");
   EXPECT_EQ(result.exit_code, 0) << result.err;
@@ -55,10 +67,11 @@ TEST(Init, TheArmCaseWrittenElsewhereLintsAndIsCertified) {
   EXPECT_EQ(init.out, "");
   EXPECT_EQ(init.err, "ccert init: wrote " + dir + "/arm.yaml (6 joints); next: ccert lint " + dir +
                           "/arm.yaml\n");
-  // The URDF path is written relative to the case file's folder, or absolute.
+  // The URDF path is written relative to the case file's folder (when they share more than
+  // the root: a source tree under the same temporary folder), or absolute.
   const std::string text = ReadFile(dir + "/arm.yaml");
-  EXPECT_NE(text.find("  urdf: " CCERT_SOURCE_DIR "/cases/robots/arm_6dof.urdf\n"),
-            std::string::npos)
+  EXPECT_EQ(PathWrittenFor(text, "urdf", dir),
+            fs::path(CCERT_SOURCE_DIR "/cases/robots/arm_6dof.urdf").lexically_normal())
       << text;
   const RunResult lint = RunCcert("lint " + dir + "/arm.yaml");
   EXPECT_EQ(lint.exit_code, 0) << lint.err;
@@ -89,14 +102,17 @@ TEST(Init, TakesTheJointLimitsFileAndItsJerkLimits) {
   ASSERT_EQ(init.exit_code, 0) << init.err;
   const std::string text = ReadFile(dir + "/mini.yaml");
   for (const char* expected :
-       {"  from: " CCERT_SOURCE_DIR "/tests/constraints/data/joint_limits.yaml\n",
-        "  #   joint1: position ±2.8 rad (URDF), velocity ±2 rad/s, acceleration ±15 rad/s², "
+       {"  #   joint1: position ±2.8 rad (URDF), velocity ±2 rad/s, acceleration ±15 rad/s², "
         "jerk ±7500 rad/s³\n",
         "  #   joint3: velocity ±2.5 rad/s, acceleration ±10 rad/s², jerk ±5000 rad/s³, no "
         "position limit (continuous)\n",
         "  - builtin: f_P\n    joints: [joint1, joint2]   # the joints with a position limit\n",
         "  - builtin: F_J", "  q: [0, 0, 0]"})
     EXPECT_NE(text.find(expected), std::string::npos) << expected << "\n---\n" << text;
+  EXPECT_EQ(
+      PathWrittenFor(text, "from", dir),
+      fs::path(CCERT_SOURCE_DIR "/tests/constraints/data/joint_limits.yaml").lexically_normal())
+      << text;
   // Every acceleration is in the file: no placeholder.
   EXPECT_EQ(text.find("acceleration:"), std::string::npos) << text;
   // The continuous joint's warning is shown once, at the generated file.
