@@ -348,6 +348,11 @@ class WitnessSearch {
   // close to a bound whose enclosure is wide) is run again with controls inside the certified
   // bounds, further inside each time, before it is dropped.
   int Try(const JointState& s0, const Strategy& st) {
+    const bool extremal = st.kind == Strategy::kUpper || st.kind == Strategy::kLower;
+    if (!extremal && result_->total_steps >= options_.max_total_steps) {
+      result_->variations_cut = true;
+      return -1;
+    }
     ++result_->runs;
     const int n = Run(s0, st, 0.0);
     if (n < 0 || Consider(s0, st, 0.0)) return n;
@@ -381,6 +386,7 @@ class WitnessSearch {
         u = Inside(u, ai);
       }
       controls_.push_back(u);
+      ++result_->total_steps;
       const JointState next = Step(s, u, system_.dt);
       still = (next == s) ? still + 1 : 0;
       if (still >= 3) return -1;  // stationary: nothing more happens on this path
@@ -450,11 +456,15 @@ BmcResult SearchJointWitness(const constraints::ConstraintSet& set, const JointS
     if (std::chrono::steady_clock::now() > options.deadline) break;
     search.SearchFrom(s0);
   }
-  result.description = std::to_string(result.runs) +
-                       " control sequences (extremal, bang-bang with two switches, seeded "
-                       "random) of up to " +
-                       std::to_string(options.max_depth) + " steps from " +
-                       std::to_string(starts.size()) + " initial points";
+  result.description =
+      std::to_string(result.runs) +
+      " control sequences (extremal, bang-bang with two switches, seeded "
+      "random) of up to " +
+      std::to_string(options.max_depth) + " steps from " + std::to_string(starts.size()) +
+      " initial points" +
+      (result.variations_cut ? " (the variations stopped after " +
+                                   std::to_string(options.max_total_steps) + " steps in all)"
+                             : "");
   return result;
 }
 

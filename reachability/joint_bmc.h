@@ -69,6 +69,12 @@ int WitnessDepth(const JointSystem& system);
 struct BmcOptions {
   int max_depth = 4000;  // steps per run; WitnessDepth(system) when the caller has no other
   int random_runs = 16;
+  /// Steps simulated in all runs together after which the bang-bang and random variations
+  /// stop (the extremal runs from every initial point always run in full). A count, not a
+  /// time, so the search is the same on every machine; it bounds the cost of a deep search
+  /// (q̇_M δt small against the range: hundreds of thousands of steps per run) without
+  /// shortening any run.
+  long max_total_steps = 20'000'000;
   std::uint64_t seed = 0x5eed;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
@@ -78,7 +84,9 @@ struct BmcResult {
   JointWitness witness;  // the confirmed witness with the largest overshoot
   int runs = 0;          // control sequences simulated
   int max_depth = 0;
-  std::string description;  // what was searched, for reports
+  long total_steps = 0;         // steps simulated in all runs
+  bool variations_cut = false;  // BmcOptions::max_total_steps stopped the variations
+  std::string description;      // what was searched, for reports
 };
 
 /// Searches witnesses from the initial box. Sound: `found` only with a confirmed witness.

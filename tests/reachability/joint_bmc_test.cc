@@ -94,6 +94,30 @@ TEST(JointWitnessSearch, AtTenKilohertzTheWitnessIsLongerThanAFixedDepth) {
   EXPECT_GE(r.witness.overshoot, 0.56);
 }
 
+// A joint whose velocity limit is tiny against its range (0.003 rad/s, ±1 rad at 500 Hz)
+// takes 2/(0.003 · 0.002) ≈ 333,000 steps to cross it: the depth follows (2·⌈333333.3 + 0.75⌉
+// + 100 = 666770), and the step budget stops the variations instead of running 1300 such
+// runs (47 s before the budget, 4 s with it, on a loaded machine); the extremal runs still
+// run in full.
+TEST(JointWitnessSearch, AStepBudgetBoundsTheVariationsOfADeepSearch) {
+  testing::JointLimits slow;
+  slow.qd_min = -0.003, slow.qd_max = 0.003;
+  const auto schema = OneJointSchema(slow);
+  const auto set = Compile(schema, {Builtin("F_P'"), Builtin("F_V"), Builtin("F_A")});
+  const JointExtraction ex = ExtractJointSystems(set, schema);
+  BmcOptions options;
+  options.max_depth = WitnessDepth(ex.joints[0]);
+  EXPECT_EQ(options.max_depth, 666770);
+  const BmcResult r = SearchJointWitness(set, ex.joints[0], Point(0, 0), options);
+  EXPECT_FALSE(r.found);
+  EXPECT_TRUE(r.variations_cut);
+  EXPECT_GE(r.total_steps, options.max_total_steps);
+  EXPECT_LT(r.total_steps, options.max_total_steps + 4L * options.max_depth);
+  EXPECT_NE(r.description.find("(the variations stopped after 20000000 steps in all)"),
+            std::string::npos)
+      << r.description;
+}
+
 TEST(JointWitnessSearch, NaivePositionLimitOvershootsByAboutFiftySixCentiradians) {
   const auto schema = OneJointSchema({});
   const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
