@@ -588,10 +588,14 @@ double PairDistanceLowerBound(const CollisionScene& scene, const KinematicsWorks
   return bound;
 }
 
-std::vector<double> LinkLeverArms(const CollisionScene& scene, int link) {
-  const RobotModel& robot = scene.robot();
-  std::vector<double> arms(static_cast<size_t>(robot.num_dofs()), 0.0);
-  double reach = scene.LinkBoundingRadius(link);  // bounds |p − o| for the joints below here
+namespace {
+
+// Walks the joints from `link` to the root. `reach` bounds |p − o| for the points p of the
+// link, o on the first joint's axis; `visit(dof, prismatic, reach)` is called for each joint
+// with that bound, which then grows by the joint's origin offset and, for a prismatic joint,
+// by its largest extension `extension(joint, dof)` (a locked one: its locked position).
+template <typename Extension, typename Visit>
+void WalkToRoot(const RobotModel& robot, int link, double reach, Extension extension, Visit visit) {
   int current = link;
   while (true) {
     const int j = robot.links()[static_cast<size_t>(current)].parent_joint;
@@ -599,14 +603,28 @@ std::vector<double> LinkLeverArms(const CollisionScene& scene, int link) {
     const Joint& joint = robot.joints()[static_cast<size_t>(j)];
     const int dof = robot.dof_of_joint()[static_cast<size_t>(j)];
     const bool prismatic = joint.type == JointType::kPrismatic;
-    if (dof >= 0) arms[static_cast<size_t>(dof)] = prismatic ? 1.0 : reach;
+    visit(dof, prismatic, reach);
     reach += joint.origin.translation().norm();
-    if (prismatic) {
-      reach += dof >= 0 ? std::max(std::abs(joint.limits.lower), std::abs(joint.limits.upper))
+    if (prismatic)
+      reach += dof >= 0 ? extension(joint, dof)
                         : std::abs(robot.locked_positions()[static_cast<size_t>(j)]);
-    }
     current = joint.parent_link;
   }
+}
+
+}  // namespace
+
+std::vector<double> LinkLeverArms(const CollisionScene& scene, int link) {
+  const RobotModel& robot = scene.robot();
+  std::vector<double> arms(static_cast<size_t>(robot.num_dofs()), 0.0);
+  WalkToRoot(
+      robot, link, scene.LinkBoundingRadius(link),
+      [](const Joint& joint, int) {
+        return std::max(std::abs(joint.limits.lower), std::abs(joint.limits.upper));
+      },
+      [&](int dof, bool prismatic, double reach) {
+        if (dof >= 0) arms[static_cast<size_t>(dof)] = prismatic ? 1.0 : reach;
+      });
   return arms;
 }
 
@@ -670,27 +688,15 @@ namespace {
 // segment q0 + s·dq (see CheckMotion in the header).
 double MotionRate(const CollisionScene::Impl& impl, int link, const Eigen::VectorXd& q0,
                   const Eigen::VectorXd& q1) {
-  const RobotModel& robot = impl.robot;
-  double reach = impl.link_radius[static_cast<size_t>(link)];  // bounds |p - o| below here
   double rate = 0.0;
-  int current = link;
-  while (true) {
-    const int j = robot.links()[static_cast<size_t>(current)].parent_joint;
-    if (j < 0) break;
-    const Joint& joint = robot.joints()[static_cast<size_t>(j)];
-    const int dof = robot.dof_of_joint()[static_cast<size_t>(j)];
-    const bool prismatic = joint.type == JointType::kPrismatic;
-    if (dof >= 0) {
-      const double dq = std::abs(q1(dof) - q0(dof));
-      rate += prismatic ? dq : dq * reach;
-    }
-    reach += joint.origin.translation().norm();
-    if (prismatic) {
-      reach += dof >= 0 ? std::max(std::abs(q0(dof)), std::abs(q1(dof)))
-                        : std::abs(robot.locked_positions()[static_cast<size_t>(j)]);
-    }
-    current = joint.parent_link;
-  }
+  WalkToRoot(
+      impl.robot, link, impl.link_radius[static_cast<size_t>(link)],
+      [&](const Joint&, int dof) { return std::max(std::abs(q0(dof)), std::abs(q1(dof))); },
+      [&](int dof, bool prismatic, double reach) {
+        if (dof < 0) return;
+        const double dq = std::abs(q1(dof) - q0(dof));
+        rate += prismatic ? dq : dq * reach;
+      });
   return rate;
 }
 
