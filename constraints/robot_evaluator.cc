@@ -80,16 +80,17 @@ struct RobotEvaluator::Impl {
   bool culling = false;
   std::vector<double> threshold;        // c_k per schema pair [m]
   std::vector<double> scene_threshold;  // per scene pair: c_k, −∞ for pairs outside the schema
-  std::vector<double> lower_bound;      // per schema pair, at the last Evaluate [m]
-  std::vector<char> culled;             // per schema pair, at the last Evaluate
-  std::vector<char> row_culled;         // per row, at the last Evaluate
-  std::vector<int> row_pair;            // per row: its pair when culling may drop it, else -1
-  std::vector<double> view_distance;    // what the lowering reads: distance or bound
-  std::vector<double> late_distance;    // ExactDistance of a culled pair
-  std::vector<char> computed_late;      // late_distance is set (since the last Evaluate)
-  std::vector<double> tight_bound;      // TightLowerBound of a culled pair
-  std::vector<char> computed_tight;     // tight_bound is set (since the last Evaluate)
-  model::PairDistance scratch;          // ExactDistance's result
+  // Per schema pair, at the last Evaluate [m]: the distance, or for a culled pair its bound;
+  // what the lowering reads when culling (a culled pair's rows are dropped after it).
+  std::vector<double> lower_bound;
+  std::vector<char> culled;           // per schema pair, at the last Evaluate
+  std::vector<char> row_culled;       // per row, at the last Evaluate
+  std::vector<int> row_pair;          // per row: its pair when culling may drop it, else -1
+  std::vector<double> late_distance;  // ExactDistance of a culled pair
+  std::vector<char> computed_late;    // late_distance is set (since the last Evaluate)
+  std::vector<double> tight_bound;    // TightLowerBound of a culled pair
+  std::vector<char> computed_tight;   // tight_bound is set (since the last Evaluate)
+  model::PairDistance scratch;        // ExactDistance's result
 };
 
 namespace {
@@ -221,7 +222,6 @@ model::LoadResult<RobotEvaluator> RobotEvaluator::Create(const Case& loaded, Pai
     impl->scene_threshold.assign(scene_pairs.size(), -kInf);
     for (size_t p = 0; p < pairs; ++p)
       impl->scene_threshold[static_cast<size_t>(impl->scene_pair[p])] = impl->threshold[p];
-    impl->view_distance.assign(pairs, 0.0);
     impl->late_distance.assign(pairs, 0.0);
     impl->computed_late.assign(pairs, 0);
     impl->tight_bound.assign(pairs, 0.0);
@@ -264,7 +264,6 @@ bool RobotEvaluator::Evaluate(const RobotState& state) {
         m.computed_late[p] = 0;
         m.computed_tight[p] = 0;
         m.lower_bound[p] = d.distance;
-        m.view_distance[p] = d.distance;
         m.distance[p] = culled ? std::numeric_limits<double>::quiet_NaN() : d.distance;
         if (!culled && std::isnan(d.distance)) return false;
       } else {
@@ -276,7 +275,7 @@ bool RobotEvaluator::Evaluate(const RobotState& state) {
         m.jab[p * n + j] = m.scene_rows(s, static_cast<Eigen::Index>(j));
     }
   }
-  const std::vector<double>& distances = m.culling ? m.view_distance : m.distance;
+  const std::vector<double>& distances = m.culling ? m.lower_bound : m.distance;
   const EStateView<double> sigma{state.q, state.qd, state.qdd, distances, m.jab};
   LowerControlConstraints(m.loaded.constraints, sigma, &m.rows);
   EvaluateEStateConstraints(m.loaded.constraints, sigma, &m.checks);
