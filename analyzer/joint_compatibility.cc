@@ -368,6 +368,19 @@ void ReportProved(const constraints::ConstraintSet& set, const reachability::Joi
   rep.reason = "proved by " + std::to_string(ind.k) +
                "-induction over the joint's e-state limits: every admissible step from a state "
                "with a non-empty admissible set reaches one";
+  long exact = ind.step.exact_leaves;
+  for (const reachability::BnbOutcome& b : ind.base) exact += b.exact_leaves;
+  if (exact > 0) {
+    rep.metrics.push_back({"exact_leaves", static_cast<double>(exact)});
+    rep.reason += " (" + std::to_string(exact) +
+                  " of the proof's boxes decided in exact rational arithmetic, where the margin "
+                  "is exactly 0)";
+    rep.warnings.push_back(
+        "proved with margin exactly 0: on some reachable states the admissible interval is a "
+        "single point (or a bound is met with equality), so a double-precision controller can "
+        "find the set empty by rounding; a braking bound computed with a deceleration slightly "
+        "below the limit (e.g. 0.999999 |qdd_min|) leaves a margin, as F_P' does");
+  }
 }
 
 // Neither proved nor falsified: why, and what is proved all the same.
@@ -544,9 +557,13 @@ VerifyOutcome JointCompatibility::Verify(const constraints::Case& loaded,
   for (const reachability::JointCertificateCheck& check : checks) {
     const std::string name = "  joint_compatibility(" + check.joint_name + "): ";
     if (check.ok) {
-      out.lines.push_back(name + "proof re-checked (k = " + std::to_string(check.k) + ", " +
-                          std::to_string(check.leaves) + " leaves, admissible-interval width >= " +
-                          FormatNineDigits(check.min_margin) + " rad/s)");
+      out.lines.push_back(
+          name + "proof re-checked (k = " + std::to_string(check.k) + ", " +
+          std::to_string(check.leaves) + " leaves" +
+          (check.exact_leaves > 0 ? " of which " + std::to_string(check.exact_leaves) +
+                                        " decided again in exact arithmetic"
+                                  : std::string()) +
+          ", admissible-interval width >= " + FormatNineDigits(check.min_margin) + " rad/s)");
       covered.push_back(check.joint_name);
     } else {
       out.lines.push_back(name + "NOT re-proved: " + check.error);

@@ -148,6 +148,57 @@ union Slot {
   T value;
 };
 
+// Writes a slot: constructs it the first time, assigns afterwards. Scalars that hold
+// resources (reachability's exact forms hold GMP numbers) are destroyed by the owner of the
+// slots (EvaluateAt's stack, MinOver's loop variable) through `live`; the others never are.
+template <typename T>
+void PutSlot(Slot<T>* slot, bool* live, const T& v) {
+  if constexpr (std::is_trivially_destructible_v<T>) {
+    std::construct_at(&slot->value, v);
+  } else if (*live) {
+    slot->value = v;
+  } else {
+    std::construct_at(&slot->value, v);
+    *live = true;
+  }
+}
+
+// Pushes v onto an evaluation stack whose slots up to *live_top are constructed.
+template <typename T>
+void PushSlot(Slot<T>* stack, int* top, int* live_top, const T& v) {
+  ++*top;
+  if constexpr (std::is_trivially_destructible_v<T>) {
+    std::construct_at(&stack[*top].value, v);
+  } else if (*top <= *live_top) {
+    stack[*top].value = v;
+  } else {
+    std::construct_at(&stack[*top].value, v);
+    *live_top = *top;
+  }
+}
+
+// A min_over's variable slot for the duration of one MinOver.
+template <typename T>
+struct LoopVariable {
+  explicit LoopVariable(Slot<T>* s) : slot(s) {}
+  Slot<T>* slot;
+  bool live = false;
+  void Set(const T& v) { PutSlot(slot, &live, v); }
+  LoopVariable(const LoopVariable&) = delete;
+  LoopVariable& operator=(const LoopVariable&) = delete;
+  ~LoopVariable() {
+    if constexpr (!std::is_trivially_destructible_v<T>)
+      if (live) std::destroy_at(&slot->value);
+  }
+};
+
+// A set scalar that tracks more than bounds (T::kTracksForms): a min_over with point bounds
+// is folded by T's own fmin term by term, which keeps what T tracks.
+template <typename T>
+concept FormScalar = SetScalar<T> && requires {
+  T::kTracksForms;
+};
+
 template <typename T>
 T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateView<T>& sigma,
              std::span<const T> u, Slot<T>* loop_vars);
@@ -159,6 +210,22 @@ T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const 
   const int slot = ins.b;
   const long max_terms = static_cast<long>(ins.value) + 1;
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  LoopVariable<T> var(&loop_vars[slot]);
+  if constexpr (FormScalar<T>) {
+    if (lo.lower() == lo.upper() && hi.lower() == hi.upper()) {
+      const double first = std::ceil(lo.lower()), last = std::floor(hi.lower());
+      if (!(first <= last)) return T(kInf, kInf);
+      if (last - first + 1 <= kMaxSetMinOverTerms) {
+        var.Set(T(first, first));
+        T best = EvaluateAt(store, body, sigma, u, loop_vars);
+        for (double m = first + 1.0; m <= last; m += 1.0) {
+          var.Set(T(m, m));
+          best = fmin(best, EvaluateAt(store, body, sigma, u, loop_vars));
+        }
+        return best;
+      }
+    }
+  }
   if constexpr (SetScalar<T>) {
     // Every point σ of the box has its range [ceil(lo(σ)), floor(hi(σ))] inside the union
     // U and containing the intersection I (when I is not empty).
@@ -168,7 +235,7 @@ T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const 
     double lower = kInf, upper = kInf;
     if (u_hi - u_lo + 1 <= kMaxSetMinOverTerms) {
       for (double m = u_lo; m <= u_hi; m += 1.0) {
-        std::construct_at(&loop_vars[slot].value, T(m, m));
+        var.Set(T(m, m));
         const T v = EvaluateAt(store, body, sigma, u, loop_vars);
         lower = std::fmin(lower, v.lower());
         if (m >= i_lo && m <= i_hi) upper = std::fmin(upper, v.upper());
@@ -178,18 +245,18 @@ T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const 
       if (i_lo > i_hi && ins.value >= 1.0) {
         upper = -kInf;
         for (double m = u_lo; m <= u_hi; m += 1.0) {
-          std::construct_at(&loop_vars[slot].value, T(m, m));
+          var.Set(T(m, m));
           upper = std::fmax(upper, EvaluateAt(store, body, sigma, u, loop_vars).upper());
         }
       }
     } else {
-      std::construct_at(&loop_vars[slot].value, T(u_lo, u_hi));
+      var.Set(T(u_lo, u_hi));
       const T hull = EvaluateAt(store, body, sigma, u, loop_vars);
       lower = hull.lower();
       if (ins.value >= 1.0) upper = hull.upper();
       if (i_lo <= i_hi && i_hi - i_lo + 1 <= kMaxSetMinOverTerms) {
         for (double m = i_lo; m <= i_hi; m += 1.0) {
-          std::construct_at(&loop_vars[slot].value, T(m, m));
+          var.Set(T(m, m));
           upper = std::fmin(upper, EvaluateAt(store, body, sigma, u, loop_vars).upper());
         }
       }
@@ -202,7 +269,7 @@ T MinOver(const ProgramStore& store, const Instruction& ins, const T& lo, const 
     bool have = false;
     long count = 0;
     for (double m = first; m <= last && count < max_terms; m += 1.0, ++count) {
-      std::construct_at(&loop_vars[slot].value, T(m));
+      var.Set(T(m));
       const T v = EvaluateAt(store, body, sigma, u, loop_vars);
       if (!have || PointValue(v) < PointValue(best)) {
         best = v;
@@ -223,35 +290,36 @@ T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateV
   using std::fmin;
   Slot<T> stack[kMaxStackDepth];
   int top = -1;
+  int live_top = -1;  // slots 0 … live_top are constructed (used only for T with resources)
   const size_t n = sigma.q.size();
   const Instruction* code = store.code.data() + program.begin;
   for (std::int32_t k = 0; k < program.size; ++k) {
     const Instruction& ins = code[k];
     switch (ins.op) {
       case OpCode::kConst:
-        std::construct_at(&stack[++top].value, T(ins.value));
+        PushSlot(stack, &top, &live_top, T(ins.value));
         break;
       case OpCode::kQ:
-        std::construct_at(&stack[++top].value, sigma.q[static_cast<size_t>(ins.a)]);
+        PushSlot(stack, &top, &live_top, sigma.q[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kQd:
-        std::construct_at(&stack[++top].value, sigma.qd[static_cast<size_t>(ins.a)]);
+        PushSlot(stack, &top, &live_top, sigma.qd[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kQdd:
-        std::construct_at(&stack[++top].value, sigma.qdd[static_cast<size_t>(ins.a)]);
+        PushSlot(stack, &top, &live_top, sigma.qdd[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kU:
-        std::construct_at(&stack[++top].value, u[static_cast<size_t>(ins.a)]);
+        PushSlot(stack, &top, &live_top, u[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kDistance:
-        std::construct_at(&stack[++top].value, sigma.distance[static_cast<size_t>(ins.a)]);
+        PushSlot(stack, &top, &live_top, sigma.distance[static_cast<size_t>(ins.a)]);
         break;
       case OpCode::kJab:
-        std::construct_at(&stack[++top].value,
-                          sigma.jab[static_cast<size_t>(ins.a) * n + static_cast<size_t>(ins.b)]);
+        PushSlot(stack, &top, &live_top,
+                 sigma.jab[static_cast<size_t>(ins.a) * n + static_cast<size_t>(ins.b)]);
         break;
       case OpCode::kLoopVar:
-        std::construct_at(&stack[++top].value, loop_vars[ins.a].value);
+        PushSlot(stack, &top, &live_top, loop_vars[ins.a].value);
         break;
       case OpCode::kAdd:
         stack[top - 1].value = stack[top - 1].value + stack[top].value;
@@ -302,7 +370,13 @@ T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateV
         break;
     }
   }
-  return stack[0].value;
+  if constexpr (std::is_trivially_destructible_v<T>) {
+    return stack[0].value;
+  } else {
+    T result = stack[0].value;
+    for (int i = 0; i <= live_top; ++i) std::destroy_at(&stack[i].value);
+    return result;
+  }
 }
 
 }  // namespace internal

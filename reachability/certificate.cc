@@ -159,6 +159,7 @@ namespace {
 //   a … z   a split at the midpoint of its box along dimension 0 … 25 (how the search cuts),
 //   P       a proved leaf (its margin is not stored: the re-check computes it),
 //   X       a pruned leaf,
+//   E       a leaf proved in exact arithmetic with margin 0 (the re-check decides it again),
 //   S<dim>,<point>;         a split at the given point (hex float),
 //   C<step>,<side>,<rows>;  binding-row cases, rows separated by commas.
 // Typically one byte per node, where the line format of format 2 ("S 1 0x1.8p-3", "P
@@ -184,6 +185,9 @@ void AppendToken(const ProofNode& n, std::string* token) {
       return;
     case ProofNode::kPruned:
       *token += "X";
+      return;
+    case ProofNode::kExact:
+      *token += "E";
       return;
   }
 }
@@ -236,6 +240,8 @@ std::string ReadTreeTokens(std::string_view text, int first_column, long* nodes_
       n.kind = ProofNode::kProved;
     } else if (c == 'X') {
       n.kind = ProofNode::kPruned;
+    } else if (c == 'E') {
+      n.kind = ProofNode::kExact;
     } else if (c == 'S') {
       n.kind = ProofNode::kSplit;
       const size_t comma = text.find(',', at), end = text.find(';', at);
@@ -254,7 +260,7 @@ std::string ReadTreeTokens(std::string_view text, int first_column, long* nodes_
       n.side = fields[1];
       n.rows.assign(fields.begin() + 2, fields.end());
     } else {
-      return std::string("unknown proof node `") + c + "` (a-z, P, X, S…;, C…;)";
+      return std::string("unknown proof node `") + c + "` (a-z, P, X, E, S…;, C…;)";
     }
     tree->push_back(std::move(n));
     --*nodes_left;
@@ -269,7 +275,7 @@ std::string FormatJointProofs(const std::vector<JointCertificate>& joints) {
   o << "# Proof of the decoupled joint compatibility by k-induction. Obligation m < k: from\n"
        "# the initial set; m = k: the induction step over the e-state limits. Nodes in\n"
        "# preorder on lines \"T …\": a-z split at the midpoint along dimension 0-25, P proved,\n"
-       "# X pruned, S<dim>,<point>; split at a point, C<step>,<side>,<rows>; binding-row cases.\n";
+       "# X pruned, E exact (margin 0), S<dim>,<point>; split, C<step>,<side>,<rows>; cases.\n";
   for (const JointCertificate& j : joints) {
     o << "joint " << j.joint << " " << QuotedName(j.joint_name) << "\n";
     o << "k " << j.k << "\n";
@@ -413,6 +419,7 @@ std::vector<JointCertificateCheck> CheckCertificate(
       const auto& x0 = m < j.k ? init.box : system.domain;
       const TreeCheck t = CheckProofTree(set, system, x0, m, j.obligations[static_cast<size_t>(m)]);
       c.leaves += t.leaves;
+      c.exact_leaves += t.exact_leaves;
       if (!t.ok) {
         c.ok = false;
         c.error =

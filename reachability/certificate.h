@@ -49,6 +49,7 @@ struct JointCertificateCheck {
   std::string error;
   int k = 0;
   long leaves = 0;
+  long exact_leaves = 0;    // of which decided again in exact arithmetic (margin 0)
   double min_margin = 0.0;  // re-computed lower bound of the admissible-interval width [rad/s]
 };
 

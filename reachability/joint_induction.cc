@@ -171,6 +171,7 @@ TreeCheck CheckProofTree(const constraints::ConstraintSet& set, const JointSyste
   check.ok = out.status == BnbStatus::kProved;
   if (!check.ok && check.error.empty()) check.error = BnbStatusName(out.status);
   check.leaves = out.leaves;
+  check.exact_leaves = out.exact_leaves;
   check.min_margin = out.min_margin_proved;
   return check;
 }

@@ -61,7 +61,9 @@ std::string DescribeConclusion(const constraints::ConstraintSet& set, const Conc
 /// * kProved / kPruned: a leaf; `margin` is, for a proved leaf, a sound lower bound of the
 ///   admissible-interval width at σ_m over the leaf [rad/s] (+∞ when no pair bounds it).
 struct ProofNode {
-  enum Kind { kSplit, kCases, kProved, kPruned } kind = kProved;
+  /// kExact: a leaf proved by exact arithmetic with margin 0 (internal/exact_decision.h),
+  /// where intervals find the margin 0 within rounding.
+  enum Kind { kSplit, kCases, kProved, kPruned, kExact } kind = kProved;
   int dim = -1;
   double at = 0.0;
   /// A kSplit at the midpoint of its box (Interval::mid, as the search always cuts): a
@@ -91,6 +93,9 @@ struct BnbOutcome {
   std::vector<ProofNode> tree;  // when proved (and kept), preorder
   bool tree_complete = false;   // every node was kept (options.max_kept_nodes not reached)
   long leaves = 0;              // proved + pruned leaves
+  long exact_leaves = 0;        // of which proved in exact arithmetic with margin 0 (kExact)
+  long exact_tried = 0;         // exact decisions tried (proved or not)
+  long exact_branches = 0;      // branches those evaluated (InductionOptions::max_exact_work)
   long boxes = 0;
   double min_margin_proved = 0.0;  // min over proved leaves of their margin [rad/s]
   /// Smallest admissible-interval width at σ_m seen at a concrete point where every
@@ -117,6 +122,14 @@ struct InductionOptions {
   /// used only after CheckProofTree accepts it for this joint; otherwise the obligation is
   /// searched as without a cache.
   ProofCache* cache = nullptr;
+  /// Where intervals find a margin 0 within rounding (a tight point, or a box at the
+  /// resolution limit), decide the box in exact arithmetic (internal/exact_decision.h)
+  /// before giving up. Off: such a box ends the search as kTight.
+  bool exact_decisions = true;
+  /// Branches the exact decisions may evaluate per obligation (a count: the same on every
+  /// machine; one branch is one exact evaluation of the path, ~0.1–0.5 ms); once spent, a
+  /// tight point ends the search as kTight.
+  long max_exact_work = 5000;
 };
 
 /// The initial set of one joint as a box per state dimension.
@@ -135,6 +148,7 @@ struct TreeCheck {
   bool ok = false;
   std::string error;  // why not, with the preorder index of the node
   long leaves = 0;
+  long exact_leaves = 0;    // leaves re-decided in exact arithmetic (margin 0)
   double min_margin = 0.0;  // re-computed lower bound of the admissible-interval width [rad/s]
 };
 

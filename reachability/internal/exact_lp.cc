@@ -2,6 +2,7 @@
 // free variables; every verdict is re-checked in GMP rationals before it is returned.
 #include "reachability/internal/exact_lp.h"
 
+#include <CGAL/Gmpq.h>
 #include <CGAL/Gmpzf.h>
 #include <CGAL/QP_functions.h>
 #include <CGAL/QP_models.h>
@@ -300,6 +301,83 @@ ExactLpResult SolveExact(const ExactSystem& system) {
     result.conflict.push_back(std::move(member));
   }
   return result;
+}
+
+bool FindNonNegativeMultipliers(const std::vector<mpq_class>& c,
+                                const std::vector<std::vector<mpq_class>>& g,
+                                std::vector<mpq_class>* mu) {
+  const size_t vertices = c.size(), h = g.size();
+  const auto holds = [&](const std::vector<mpq_class>& m) {
+    for (size_t v = 0; v < vertices; ++v) {
+      mpq_class sum = c[v];
+      for (size_t j = 0; j < h; ++j) sum += m[j] * g[j][v];
+      if (sum < 0) return false;
+    }
+    return true;
+  };
+  mu->assign(h, mpq_class(0));
+  if (holds(*mu)) return true;
+  if (h == 0) return false;
+  // One column alone: the multipliers λ ≥ 0 with c + λ g ≥ 0 form an interval, computed in
+  // closed form (most systems here are settled so, far cheaper than the LP).
+  for (size_t j = 0; j < h; ++j) {
+    mpq_class lo = 0, hi;
+    bool bounded = false, ok = true;
+    for (size_t v = 0; v < vertices && ok; ++v) {
+      const mpq_class& gv = g[j][v];
+      if (gv > 0) {
+        const mpq_class need = -c[v] / gv;
+        if (need > lo) lo = need;
+      } else if (gv < 0) {
+        const mpq_class allow = c[v] / -gv;
+        if (!bounded || allow < hi) hi = allow;
+        bounded = true;
+      } else if (c[v] < 0) {
+        ok = false;
+      }
+    }
+    if (!ok || (bounded && hi < lo)) continue;
+    (*mu)[j] = lo;
+    if (holds(*mu)) return true;
+    (*mu)[j] = 0;
+  }
+  // Only columns positive at some vertex where c is negative can lift it: the others are
+  // left at 0 (a solution with them is still one without), and so are repeated columns.
+  std::vector<size_t> useful;
+  for (size_t j = 0; j < h; ++j) {
+    bool lifts = false;
+    for (size_t v = 0; v < vertices && !lifts; ++v) lifts = c[v] < 0 && g[j][v] > 0;
+    if (!lifts) continue;
+    bool repeated = false;
+    for (size_t k : useful) repeated = repeated || g[k] == g[j];
+    if (!repeated) useful.push_back(j);
+  }
+  if (useful.empty()) return false;
+  using Q = CGAL::Gmpq;
+  // Σ_j g[j][v] μ_j ≥ −c[v], μ ≥ 0, no objective.
+  CGAL::Quadratic_program<Q> lp(CGAL::LARGER, true, Q(0), false, Q(0));
+  for (size_t v = 0; v < vertices; ++v) {
+    for (size_t k = 0; k < useful.size(); ++k) {
+      const mpq_class& a = g[useful[k]][v];
+      if (a != 0) lp.set_a(static_cast<int>(k), static_cast<int>(v), Q(a.get_mpq_t()));
+    }
+    const mpq_class rhs = -c[v];
+    lp.set_b(static_cast<int>(v), Q(rhs.get_mpq_t()));
+  }
+  const CGAL::Quadratic_program_solution<Q> s = CGAL::solve_linear_program(lp, Q());
+  if (s.is_infeasible()) return false;
+  if (!s.is_optimal()) return false;  // unbounded cannot happen without an objective
+  size_t k = 0;
+  for (auto it = s.variable_values_begin(); it != s.variable_values_end() && k < useful.size();
+       ++it, ++k) {
+    const mpq_class num(it->numerator().mpq()), den(it->denominator().mpq());
+    (*mu)[useful[k]] = num / den;
+  }
+  const bool non_negative =
+      std::all_of(mu->begin(), mu->end(), [](const mpq_class& x) { return x >= 0; });
+  if (!non_negative || !holds(*mu))
+    throw std::logic_error("exact LP: the multipliers found do not satisfy the system");
+  return true;
 }
 
 }  // namespace ccert::reachability::internal

@@ -3,6 +3,8 @@
 // translation unit of ccert that includes CGAL (it adds -frounding-math to this folder).
 #pragma once
 
+#include <gmpxx.h>
+
 #include <vector>
 
 #include "reachability/admissible_lp.h"
@@ -23,5 +25,13 @@ struct ExactSystem {
 // on CGAL's solution point. conflicting_rows is left to the caller. Throws std::logic_error
 // if a re-check fails (a solver bug, never a property of the input).
 ExactLpResult SolveExact(const ExactSystem& system);
+
+// Multipliers μ ≥ 0 with c[v] + Σ_j μ_j g[j][v] ≥ 0 for every v (rational data; CGAL's LP in
+// exact rationals). True with *mu set when they exist; the multipliers are re-checked in
+// rational arithmetic before they are returned (std::logic_error if the check fails, a
+// solver bug). False when the system has no solution.
+bool FindNonNegativeMultipliers(const std::vector<mpq_class>& c,
+                                const std::vector<std::vector<mpq_class>>& g,
+                                std::vector<mpq_class>* mu);
 
 }  // namespace ccert::reachability::internal

@@ -1,11 +1,13 @@
 #include "reachability/internal/obligation_search.h"
 
 #include <algorithm>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "reachability/internal/bisection.h"
 #include "reachability/internal/box_store.h"
+#include "reachability/internal/exact_decision.h"
 #include "reachability/internal/leaf_analysis.h"
 #include "reachability/internal/point_probes.h"
 
@@ -48,6 +50,14 @@ class ObligationSearch {
       SettleLeaf(box, a);
       return true;
     }
+    // Once a tight point was seen, boxes that fail by little are tried exactly before they
+    // are cut: near a set where the margin is exactly 0, intervals fail on every box down
+    // to the resolution limit.
+    bool exact_tried = false;
+    if (tight_seen_ && a.undecided_step < 0 && ExactAllowed() && Stalled(box, a.worst)) {
+      exact_tried = true;
+      if (SettleExactly(box)) return true;
+    }
     const bool have_failing = a.worst_index >= 0;
     IntervalJet failing;
     ConclusionId failing_id{ConclusionId::kIndeterminate};
@@ -56,18 +66,26 @@ class ObligationSearch {
       failing_id = analyser_.conclusions()[static_cast<size_t>(a.worst_index)].id;
     }
     const IntervalJet* failing_or_null = have_failing ? &failing : nullptr;
-    if (probes_.FindsFailure(box, failing_or_null, analyser_.monotonicity())) return false;
+    if (probes_.FindsFailure(box, failing_or_null, analyser_.monotonicity())) {
+      // A point whose conclusion is 0 within rounding: decide the box exactly, else cut on
+      // (the resolution limit then ends the search as tight).
+      if (out_->status != BnbStatus::kTight || !ExactAllowed()) return false;
+      tight_seen_ = true;
+      if (!exact_tried && SettleExactly(box)) return true;
+      out_->status = BnbStatus::kUndecided;
+    }
     // Case split on the binding row where the bound of the admissible interval is a kink.
     if (a.undecided_step >= 0) {
-      SplitCases(box, a.undecided_step, a.undecided_side);
+      SplitCases(box, a.undecided_step, a.undecided_side, a.worst);
       return true;
     }
     const int split = bisection_.Choose(box, failing_id, failing_or_null);
     if (split < 0) {
+      if (!exact_tried && ExactAllowed() && SettleExactly(box)) return true;
       StopAtResolution(box, failing_id, a.worst);
       return false;
     }
-    Bisect(box, split);
+    Bisect(box, split, a.worst);
     return true;
   }
 
@@ -84,14 +102,41 @@ class ObligationSearch {
     store_.Emit(std::move(leaf));
   }
 
-  void SplitCases(const Box& box, int step, int side) {
+  bool ExactAllowed() const {
+    return options_.exact_decisions && out_->exact_branches < options_.max_exact_work;
+  }
+
+  // A leaf proved in exact arithmetic (margin 0), or false.
+  bool SettleExactly(const Box& box) {
+    if (!exact_) exact_ = std::make_unique<ExactDecider>(*engine_);
+    const ExactDecision d = exact_->Decide(box);
+    ++out_->exact_tried;
+    out_->exact_branches += d.branches;
+    if (!d.proved) return false;
+    ++out_->leaves;
+    ++out_->exact_leaves;
+    out_->min_margin_proved = std::min(out_->min_margin_proved, 0.0);
+    ProofNode leaf;
+    leaf.kind = ProofNode::kExact;
+    store_.Emit(std::move(leaf));
+    return true;
+  }
+
+  // A box near a tight set: its failing bound is small, or stopped improving under the cuts
+  // (intervals cannot decide a floor or min_over near its switch at any box size).
+  static bool Stalled(const Box& box, double worst) {
+    return worst > -kNearlyTight || (box.parent_worst < 0.0 && worst <= 0.75 * box.parent_worst);
+  }
+
+  void SplitCases(const Box& box, int step, int side, double worst) {
     const std::vector<int>& sides = engine_->jet.sides();
     ProofNode node;
     node.kind = ProofNode::kCases;
     node.step = step;
     node.side = side;
     node.rows = RowsOfSide(system_, sides, side);
-    const std::vector<Box> children = CaseChildren(box, sides, step, side, box.depth + 1);
+    std::vector<Box> children = CaseChildren(box, sides, step, side, box.depth + 1);
+    for (Box& child : children) child.parent_worst = worst;
     store_.Emit(std::move(node));
     store_.PushChildren(children);
   }
@@ -106,8 +151,9 @@ class ObligationSearch {
     out_->tree.clear();
   }
 
-  void Bisect(const Box& box, int split) {
+  void Bisect(const Box& box, int split, double worst) {
     auto [lo_half, hi_half] = Halves(box, split);
+    lo_half.parent_worst = hi_half.parent_worst = worst;
     ProofNode node;
     node.kind = ProofNode::kSplit;
     node.dim = split;
@@ -126,6 +172,11 @@ class ObligationSearch {
   Bisection bisection_;
   PointProbes probes_;
   BoxStore store_;
+  std::unique_ptr<ExactDecider> exact_;
+  bool tight_seen_ = false;
+  // A failing lower bound above −this (in the conclusion's unit, rad or rad/s) is "nearly
+  // tight" once a tight point was seen.
+  static constexpr double kNearlyTight = 1e-6;
 };
 
 }  // namespace

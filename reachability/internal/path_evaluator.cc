@@ -22,7 +22,11 @@ std::vector<int> StaticSides(const constraints::ConstraintSet& set, const JointS
 }
 
 Engine::Engine(const constraints::ConstraintSet& set, const JointSystem& system, int m)
-    : jet(set, system, m), point(set, system, m) {
+    : jet(set, system, m),
+      point(set, system, m),
+      set_of_rows(&set),
+      joint_system(&system),
+      path_steps(m) {
   n = jet.num_state_vars() + m;
 }
 

@@ -314,6 +314,9 @@ struct Box {
   Coords x;
   Cases cases;
   int depth = 0;
+  /// The worst failing lower bound of the box this one was cut from (the search's own
+  /// bookkeeping: it tells a bound that stopped improving under cuts), −∞ at the root.
+  double parent_worst = -kInf;
 };
 
 // The evaluators of one obligation, box and point, over the n = tracked dims + m coordinates.
@@ -323,6 +326,10 @@ class Engine {
   PathEvaluator<IntervalJet> jet;
   PathEvaluator<Interval> point;
   int n = 0;
+  // What the evaluators were built from (for the exact decisions, exact_decision.h).
+  const constraints::ConstraintSet* set_of_rows;
+  const JointSystem* joint_system;
+  int path_steps;
 
   // The evaluation is a function of (box, cases, mode): the bounds of one box often ask for
   // the same face again (one per conclusion and multiplier), which is then not re-evaluated.

@@ -1,8 +1,10 @@
 #include "reachability/internal/replay_check.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "reachability/internal/box_store.h"
+#include "reachability/internal/exact_decision.h"
 #include "reachability/internal/leaf_analysis.h"
 
 namespace ccert::reachability::internal {
@@ -58,6 +60,8 @@ class TreeReplay {
       case ProofNode::kProved:
       case ProofNode::kPruned:
         return CheckLeaf(box, node);
+      case ProofNode::kExact:
+        return CheckExactLeaf(box);
     }
     return "unknown node kind";
   }
@@ -99,6 +103,17 @@ class TreeReplay {
     return "";
   }
 
+  // An exact leaf is decided again, in exact arithmetic, on the box the replay reached.
+  std::string CheckExactLeaf(const Box& box) {
+    if (!exact_) exact_ = std::make_unique<ExactDecider>(*engine_);
+    const ExactDecision d = exact_->Decide(box);
+    if (!d.proved) return "an exactly decided leaf is not proved on re-decision (" + d.why + ")";
+    out_->min_margin_proved = std::min(out_->min_margin_proved, 0.0);
+    ++out_->leaves;
+    ++out_->exact_leaves;
+    return "";
+  }
+
   const JointSystem& system_;
   Engine* engine_;
   int m_;
@@ -108,6 +123,7 @@ class TreeReplay {
   LeafAnalyser analyser_;
   BoxStore store_;
   size_t next_node_ = 0;
+  std::unique_ptr<ExactDecider> exact_;
 };
 
 }  // namespace
