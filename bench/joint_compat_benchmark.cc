@@ -1,7 +1,9 @@
 // Time to prove the decoupled joint compatibility of {F_P', F_V, F_A} by k-induction
 // (k = 1): the paper's case (±1 rad, ±1.5 rad/s, ±2 rad/s², 500 Hz) for one joint, six equal
 // joints with and without shared proofs, and the seven joints of a Franka Panda with its
-// datasheet limits at 1 kHz.
+// datasheet limits at 1 kHz. Then the single-joint extremes of issue 15 (δt = 0.05 s and
+// 1e-4 s) and a bound proved only with the exact step (a shifted braking bound that forces
+// u ≤ 0 at the limit: margin exactly 0).
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -39,9 +41,30 @@ EStateSchema Schema(const std::vector<Limits>& joints, double dt) {
   return s;
 }
 
-ccert::constraints::ConstraintSet Compile(const EStateSchema& schema) {
+ConstraintSpec UserRow(const std::string& name, const std::string& text) {
+  ConstraintSpec c;
+  c.name = name;
+  c.expression.text = text;
+  c.expression.where = {"bench.yaml", 1, 1};
+  c.expression.source_line = text;
+  c.for_each = ccert::constraints::ForEach::kJoint;
+  c.where = {"bench.yaml", 1, 1};
+  return c;
+}
+
+// {F_P', F_V, F_A}, or with `shifted` the shifted braking bound in place of F_P'.
+ccert::constraints::ConstraintSet Compile(const EStateSchema& schema, bool shifted = false) {
   std::vector<ConstraintSpec> specs;
+  if (shifted) {
+    specs.push_back(UserRow("shift_upper",
+                            "u[j] <= max(0, sqrt(2 * abs(qdd_min[j]) * max(q_max[j] - q[j], 0)) - "
+                            "abs(qdd_min[j]) * dt)"));
+    specs.push_back(UserRow("shift_lower",
+                            "u[j] >= -max(0, sqrt(2 * abs(qdd_max[j]) * max(q[j] - q_min[j], 0)) - "
+                            "abs(qdd_max[j]) * dt)"));
+  }
   for (const char* name : {"F_P'", "F_V", "F_A"}) {
+    if (shifted && std::string(name) == "F_P'") continue;
     ConstraintSpec c;
     c.name = c.builtin = name;
     c.for_each = ccert::constraints::ForEach::kJoint;
@@ -53,16 +76,16 @@ ccert::constraints::ConstraintSet Compile(const EStateSchema& schema) {
 }
 
 void ProveAll(benchmark::State& state, const std::vector<Limits>& joints, double dt,
-              const std::vector<double>& q0, bool share_proofs = false) {
+              const std::vector<double>& q0, bool share_proofs = false, bool shifted = false) {
   const EStateSchema schema = Schema(joints, dt);
-  const auto set = Compile(schema);
+  const auto set = Compile(schema, shifted);
   const auto ex = ccert::reachability::ExtractJointSystems(set, schema);
   ccert::reachability::InductionOptions options;
   options.max_k = 1;
   options.keep_tree = false;
-  long boxes = 0;
+  long boxes = 0, exact = 0;
   for (auto _ : state) {
-    boxes = 0;
+    boxes = exact = 0;
     ccert::reachability::ProofCache cache;
     options.cache = share_proofs ? &cache : nullptr;
     for (size_t j = 0; j < ex.joints.size(); ++j) {
@@ -72,9 +95,11 @@ void ProveAll(benchmark::State& state, const std::vector<Limits>& joints, double
       if (r.status != ccert::reachability::InductionStatus::kProved)
         state.SkipWithError(("joint " + std::to_string(j) + " not proved: " + r.reason).c_str());
       boxes += r.total_boxes;
+      exact += r.step.exact_leaves;
     }
   }
   state.counters["boxes"] = static_cast<double>(boxes);
+  if (exact > 0) state.counters["exact_leaves"] = static_cast<double>(exact);
 }
 
 void BM_PaperCaseOneJoint(benchmark::State& state) {
@@ -109,6 +134,23 @@ void BM_PandaSevenJoints(benchmark::State& state) {
            0.001, {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785});
 }
 BENCHMARK(BM_PandaSevenJoints)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The paper's limits at 20 Hz (issue 15: ~19 s before session 6) and at 10 kHz.
+void BM_PaperLimitsAt20Hz(benchmark::State& state) {
+  ProveAll(state, {{-1.0, 1.0, 1.5, 2.0}}, 0.05, {0.0});
+}
+BENCHMARK(BM_PaperLimitsAt20Hz)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_PaperLimitsAt10kHz(benchmark::State& state) {
+  ProveAll(state, {{-1.0, 1.0, 1.5, 2.0}}, 1e-4, {0.0});
+}
+BENCHMARK(BM_PaperLimitsAt10kHz)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Certified only with the exact decisions (reachability/internal/exact_decision.h).
+void BM_ShiftedBrakingBoundExact(benchmark::State& state) {
+  ProveAll(state, {{-1.0, 1.0, 1.5, 2.0}}, 0.002, {0.0}, false, true);
+}
+BENCHMARK(BM_ShiftedBrakingBoundExact)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
