@@ -297,6 +297,9 @@ TEST(JointOracle, NoCertifiedProblemHasAnOracleWitnessAndEveryWitnessReplays) {
   // The oracle is not vacuous: the naive F_P is falsified and F_P' certified on most problems.
   EXPECT_GE(counts["F_P"]["incompatible"] + counts["F_P"]["asb_required"], kProblems / 6);
   EXPECT_GE(counts["F_P'"]["certified"], kProblems / 12);
+  // F_P' shifted by |q̈|δt has margin exactly 0 where it forces u ≤ 0: only the exact step
+  // (reachability/internal/exact_decision.h) certifies it (without it: 0 of 15).
+  EXPECT_GE(counts["F_P'+shift"]["certified"], kProblems / 12);
 }
 
 }  // namespace
