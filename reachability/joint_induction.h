@@ -158,7 +158,9 @@ struct TreeCheck {
 /// box), and re-analyses every leaf from scratch (a proved leaf must be proved again, a pruned
 /// one pruned again). Nothing the search computed (margins, bounds, statuses) is trusted; the
 /// trusted base is the row semantics (constraints/), the interval arithmetic and the leaf
-/// analysis (natural extension, mean-value forms, monotonicity faces, relaxations).
+/// analysis (natural extension, mean-value forms, monotonicity faces, relaxations), and for
+/// kExact leaves the exact decision (internal/exact_decision.h: GMP rationals; the
+/// multipliers CGAL's LP finds are re-checked in rationals).
 TreeCheck CheckProofTree(const constraints::ConstraintSet& set, const JointSystem& system,
                          const std::array<Interval, kNumStateDims>& x0, int m,
                          const std::vector<ProofNode>& tree);
