@@ -17,11 +17,7 @@ using testing::Compile;
 using testing::JointLimits;
 using testing::OneJointSchema;
 
-JointInitialBox Rest(int) {
-  JointInitialBox b;
-  b.box = {Interval(0.0), Interval(0.0), Interval(0.0)};
-  return b;
-}
+JointInitialBox Rest(int) { return testing::RestAtZero(); }
 
 // {F_P', F_V, F_A} at 100 Hz: proved with splits, case splits and pruned boxes.
 struct Proof {

@@ -19,13 +19,8 @@ using testing::Builtin;
 using testing::Compile;
 using testing::JointLimits;
 using testing::OneJointSchema;
+using testing::RestAtZero;
 using testing::UserRow;
-
-JointInitialBox Rest() {
-  JointInitialBox b;
-  b.box = {Interval(0.0), Interval(0.0), Interval(0.0)};
-  return b;
-}
 
 struct Problem {
   constraints::EStateSchema schema;
@@ -53,7 +48,7 @@ InductionResult Prove(const Problem& p, bool exact) {
   options.max_k = 1;
   options.max_boxes = 400'000;
   options.exact_decisions = exact;
-  return ProveJointCompatibility(p.set, p.system, Rest(), options);
+  return ProveJointCompatibility(p.set, p.system, RestAtZero(), options);
 }
 
 TEST(ExactDecision, AShiftedBrakingBoundIsCertifiedOnlyWithTheExactStep) {

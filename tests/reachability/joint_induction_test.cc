@@ -15,19 +15,14 @@ using testing::Builtin;
 using testing::Compile;
 using testing::JointLimits;
 using testing::OneJointSchema;
-
-JointInitialBox Rest() {
-  JointInitialBox b;
-  b.box = {Interval(0.0), Interval(0.0), Interval(0.0)};
-  return b;
-}
+using testing::RestAtZero;
 
 InductionResult Prove(const constraints::ConstraintSet& set,
                       const constraints::EStateSchema& schema, int max_k = 2) {
   const JointExtraction ex = ExtractJointSystems(set, schema);
   InductionOptions options;
   options.max_k = max_k;
-  return ProveJointCompatibility(set, ex.joints[0], Rest(), options);
+  return ProveJointCompatibility(set, ex.joints[0], RestAtZero(), options);
 }
 
 TEST(JointExtraction, TracksOnlyTheDimensionsTheRowsRead) {
@@ -66,14 +61,14 @@ TEST(JointInduction, NaivePositionLimitIsNotProvedWithTheBudgetThatProvesTheBrak
   const auto braking_set = Compile(schema, {Builtin("F_P'"), Builtin("F_V"), Builtin("F_A")});
   const JointExtraction braking = ExtractJointSystems(braking_set, schema);
   const InductionResult proved =
-      ProveJointCompatibility(braking_set, braking.joints[0], Rest(), options);
+      ProveJointCompatibility(braking_set, braking.joints[0], RestAtZero(), options);
   ASSERT_EQ(proved.status, InductionStatus::kProved) << proved.reason;
   EXPECT_LT(proved.step.boxes, options.max_boxes);
 
   const auto set = Compile(schema, {Builtin("F_P"), Builtin("F_V"), Builtin("F_A")});
   const JointExtraction ex = ExtractJointSystems(set, schema);
   const JointSystem& system = ex.joints[0];
-  const InductionResult r = ProveJointCompatibility(set, system, Rest(), options);
+  const InductionResult r = ProveJointCompatibility(set, system, RestAtZero(), options);
   EXPECT_NE(r.status, InductionStatus::kProved) << r.reason;
   EXPECT_FALSE(r.failure_in_base);
   EXPECT_EQ(r.last_failure.status, BnbStatus::kBudget) << r.reason;

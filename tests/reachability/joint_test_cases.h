@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "constraints/constraint_set.h"
+#include "reachability/joint_induction.h"
 #include "reachability/joint_system.h"
 
 namespace ccert::reachability::testing {
@@ -29,6 +30,13 @@ inline constraints::EStateSchema OneJointSchema(const JointLimits& l) {
   s.joint_limits = {p};
   s.dt = l.dt;
   return s;
+}
+
+// The initial set of a joint at rest at q = 0.
+inline JointInitialBox RestAtZero() {
+  JointInitialBox b;
+  b.box = {Interval(0.0), Interval(0.0), Interval(0.0)};
+  return b;
 }
 
 inline constraints::ConstraintSpec Builtin(const std::string& name) {
