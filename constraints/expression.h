@@ -167,14 +167,9 @@ void PutSlot(Slot<T>* slot, bool* live, const T& v) {
 template <typename T>
 void PushSlot(Slot<T>* stack, int* top, int* live_top, const T& v) {
   ++*top;
-  if constexpr (std::is_trivially_destructible_v<T>) {
-    std::construct_at(&stack[*top].value, v);
-  } else if (*top <= *live_top) {
-    stack[*top].value = v;
-  } else {
-    std::construct_at(&stack[*top].value, v);
-    *live_top = *top;
-  }
+  bool live = *top <= *live_top;
+  PutSlot(&stack[*top], &live, v);
+  if (live && *top > *live_top) *live_top = *top;
 }
 
 // A min_over's variable slot for the duration of one MinOver.

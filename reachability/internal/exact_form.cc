@@ -242,8 +242,7 @@ ExactForm pow(const ExactForm& x, int n) {
   // The enclosure of a repeated product is wider than the power's (even powers are ≥ 0).
   const Interval p = pow(x.enc_, n);
   if (r.poly_ && r.poly_->IsConstant()) return r;
-  ExactForm out = r.poly_ ? ExactForm::FromPolynomial(*r.poly_, p) : ExactForm::FromEnclosure(p);
-  return out;
+  return r.poly_ ? ExactForm::FromPolynomial(*r.poly_, p) : ExactForm::FromEnclosure(p);
 }
 
 ExactForm sqrt(const ExactForm& x) {
