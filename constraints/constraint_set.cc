@@ -345,6 +345,7 @@ class Compiler {
     context.local_params = &unit.spec->params;
     context.joint = instance.joint;
     context.pair = instance.pair;
+    context.prelude = !unit.spec->builtin.empty();
     IrPtr lhs, rhs;
     std::vector<BindError> errors;
     const bool bound = internal::BindInequality(t->in, context, &lhs, &rhs, &errors);

@@ -78,8 +78,11 @@ enum class OpCode : std::uint8_t {
   kCeil,
   kMin,
   kMax,
-  kMinOver,  // pops lo, hi; pushes min over integers m in [ceil(lo), floor(hi)] of program a
-             // with m in slot b; +inf for an empty range. At most `value` + 1 terms.
+  kEqualForms,  // pops two forms of one real function (the prelude writes it, where each form
+                // encloses best in another region): their intersection for set scalars, the
+                // first form otherwise. Never bound from a case's text.
+  kMinOver,     // pops lo, hi; pushes min over integers m in [ceil(lo), floor(hi)] of program a
+                // with m in slot b; +inf for an empty range. At most `value` + 1 terms.
 };
 
 struct Instruction {
@@ -122,6 +125,17 @@ T IntegerPower(const T& x, int n) {
     for (int k = 1; k < m; ++k) r = r * x;
     if (n < 0) return T(1.0) / r;
     return r;
+  }
+}
+
+// Two enclosures of one real function: a set scalar that can intersect them
+// (IntersectForms, found by ADL) does; any other scalar keeps the first.
+template <typename T>
+T EqualForms(const T& first, const T& second) {
+  if constexpr (requires { IntersectForms(first, second); }) {
+    return IntersectForms(first, second);
+  } else {
+    return first;
   }
 }
 
@@ -356,6 +370,10 @@ T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateV
         break;
       case OpCode::kMax:
         stack[top - 1].value = fmax(stack[top - 1].value, stack[top].value);
+        --top;
+        break;
+      case OpCode::kEqualForms:
+        stack[top - 1].value = EqualForms(stack[top - 1].value, stack[top].value);
         --top;
         break;
       case OpCode::kMinOver:

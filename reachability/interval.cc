@@ -103,6 +103,11 @@ Interval Hull(const Interval& a, const Interval& b) {
   return Interval(std::min(a.lower(), b.lower()), std::max(a.upper(), b.upper()));
 }
 
+Interval IntersectForms(const Interval& a, const Interval& b) {
+  const double lo = std::max(a.lower(), b.lower()), hi = std::min(a.upper(), b.upper());
+  return lo <= hi ? Interval(lo, hi) : a;
+}
+
 bool CertainlyLess(const Interval& a, const Interval& b) { return a.upper() < b.lower(); }
 bool CertainlyLessEqual(const Interval& a, const Interval& b) { return a.upper() <= b.lower(); }
 bool PossiblyLess(const Interval& a, const Interval& b) { return a.lower() < b.upper(); }

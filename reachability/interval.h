@@ -151,6 +151,9 @@ Interval fmax(const Interval& a, const Interval& b);
 Interval pow(const Interval& x, int n);
 /// Smallest interval containing both.
 Interval Hull(const Interval& a, const Interval& b);
+/// Two enclosures of one real value (the DSL's equal_forms): their intersection. Sound
+/// enclosures always meet; disjoint ones (a caller's error) give `a`.
+Interval IntersectForms(const Interval& a, const Interval& b);
 
 /// Comparisons of sets: "certainly" holds for every pair of points, "possibly" for some.
 bool CertainlyLess(const Interval& a, const Interval& b);       // a.upper < b.lower

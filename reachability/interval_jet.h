@@ -165,6 +165,24 @@ class IntervalJet {
     for (int i = 0; i < r.n_; ++i) r.grad_[i] = Hull(a.grad_[i], b.grad_[i]);
     return r;
   }
+  /// Two jets of one real function over the same box (the DSL's equal_forms): the values
+  /// intersected, and per variable the gradient enclosures intersected where both are valid,
+  /// the valid one where only one is.
+  friend IntervalJet IntersectForms(const IntervalJet& a, const IntervalJet& b) {
+    IntervalJet r = a;
+    r.value_ = IntersectForms(a.value_, b.value_);
+    r.n_ = std::max(a.n_, b.n_);
+    r.rough_ = static_cast<std::uint16_t>(a.rough_ & b.rough_);
+    for (int i = 0; i < r.n_; ++i) {
+      const bool valid_a = a.smooth_in(i), valid_b = b.smooth_in(i);
+      if (valid_a && valid_b) {
+        r.grad_[i] = IntersectForms(a.grad_[i], b.grad_[i]);
+      } else if (valid_b) {
+        r.grad_[i] = b.grad_[i];
+      }
+    }
+    return r;
+  }
   friend IntervalJet pow(const IntervalJet& a, int n) {
     IntervalJet r = a;
     r.value_ = pow(a.value_, n);

@@ -264,6 +264,14 @@ class Binder {
     if (f == "ceil") return unary(OpCode::kCeil);
     if (f == "min") return binary(OpCode::kMin);
     if (f == "max") return binary(OpCode::kMax);
+    if (f == "equal_forms") {
+      if (c_.prelude) return binary(OpCode::kEqualForms);
+      Error(a.begin,
+            "`equal_forms` is reserved for the built-ins (`ccert lint` prints it in their text): "
+            "it claims its two arguments are one function, which a case cannot prove; expected "
+            "one of the two forms");
+      return nullptr;
+    }
     if (f == "distance" || f == "jab_u") {
       int pair = -1;
       if (a.args.empty()) {

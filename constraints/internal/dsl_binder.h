@@ -23,6 +23,10 @@ struct BindContext {
   const std::vector<std::pair<std::string, double>>* local_params = nullptr;  // spec params
   int joint = -1;  // `j` of `for_each: joint`, else -1
   int pair = -1;   // the pair of `for_each: pair`, else -1
+  /// The text is a built-in's from the prelude: only then is `equal_forms(a, b)` bound (the
+  /// claim that a and b are one real function is the prelude's, checked by its tests; from a
+  /// case's text an error in it would be unsound).
+  bool prelude = false;
 };
 
 /// Binds a parsed inequality (its `let`s, lhs and rhs). Returns false with errors when a

@@ -52,6 +52,8 @@ double ApplyDouble(OpCode op, int a, double x, double y) {
       return std::fmin(x, y);
     case OpCode::kMax:
       return std::fmax(x, y);
+    case OpCode::kEqualForms:
+      return x;
     default:
       return std::numeric_limits<double>::quiet_NaN();
   }
@@ -71,6 +73,8 @@ const char* FunctionName(OpCode op) {
       return "min";
     case OpCode::kMax:
       return "max";
+    case OpCode::kEqualForms:
+      return "equal_forms";
     case OpCode::kMinOver:
       return "min_over";
     default:

@@ -120,6 +120,17 @@ TEST(ExpressionDiagnostics, UnknownFunctionIsReported) {
             "               ^\n");
 }
 
+// equal_forms (two forms of one function, their enclosures intersected) is the prelude's: a
+// case's text that claimed two different expressions equal would make the analysis unsound.
+TEST(ExpressionDiagnostics, EqualFormsIsNotACaseFunction) {
+  EXPECT_EQ(ControlDiagnostics("u[0] <= equal_forms(q[0], q[0])"),
+            "case.yaml:12:20: error: `equal_forms` is reserved for the built-ins (`ccert lint` "
+            "prints it in their text): it claims its two arguments are one function, which a "
+            "case cannot prove; expected one of the two forms\n"
+            "        expr: \"u[0] <= equal_forms(q[0], q[0])\"\n"
+            "                       ^\n");
+}
+
 TEST(ExpressionDiagnostics, UnknownJointIsReported) {
   EXPECT_EQ(ControlDiagnostics("u[wrist] <= 1"),
             "case.yaml:12:14: error: unknown joint `wrist`; expected one of shoulder, elbow, an "
