@@ -2,8 +2,8 @@
 // (k = 1): the paper's case (±1 rad, ±1.5 rad/s, ±2 rad/s², 500 Hz) for one joint, six equal
 // joints with and without shared proofs, and the seven joints of a Franka Panda with its
 // datasheet limits at 1 kHz. Then the single-joint extremes of issue 15 (δt = 0.05 s and
-// 1e-4 s) and a bound proved only with the exact step (a shifted braking bound that forces
-// u ≤ 0 at the limit: margin exactly 0).
+// 1e-4 s, and a velocity limit below |q̈| δt) and a bound proved only with the exact step (a shifted
+// braking bound that forces u ≤ 0 at the limit: margin exactly 0).
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -145,6 +145,13 @@ void BM_PaperLimitsAt10kHz(benchmark::State& state) {
   ProveAll(state, {{-1.0, 1.0, 1.5, 2.0}}, 1e-4, {0.0});
 }
 BENCHMARK(BM_PaperLimitsAt10kHz)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// A velocity limit below one period's acceleration step (q̇_M = 0.003 < |q̈| δt = 0.004: u = 0
+// is always admissible); it ran past 5 minutes before session 8.
+void BM_VelocityBelowOneAccelerationStep(benchmark::State& state) {
+  ProveAll(state, {{-1.0, 1.0, 0.003, 2.0}}, 0.002, {0.0});
+}
+BENCHMARK(BM_VelocityBelowOneAccelerationStep)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Certified only with the exact decisions (reachability/internal/exact_decision.h).
 void BM_ShiftedBrakingBoundExact(benchmark::State& state) {

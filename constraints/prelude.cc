@@ -39,27 +39,36 @@ void AddControlBuiltins(std::vector<Builtin>* out) {
                {}});
   // Eq 27 as printed has a sign slip; this is the consistent mirror of eq 26 (DESIGN.md §2).
   // Eq 26 is (d + (s² − s)|q̈|δt²/2) / ((s + 1) δt) with s = r / e, r = sqrt(2|q̈| max(d, 0)),
-  // e = |q̈| δt. Since s²|q̈|δt²/2 = max(d, 0), it equals r − 1.5e + 1.5e²/(r + e) + min(d, 0)/δt,
-  // written so here: each term reads r once, so interval enclosures do not carry the
-  // cancellation of s² against d (it made the proof of case study 2 need 3× the boxes).
-  // tests/constraints/prelude_test.cc checks it against eq 26 as printed.
-  b.push_back({"F_P'",
-               ConstraintKind::kControl,
-               ForEach::kJoint,
-               "26–29",
-               "braking-aware joint position limit (eq 27 corrected); range shrinks by "
-               "|qdd| dt^2 / 8 (eq 30)",
-               {},
-               {},
-               {{Side::kUpper,
-                 "let d = q_max[j] - q[j]; let e = abs(qdd_min[j]) * dt;"
-                 " let r = sqrt(2 * abs(qdd_min[j]) * max(d, 0));"
-                 " u[j] <= r - 1.5 * e + 1.5 * e^2 / (r + e) + min(d, 0) / dt"},
-                {Side::kLower,
-                 "let d = q[j] - q_min[j]; let e = abs(qdd_max[j]) * dt;"
-                 " let r = sqrt(2 * abs(qdd_max[j]) * max(d, 0));"
-                 " u[j] >= -(r - 1.5 * e + 1.5 * e^2 / (r + e) + min(d, 0) / dt)"}},
-               {}});
+  // e = |q̈| δt. Since s²|q̈|δt²/2 = max(d, 0), it equals r − 1.5e + 1.5e²/(r + e) + min(d, 0)/δt
+  // = r (1 − 1.5e/(r + e)) + min(d, 0)/δt. Neither form carries the cancellation of s² against
+  // d (it made the proof of case study 2 need 3× the boxes), and each encloses best in its own
+  // region, so the bound is written with both (equal_forms: the enclosures are intersected):
+  // * The sum reads r once per term. Its derivative 1 − 1.5e²/(r + e)² reads r once, so the
+  //   mean-value forms the induction relies on away from the limit are tight.
+  // * Near the limit (r → 0, where the bound is −r/2 + O(r²)) the sum cancels r against
+  //   1.5e²/(r + e): its enclosure is 2.5× the width of r's there, the product's 0.5×. There
+  //   the square root has no mean-value form; at δt = 0.05 s this is where the boxes were.
+  // tests/constraints/prelude_test.cc checks both forms against eq 26 as printed.
+  b.push_back(
+      {"F_P'",
+       ConstraintKind::kControl,
+       ForEach::kJoint,
+       "26–29",
+       "braking-aware joint position limit (eq 27 corrected); range shrinks by "
+       "|qdd| dt^2 / 8 (eq 30)",
+       {},
+       {},
+       {{Side::kUpper,
+         "let d = q_max[j] - q[j]; let e = abs(qdd_min[j]) * dt;"
+         " let r = sqrt(2 * abs(qdd_min[j]) * max(d, 0));"
+         " u[j] <= equal_forms(r - 1.5 * e + 1.5 * e^2 / (r + e), r * (1 - 1.5 * e / (r + e)))"
+         " + min(d, 0) / dt"},
+        {Side::kLower,
+         "let d = q[j] - q_min[j]; let e = abs(qdd_max[j]) * dt;"
+         " let r = sqrt(2 * abs(qdd_max[j]) * max(d, 0));"
+         " u[j] >= -(equal_forms(r - 1.5 * e + 1.5 * e^2 / (r + e), r * (1 - 1.5 * e / (r + e)))"
+         " + min(d, 0) / dt)"}},
+       {}});
   // min over integers n = m + 1 >= 1 of (d + |qdd| dt^2 n (n - 1) / 2) / (n dt); the
   // function is convex in n with its real minimum at s1, so the integer minimum is at
   // floor(s1) or ceil(s1), both in {n0, n0 + 1} with n0 = max(1, floor(s1)).

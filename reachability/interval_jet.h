@@ -65,6 +65,9 @@ class IntervalJet {
   double lower() const { return value_.lower(); }
   double upper() const { return value_.upper(); }
   const Interval& value() const { return value_; }
+  /// Intersects the value enclosure with `v`, another enclosure of the same function over the
+  /// same box (the gradient is unchanged).
+  void NarrowValue(const Interval& v) { value_ = IntersectForms(value_, v); }
   /// Enclosure of ∂f/∂x_dim over the box; meaningful only when smooth().
   const Interval& grad(int dim) const { return grad_[dim]; }
   int dims() const { return n_; }

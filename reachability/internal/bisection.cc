@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "reachability/internal/first_order_bounds.h"
 
@@ -32,10 +33,11 @@ Bisection::Bisection(Engine* engine, LeafAnalyser* analyser, const Box& root)
 
 // Where the bound of the failing conclusion loses most (SplitGradient); when it is not
 // smooth, the dimension whose halving improves its worst lower bound most.
-int Bisection::Choose(const Box& box, const ConclusionId& failing_id, const IntervalJet* failing) {
+int Bisection::Choose(const Box& box, const ConclusionId& failing_id, const IntervalJet* failing,
+                      double worst) {
   int split = -1;
   if (failing != nullptr && failing->smooth()) split = ByVariation(box, failing_id, *failing);
-  if (split < 0) split = ByTrialHalves(box);
+  if (split < 0) split = ByTrialHalves(box, worst);
   return split;
 }
 
@@ -100,19 +102,38 @@ Coords Bisection::SplitGradient(const Box& box, const ConclusionId& id, const In
   return out_grad;
 }
 
-int Bisection::ByTrialHalves(const Box& box) {
-  int split = -1;
-  double best = -kInf;
+int Bisection::ByTrialHalves(const Box& box, double worst) {
   double state_rel = 0.0;  // largest relative width of a splittable state dimension
   for (int i = 0; i < num_state_; ++i)
     if (Splittable(box, i))
       state_rel = std::max(
           state_rel, box.x[static_cast<size_t>(i)].width() / root_[static_cast<size_t>(i)].width());
+  // Without gradient information, cut the state first: the controls θ are reduced to faces
+  // by the monotonicity test wherever the conclusions are monotone in u. A θ is tried as
+  // well when no cut of the state improves the box's worst bound: where the conclusion is
+  // not smooth in the state (a square root at 0), the state can be cut for ever while one
+  // cut of θ settles both halves.
+  const auto defer_control = [&](int i) {
+    return i >= num_state_ && state_rel * 1024.0 >= box.x[static_cast<size_t>(i)].width();
+  };
+  // A cut improves the box when its halves' summed deficit beats twice the box's own (the
+  // tie-break by relative width is far below that margin, so it alone never counts).
+  const double threshold = std::isfinite(worst) ? 2.0 * worst * (1.0 - kImprovement) : -1e300;
+  const auto improves = [&](const TrialChoice& c) { return c.split >= 0 && c.score > threshold; };
+  TrialChoice choice = TrialCuts(box, [&](int i) { return !defer_control(i); });
+  if (!improves(choice)) {
+    const TrialChoice controls = TrialCuts(box, defer_control);
+    if (choice.split < 0 || (improves(controls) && controls.score > choice.score))
+      choice = controls;
+  }
+  return choice.split;
+}
+
+Bisection::TrialChoice Bisection::TrialCuts(const Box& box,
+                                            const std::function<bool(int)>& candidate) {
+  TrialChoice choice;
   for (int i = 0; i < n_; ++i) {
-    if (!Splittable(box, i)) continue;
-    // Without gradient information, cut the state first: the controls θ are reduced to
-    // faces by the monotonicity test wherever the conclusions are monotone in u.
-    if (i >= num_state_ && state_rel * 1024.0 >= box.x[static_cast<size_t>(i)].width()) continue;
+    if (!Splittable(box, i) || !candidate(i)) continue;
     const auto [lo_half, hi_half] = Halves(box, i);
     const Analysis al = analyser_->Analyse(lo_half, false);
     const Analysis ah = analyser_->Analyse(hi_half, false);
@@ -126,12 +147,12 @@ int Bisection::ByTrialHalves(const Box& box) {
     const double w0 = root_[static_cast<size_t>(i)].width();
     const double score =
         deficit(al) + deficit(ah) + 1e-12 * (box.x[static_cast<size_t>(i)].width() / w0);
-    if (score > best) {
-      best = score;
-      split = i;
+    if (score > choice.score) {
+      choice.score = score;
+      choice.split = i;
     }
   }
-  return split;
+  return choice;
 }
 
 }  // namespace ccert::reachability::internal

@@ -4,6 +4,7 @@
 // work list and emits no proof nodes. Private to reachability/.
 #pragma once
 
+#include <functional>
 #include <utility>
 
 #include "reachability/internal/leaf_analysis.h"
@@ -21,9 +22,10 @@ class Bisection {
   Bisection(Engine* engine, LeafAnalyser* analyser, const Box& root);
 
   // The dimension to cut a box that is neither proved nor pruned, or −1 at the resolution
-  // limit. `failing` is its worst conclusion (null when none); the trial analyses overwrite
-  // the analyser's state.
-  int Choose(const Box& box, const ConclusionId& failing_id, const IntervalJet* failing);
+  // limit. `failing` is its worst conclusion (null when none) and `worst` that conclusion's
+  // lower bound; the trial analyses overwrite the analyser's state.
+  int Choose(const Box& box, const ConclusionId& failing_id, const IntervalJet* failing,
+             double worst);
 
  private:
   bool Splittable(const Box& box, int i) const {
@@ -32,7 +34,16 @@ class Bisection {
   }
   int ByVariation(const Box& box, const ConclusionId& failing_id, const IntervalJet& failing);
   Coords SplitGradient(const Box& box, const ConclusionId& id, const IntervalJet& c_box);
-  int ByTrialHalves(const Box& box);
+  int ByTrialHalves(const Box& box, double worst);
+  struct TrialChoice {
+    int split = -1;
+    double score = -kInf;
+  };
+  // The best cut among the dimensions `candidate` accepts, by analysing both halves.
+  TrialChoice TrialCuts(const Box& box, const std::function<bool(int)>& candidate);
+  // A cut whose halves' summed deficit is this much (relative) better than twice the box's
+  // own improves it.
+  static constexpr double kImprovement = 0.01;
 
   Engine* engine_;
   LeafAnalyser* analyser_;

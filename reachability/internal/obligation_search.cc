@@ -79,7 +79,7 @@ class ObligationSearch {
       SplitCases(box, a.undecided_step, a.undecided_side, a.worst);
       return true;
     }
-    const int split = bisection_.Choose(box, failing_id, failing_or_null);
+    const int split = bisection_.Choose(box, failing_id, failing_or_null, a.worst);
     if (split < 0) {
       if (!exact_tried && ExactAllowed() && SettleExactly(box)) return true;
       StopAtResolution(box, failing_id, a.worst);

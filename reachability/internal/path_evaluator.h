@@ -120,6 +120,10 @@ class PathEvaluator {
       T u = IsPointValue(theta, 0.0)   ? lo
             : IsPointValue(theta, 1.0) ? (i + 1 < m_ ? fmax(lo, hi) : hi)
                                        : lo + theta * w;
+      // On the last step (W = U − L) the map is also (1 − θ) L + θ U, which carries L once:
+      // near a square-root singularity of L its enclosure is far tighter. Both enclose the
+      // same real function, so their intersection does.
+      if (i + 1 == m_) NarrowToConvexCombination(theta, lo, hi, &u);
       if constexpr (std::is_same_v<T, IntervalJet>) {
         // Extra seed: ∂/∂u_i with the path before it fixed (dimension n + i), whose sign is
         // that of ∂/∂θ_i (θ_i enters only through u_i, with factor max(U − L, 0) ≥ 0).
@@ -143,6 +147,28 @@ class PathEvaluator {
   }
 
  private:
+  static void NarrowToConvexCombination(const T& theta, const T& lo, const T& hi, T* u) {
+    if constexpr (std::is_same_v<T, Interval> || std::is_same_v<T, IntervalJet>) {
+      const Interval l = Value(lo), h = Value(hi), t = Value(theta);
+      if (!std::isfinite(l.lower()) || !std::isfinite(l.upper()) || !std::isfinite(h.lower()) ||
+          !std::isfinite(h.upper()))
+        return;
+      const Interval alt = (Interval(1.0) - t) * l + t * h;
+      if (!(alt.width() < kNarrowRatio * Value(*u).width())) return;
+      if constexpr (std::is_same_v<T, Interval>) {
+        const double a = std::max(u->lower(), alt.lower()), b = std::min(u->upper(), alt.upper());
+        if (a <= b) *u = Interval(a, b);
+      } else {
+        u->NarrowValue(alt);
+      }
+    }
+  }
+  // Narrowing only where it gains much: elsewhere the tighter value changes the search's
+  // cuts for the worse (the paper's limits at 10 kHz: 2.3× the boxes when always narrowed).
+  static constexpr double kNarrowRatio = 0.25;
+  static Interval Value(const Interval& x) { return x; }
+  static Interval Value(const IntervalJet& x) { return x.value(); }
+
   void ClampToDomain(std::array<T, kNumStateDims>* s) {
     for (int d : dims_) {
       const Interval& D = system_->domain[static_cast<size_t>(d)];

@@ -123,6 +123,14 @@ TEST_F(Check, BadInputAndWriteFailuresIgnoreTheList) {
       << err_.str();
 }
 
+// The files of a run of the incompatible case but certificate.txt: it is written when an
+// analysis is proved (here validity), which under Run's 0.5 s budget depends on the machine.
+std::set<std::string> ReportFiles(const std::string& dir) {
+  std::set<std::string> names = Files(dir);
+  names.erase("certificate.txt");
+  return names;
+}
+
 TEST_F(Check, ALosingConcurrentRunExitsFourAndLeavesTheWinnersSet) {
   const std::string dir = FreshDir("check_command_locked");
   ASSERT_EQ(Run(testing::kIncompatibleCase, {}, {ReportFormat::kJson}, dir),
@@ -141,7 +149,7 @@ TEST_F(Check, ALosingConcurrentRunExitsFourAndLeavesTheWinnersSet) {
                             ": another ccert check is writing this report directory ("),
             std::string::npos)
       << err_.str();
-  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.json", "witness_j0.csv"}));
+  EXPECT_EQ(ReportFiles(dir), (std::set<std::string>{"report.json", "witness_j0.csv"}));
   EXPECT_EQ(ReadText(dir + "/report.json"), first);
 }
 
@@ -149,7 +157,7 @@ TEST_F(Check, WritesTheChosenFormatsAndTheWitnessTrace) {
   const std::string dir = FreshDir("check_command_md");
   EXPECT_EQ(Run(testing::kIncompatibleCase, {}, {ReportFormat::kMarkdown}, dir),
             analyzer::kExitCertified);
-  EXPECT_EQ(Files(dir), (std::set<std::string>{"report.md", "witness_j0.csv"}));
+  EXPECT_EQ(ReportFiles(dir), (std::set<std::string>{"report.md", "witness_j0.csv"}));
   EXPECT_EQ(ReadText(dir + "/report.md").rfind("## ❌ Do not deploy: incompatible.", 0), 0u);
 }
 

@@ -96,9 +96,52 @@ TEST(BrakingBound, ReachesZeroAtEighthOfADeltaTSquared) {
   EXPECT_LT(BoundOnU("F_P'", OneJoint(1.0 - d / 2, 0.0), RowSide::kUpper), 0.0);
 }
 
-// The built-in is written r − 1.5e + 1.5e²/(r + e) (r = sqrt(2|q̈| d), e = |q̈| δt), which the
-// interval analysis encloses far more tightly; it must be eq 26 (and its mirror) as printed:
-// (d + (s² − s)|q̈|δt²/2) / ((s + 1) δt) with s = r / e, on both sides of the limit.
+// The built-in is written with r − 1.5e + 1.5e²/(r + e) and r (1 − 1.5e/(r + e)) (r =
+// sqrt(2|q̈| d), e = |q̈| δt), which the interval analysis encloses far more tightly; each form
+// must be eq 26 (and its mirror) as printed: (d + (s² − s)|q̈|δt²/2) / ((s + 1) δt) with
+// s = r / e, on both sides of the limit. `form` 0 keeps the built-in's text (a double
+// evaluation reads the first form of equal_forms), 1 and 2 replace equal_forms(A, B) by A, B.
+std::string FormOf(std::string_view text, int form) {
+  std::string s(text);
+  if (form == 0) return s;
+  const std::string call = "equal_forms(";
+  for (size_t at = s.find(call); at != std::string::npos; at = s.find(call)) {
+    size_t i = at + call.size(), comma = 0;
+    int depth = 0;
+    for (; i < s.size(); ++i) {
+      if (s[i] == '(') ++depth;
+      if (s[i] == ')' && depth-- == 0) break;
+      if (s[i] == ',' && depth == 0) comma = i;
+    }
+    const size_t first = at + call.size();
+    const std::string chosen =
+        form == 1 ? s.substr(first, comma - first) : s.substr(comma + 1, i - comma - 1);
+    s = s.substr(0, at) + "(" + chosen + ")" + s.substr(i + 1);
+  }
+  return s;
+}
+
+// F_P' of `side` at σ with the built-in's text in form `form` (FormOf), as a bound on u.
+double BrakingBoundForm(const State& s, RowSide side, double dt, int form) {
+  const Builtin* b = FindBuiltin("F_P'");
+  const BuiltinInequality& in = b->inequalities[side == RowSide::kUpper ? 0 : 1];
+  EXPECT_EQ(in.side == BuiltinInequality::Side::kUpper, side == RowSide::kUpper);
+  EXPECT_EQ(std::string(in.text).find("equal_forms(") != std::string::npos, true);
+  ConstraintSpec spec;
+  spec.name = "braking_form";
+  spec.expression.text = FormOf(in.text, form);
+  spec.expression.where = {"case.yaml", 7, 5};
+  spec.expression.source_line = spec.expression.text;
+  spec.for_each = ForEach::kJoint;
+  spec.where = {"case.yaml", 7, 5};
+  auto compiled = CompileConstraints(PaperSchema(1, dt), {spec}, {});
+  EXPECT_TRUE(compiled.ok()) << compiled.diagnostics.Format();
+  if (!compiled.ok()) return 0.0;
+  ControlRows<double> rows = MakeControlRows<double>(*compiled.value);
+  LowerControlConstraints(*compiled.value, s.View(), &rows);
+  return rows.b[0] / rows.a[0];
+}
+
 TEST(BrakingBound, EqualsEquation26AsPrinted) {
   for (double dt : {0.01, 0.002, 0.001}) {
     for (double d : {-0.01, -1e-7, 0.0, 1e-9, 1e-7, 2.5e-5, 1e-3, 0.1, 0.5625, 1.0, 1.999}) {
@@ -110,6 +153,14 @@ TEST(BrakingBound, EqualsEquation26AsPrinted) {
       EXPECT_NEAR(BoundOnU("F_P'", OneJoint(-1.0 + d, 0.0), RowSide::kLower, dt), -printed,
                   tolerance)
           << "dt " << dt << " d " << d;
+      for (int form = 1; form <= 2; ++form) {
+        EXPECT_NEAR(BrakingBoundForm(OneJoint(1.0 - d, 0.0), RowSide::kUpper, dt, form), printed,
+                    tolerance)
+            << "form " << form << " dt " << dt << " d " << d;
+        EXPECT_NEAR(BrakingBoundForm(OneJoint(-1.0 + d, 0.0), RowSide::kLower, dt, form), -printed,
+                    tolerance)
+            << "form " << form << " dt " << dt << " d " << d;
+      }
     }
   }
 }
