@@ -30,8 +30,9 @@ ccert_add_folder_tests(reachability gmpxx gmp Ceres::ceres fcl)  # fcl: CCD cros
 find_package(CGAL REQUIRED)
 ccert_add_folder_tests(controller CGAL::CGAL gmpxx gmp)
 ccert_add_folder_tests(analyzer)
-# The random-problem oracle (issue 15) takes about a minute; the sanitizer pass leaves it out.
-set_tests_properties(analyzer.joint_oracle_test PROPERTIES LABELS slow)
+# The random-problem oracle (issue 15): 160 problems on two threads, ~80 s on two idle cores;
+# the sanitizer pass leaves it out.
+set_tests_properties(analyzer.joint_oracle_test PROPERTIES LABELS slow PROCESSORS 2)
 find_package(nlohmann_json REQUIRED)
 ccert_add_folder_tests(reports nlohmann_json::nlohmann_json)  # the test parses report.json
 ccert_add_folder_tests(cli)

@@ -10,17 +10,21 @@
 // The oracle evaluates rows by walking the expression trees as written
 // (ConstraintSet::EvaluateRowDirect), not through the lowered programs the analysis uses, and
 // takes a and b of each affine row from two evaluations at u = 0 and u = 1.
-// The counts of each verdict are printed; inconclusive ones are allowed but counted.
+// The counts of each verdict are printed; inconclusive ones are allowed but counted. The
+// problems run on two threads (AnalyzeCase shares no state between runs).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <map>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "analyzer/check.h"
@@ -241,46 +245,84 @@ std::string WitnessProblem(const constraints::Case& c, const WitnessReport& w) {
   return "";
 }
 
+// What one problem gave: its family and verdict, and the failures and notes it printed.
+struct Outcome {
+  std::string family, verdict;
+  bool false_certificate = false, false_witness = false, inconclusive = false;
+  std::string failure, note;
+};
+
+Outcome RunProblem(const Problem& p, std::uint64_t seed, const AnalysisOptions& options) {
+  Outcome out;
+  const std::string text = CaseText(p);
+  model::LoadResult<constraints::Case> loaded = constraints::LoadCaseString(text, "oracle.yaml");
+  if (!loaded.ok()) {
+    out.failure = "the case does not load: " + loaded.diagnostics.Format() + text;
+    return out;
+  }
+  const CheckResult result = AnalyzeCase(*loaded.value, options);
+  const AnalysisReport* joint = nullptr;
+  for (const AnalysisReport& a : result.report.analyses)
+    if (a.name == "joint_compatibility(j0)") joint = &a;
+  if (joint == nullptr) {
+    out.failure = "no joint_compatibility(j0) analysis in\n" + text;
+    return out;
+  }
+  out.family = p.family.substr(0, p.family.find(','));
+  out.verdict = VerdictName(joint->verdict);
+  if (joint->verdict == Verdict::kCertified) {
+    std::mt19937_64 rng(seed);
+    std::string where;
+    if (OracleFindsEmptySet(*loaded.value, p, rng, &where)) {
+      out.false_certificate = true;
+      out.failure = "certified, but the oracle meets an empty set (" + where + ") in\n" + text;
+    }
+  } else if (joint->witness) {
+    const std::string problem = WitnessProblem(*loaded.value, *joint->witness);
+    if (!problem.empty()) {
+      out.false_witness = true;
+      out.failure = "the witness does not replay: " + problem + " in\n" + text;
+    }
+  } else {
+    out.inconclusive = true;
+    char line[256];
+    std::snprintf(line, sizeof line, "%s, dt %g, qd %g, qdd %g, q [%g, %g]: %s: ", p.family.c_str(),
+                  p.dt, p.qd, p.qdd, p.q_min, p.q_max, out.verdict.c_str());
+    out.note = line + joint->reason;
+  }
+  return out;
+}
+
 TEST(JointOracle, NoCertifiedProblemHasAnOracleWitnessAndEveryWitnessReplays) {
   std::mt19937_64 rng(20261217);
   AnalysisOptions options;
   options.time_budget_s = 120.0;  // the box budget decides: the same verdicts on every machine
   options.max_boxes = 40000;
   options.analyse_reformulations = false;
-  constexpr int kProblems = 60;
+  constexpr int kProblems = 160;
+  std::vector<Problem> problems;
+  for (int index = 0; index < kProblems; ++index) problems.push_back(RandomProblem(rng, index));
+  // Two workers (the machine's cores); each problem's oracle has its own seed, so the
+  // outcome does not depend on which worker ran it.
+  std::vector<Outcome> outcomes(problems.size());
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t i = next++; i < problems.size(); i = next++)
+      outcomes[i] = RunProblem(problems[i], 20261217u + i, options);
+  };
+  std::thread helper(work);
+  work();
+  helper.join();
   std::map<std::string, std::map<std::string, int>> counts;  // family → verdict → count
   int false_certificates = 0, false_witnesses = 0, inconclusive = 0;
-  for (int index = 0; index < kProblems; ++index) {
-    const Problem p = RandomProblem(rng, index);
-    const std::string text = CaseText(p);
-    model::LoadResult<constraints::Case> loaded = constraints::LoadCaseString(text, "oracle.yaml");
-    ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.Format() << text;
-    const CheckResult result = AnalyzeCase(*loaded.value, options);
-    const AnalysisReport* joint = nullptr;
-    for (const AnalysisReport& a : result.report.analyses)
-      if (a.name == "joint_compatibility(j0)") joint = &a;
-    ASSERT_NE(joint, nullptr) << text;
-    const std::string family = p.family.substr(0, p.family.find(','));
-    ++counts[family][VerdictName(joint->verdict)];
-    if (joint->verdict == Verdict::kCertified) {
-      std::string where;
-      if (OracleFindsEmptySet(*loaded.value, p, rng, &where)) {
-        ++false_certificates;
-        ADD_FAILURE() << "certified, but the oracle meets an empty set (" << where << ") in\n"
-                      << text;
-      }
-    } else if (joint->witness) {
-      const std::string problem = WitnessProblem(*loaded.value, *joint->witness);
-      if (!problem.empty()) {
-        ++false_witnesses;
-        ADD_FAILURE() << "the witness does not replay: " << problem << " in\n" << text;
-      }
-    } else {
-      ++inconclusive;
-      if (std::getenv("CCERT_ORACLE_VERBOSE"))
-        std::printf("%s, dt %g, qd %g, qdd %g, q [%g, %g]: %s: %s\n", p.family.c_str(), p.dt, p.qd,
-                    p.qdd, p.q_min, p.q_max, VerdictName(joint->verdict), joint->reason.c_str());
-    }
+  for (const Outcome& o : outcomes) {
+    if (!o.failure.empty()) ADD_FAILURE() << o.failure;
+    if (o.family.empty()) continue;
+    ++counts[o.family][o.verdict];
+    false_certificates += o.false_certificate ? 1 : 0;
+    false_witnesses += o.false_witness ? 1 : 0;
+    inconclusive += o.inconclusive ? 1 : 0;
+    if (o.inconclusive && std::getenv("CCERT_ORACLE_VERBOSE")) std::printf("%s\n", o.note.c_str());
   }
   std::string summary;
   for (const auto& [family, verdicts] : counts) {
