@@ -83,6 +83,8 @@ enum class OpCode : std::uint8_t {
                 // first form otherwise. Never bound from a case's text.
   kMinOver,     // pops lo, hi; pushes min over integers m in [ceil(lo), floor(hi)] of program a
                 // with m in slot b; +inf for an empty range. At most `value` + 1 terms.
+  kStore,       // copies the top into the program's temporary a (the stack is unchanged)
+  kLoad,        // pushes the program's temporary a, stored earlier in the same evaluation
 };
 
 struct Instruction {
@@ -102,6 +104,10 @@ struct ProgramRef {
 
 inline constexpr int kMaxStackDepth = 64;  // compile-time checked for every program
 inline constexpr int kMaxLoopSlots = 8;    // nested min_over depth
+/// Temporaries per program (one evaluation of it; a min_over body is its own program): a
+/// sub-expression written several times (a `let` read twice) is computed once, stored, and
+/// loaded again. The program is straight-line code, so the store always runs first.
+inline constexpr int kMaxTemporaries = 16;
 /// Under set-valued evaluation, a min_over whose integer range (over the whole box) holds
 /// more terms than this evaluates its body once with the variable as an interval hull.
 inline constexpr int kMaxSetMinOverTerms = 16;
@@ -300,6 +306,8 @@ T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateV
   Slot<T> stack[kMaxStackDepth];
   int top = -1;
   int live_top = -1;  // slots 0 … live_top are constructed (used only for T with resources)
+  Slot<T> temporaries[kMaxTemporaries];
+  bool temporary_live[kMaxTemporaries] = {};  // constructed (used only for T with resources)
   const size_t n = sigma.q.size();
   const Instruction* code = store.code.data() + program.begin;
   for (std::int32_t k = 0; k < program.size; ++k) {
@@ -381,7 +389,17 @@ T EvaluateAt(const ProgramStore& store, const ProgramRef& program, const EStateV
             MinOver(store, ins, stack[top - 1].value, stack[top].value, sigma, u, loop_vars);
         --top;
         break;
+      case OpCode::kStore:
+        PutSlot(&temporaries[ins.a], &temporary_live[ins.a], stack[top].value);
+        break;
+      case OpCode::kLoad:
+        PushSlot(stack, &top, &live_top, temporaries[ins.a].value);
+        break;
     }
+  }
+  if constexpr (!std::is_trivially_destructible_v<T>) {
+    for (int i = 0; i < kMaxTemporaries; ++i)
+      if (temporary_live[i]) std::destroy_at(&temporaries[i].value);
   }
   if constexpr (std::is_trivially_destructible_v<T>) {
     return stack[0].value;

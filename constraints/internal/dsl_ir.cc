@@ -1,9 +1,13 @@
 #include "constraints/internal/dsl_ir.h"
 
+#include <bit>
 #include <cmath>
+#include <compare>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <set>
+#include <vector>
 
 #include "model/diagnostics.h"
 
@@ -397,37 +401,93 @@ double EvaluateTree(const IrPtr& n, const EStateView<double>& sigma, std::span<c
 
 namespace {
 
-void EmitInto(const IrPtr& n, ProgramStore* store, std::vector<Instruction>* code, int* depth,
-              int* max_depth) {
-  const auto push = [&](Instruction ins, int delta) {
-    code->push_back(ins);
-    *depth += delta;
-    *max_depth = std::max(*max_depth, *depth);
+// Common sub-expressions of one program (its min_over bodies are programs of their own): each
+// node gets the number of its structure (op, a, b, value bits, the numbers of its kids), and
+// a structure met more than once outside the bodies is computed once and stored.
+class SharedTerms {
+ public:
+  explicit SharedTerms(const IrPtr& root) { Count(root); }
+
+  // The number of n's structure (numbering its sub-tree, bodies included, on first sight).
+  int Number(const IrPtr& n) {
+    if (auto it = number_.find(n.get()); it != number_.end()) return it->second;
+    Signature sig{static_cast<int>(n->op), n->a, n->b, std::bit_cast<std::uint64_t>(n->value), {}};
+    for (const IrPtr& k : n->kids) sig.kids.push_back(Number(k));
+    const auto [it, added] = by_signature_.emplace(std::move(sig), static_cast<int>(uses_.size()));
+    if (added) uses_.push_back(0);
+    number_.emplace(n.get(), it->second);
+    return it->second;
+  }
+  bool Shared(int number) const { return uses_[static_cast<size_t>(number)] > 1; }
+
+ private:
+  struct Signature {
+    int op, a, b;
+    std::uint64_t value;
+    std::vector<int> kids;
+    auto operator<=>(const Signature&) const = default;
   };
-  if (IsLeaf(n->op)) {
-    push({n->op, n->a, n->b, n->value}, 1);
-    return;
+  void Count(const IrPtr& n) {
+    if (IsLeaf(n->op)) return;
+    ++uses_[static_cast<size_t>(Number(n))];
+    const size_t kids = n->op == OpCode::kMinOver ? 2 : n->kids.size();  // not into the body
+    for (size_t i = 0; i < kids; ++i) Count(n->kids[i]);
   }
-  if (n->op == OpCode::kMinOver) {
-    EmitInto(n->kids[0], store, code, depth, max_depth);
-    EmitInto(n->kids[1], store, code, depth, max_depth);
-    const ProgramRef body = Emit(n->kids[2], store);
-    store->programs.push_back(body);
-    const int index = static_cast<int>(store->programs.size()) - 1;
-    *max_depth = std::max(*max_depth, body.max_depth);  // conservatively flag deep bodies
-    push({OpCode::kMinOver, index, n->a, static_cast<double>(n->b)}, -1);
-    return;
+  std::map<Signature, int> by_signature_;
+  std::map<const IrNode*, int> number_;
+  std::vector<int> uses_;
+};
+
+struct Emitter {
+  ProgramStore* store;
+  SharedTerms shared;
+  std::vector<Instruction> code;
+  std::map<int, int> temporary_of;  // structure number → temporary holding its value
+  int depth = 0, max_depth = 0;
+
+  void Push(Instruction ins, int delta) {
+    code.push_back(ins);
+    depth += delta;
+    max_depth = std::max(max_depth, depth);
   }
-  for (const IrPtr& k : n->kids) EmitInto(k, store, code, depth, max_depth);
-  push({n->op, n->a, n->b, 0.0}, 1 - static_cast<int>(n->kids.size()));
-}
+
+  void EmitNode(const IrPtr& n) {
+    if (IsLeaf(n->op)) {
+      Push({n->op, n->a, n->b, n->value}, 1);
+      return;
+    }
+    const int number = shared.Number(n);
+    if (auto it = temporary_of.find(number); it != temporary_of.end()) {
+      Push({OpCode::kLoad, it->second, 0, 0.0}, 1);
+      return;
+    }
+    if (n->op == OpCode::kMinOver) {
+      EmitNode(n->kids[0]);
+      EmitNode(n->kids[1]);
+      const ProgramRef body = Emit(n->kids[2], store);
+      store->programs.push_back(body);
+      const int index = static_cast<int>(store->programs.size()) - 1;
+      max_depth = std::max(max_depth, body.max_depth);  // conservatively flag deep bodies
+      Push({OpCode::kMinOver, index, n->a, static_cast<double>(n->b)}, -1);
+    } else {
+      for (const IrPtr& k : n->kids) EmitNode(k);
+      Push({n->op, n->a, n->b, 0.0}, 1 - static_cast<int>(n->kids.size()));
+    }
+    const int next = static_cast<int>(temporary_of.size());
+    if (shared.Shared(number) && next < kMaxTemporaries) {
+      Push({OpCode::kStore, next, 0, 0.0}, 0);
+      temporary_of.emplace(number, next);
+    }
+  }
+};
 
 }  // namespace
 
 ProgramRef Emit(const IrPtr& n, ProgramStore* store) {
-  std::vector<Instruction> code;
-  int depth = 0, max_depth = 0;
-  EmitInto(n, store, &code, &depth, &max_depth);
+  Emitter emitter{store, SharedTerms(n), {}, {}, 0, 0};
+  emitter.EmitNode(n);
+  const std::vector<Instruction>& code = emitter.code;
+  const int max_depth = emitter.max_depth;
   ProgramRef ref;
   ref.begin = static_cast<std::int32_t>(store->code.size());
   ref.size = static_cast<std::int32_t>(code.size());

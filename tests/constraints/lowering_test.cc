@@ -2,6 +2,8 @@
 // symbolically, orientation of `>=`, for_each expansion, guards, min_over and e-state checks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -120,6 +122,36 @@ TEST(Lowering, MinOverAConstantRangeTakesTheSmallestTerm) {
   auto rows = MakeControlRows<double>(set);
   LowerControlConstraints(set, s.View(), &rows);
   EXPECT_NEAR(rows.b[0], 0.16, 1e-12);
+}
+
+// A `let` read several times (and any repeated sub-expression) is computed once per program:
+// stored in a temporary and loaded again, in the main program and in a min_over body alike.
+// The value is the direct evaluation's, in double and interval arithmetic.
+TEST(Lowering, ARepeatedSubExpressionIsComputedOnce) {
+  const ConstraintSet set =
+      Compile({User("let d = sqrt(1 + q[0]^2); u[0] <= d * d + d / (1 + d) + "
+                    "min_over(m, 0, 2, (q[1] + m) * (q[1] + m) - (q[1] + m))")});
+  ASSERT_EQ(set.num_rows(), 1);
+  const ProgramStore& store = set.store();
+  int stores = 0, loads = 0, sqrts = 0;
+  for (const Instruction& ins : store.code) {
+    stores += ins.op == OpCode::kStore ? 1 : 0;
+    loads += ins.op == OpCode::kLoad ? 1 : 0;
+    sqrts += ins.op == OpCode::kSqrt ? 1 : 0;
+  }
+  EXPECT_EQ(sqrts, 1);
+  EXPECT_GE(stores, 2);  // d, and q[1] + m in the body
+  EXPECT_GE(loads, 4);   // d three more times, q[1] + m twice
+  State s;
+  s.q[0] = 0.7, s.q[1] = -1.3;
+  auto rows = MakeControlRows<double>(set);
+  LowerControlConstraints(set, s.View(), &rows);
+  const double d = std::sqrt(1 + 0.49);
+  double best = 1e300;
+  for (int m = 0; m <= 2; ++m) best = std::min(best, (-1.3 + m) * (-1.3 + m) - (-1.3 + m));
+  EXPECT_NEAR(rows.b[0], d * d + d / (1 + d) + best, 1e-12);
+  const double zero[3] = {0, 0, 0};
+  EXPECT_NEAR(set.EvaluateRowDirect(0, s.View(), zero).residual, -rows.b[0], 1e-12);
 }
 
 TEST(Lowering, GuardSwitchesTheRowOffWhereItDoesNotHold) {
