@@ -84,8 +84,9 @@ class Check : public ::testing::Test {
     command.case_path = dir + "/case.yaml";
     command.report_dir = report_dir;
     command.formats = std::move(formats);
-    // The falsification does not need it; the re-analysis stops.
-    command.analysis.time_budget_s = 0.5;
+    // Generous: a full run takes ~0.5 s on an idle machine, and a budget near that made the
+    // report depend on the machine's load (validity analysed or not) and two runs differ.
+    command.analysis.time_budget_s = 30;
     command.progress = false;
     command.fail_on = std::move(fail_on);
     return RunCheck(command, out_, err_);
@@ -123,8 +124,8 @@ TEST_F(Check, BadInputAndWriteFailuresIgnoreTheList) {
       << err_.str();
 }
 
-// The files of a run of the incompatible case but certificate.txt: it is written when an
-// analysis is proved (here validity), which under Run's 0.5 s budget depends on the machine.
+// The files of a run of the incompatible case but certificate.txt, which is written when an
+// analysis is proved (here validity).
 std::set<std::string> ReportFiles(const std::string& dir) {
   std::set<std::string> names = Files(dir);
   names.erase("certificate.txt");
