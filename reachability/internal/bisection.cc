@@ -116,8 +116,9 @@ int Bisection::ByTrialHalves(const Box& box, double worst) {
   const auto defer_control = [&](int i) {
     return i >= num_state_ && state_rel * 1024.0 >= box.x[static_cast<size_t>(i)].width();
   };
-  // A cut improves the box when its halves' summed deficit beats twice the box's own (the
-  // tie-break by relative width is far below that margin, so it alone never counts).
+  // A cut improves the box when its halves' score (their summed deficit plus the tie-break
+  // by relative width, at most 1e-12) beats twice the box's own deficit by 1 %. For a
+  // worst bound below ~1e-12 in size the tie-break alone can pass this test.
   const double threshold = std::isfinite(worst) ? 2.0 * worst * (1.0 - kImprovement) : -1e300;
   const auto improves = [&](const TrialChoice& c) { return c.split >= 0 && c.score > threshold; };
   TrialChoice choice = TrialCuts(box, [&](int i) { return !defer_control(i); });

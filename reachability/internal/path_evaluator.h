@@ -156,8 +156,7 @@ class PathEvaluator {
       const Interval alt = (Interval(1.0) - t) * l + t * h;
       if (!(alt.width() < kNarrowRatio * Value(*u).width())) return;
       if constexpr (std::is_same_v<T, Interval>) {
-        const double a = std::max(u->lower(), alt.lower()), b = std::min(u->upper(), alt.upper());
-        if (a <= b) *u = Interval(a, b);
+        *u = IntersectForms(*u, alt);
       } else {
         u->NarrowValue(alt);
       }
